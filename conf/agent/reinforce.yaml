@@ -1,0 +1,14 @@
+# Williams' episodic REINFORCE: the study's parameter table, exactly.
+defaults:
+  - reinforce_schema
+  - _self_
+
+name: reinforce
+state_dim: 3
+action_dim: 2
+hidden_units: 8
+learning_rate: 0.005
+gamma: 0.8
+sigma: 0.4
+horizon: 12
+max_episodes: 2000

@@ -1,0 +1,5 @@
+defaults:
+  - schema
+  - _self_
+
+visual_source: ground_truth

@@ -1,0 +1,3 @@
+"""pushpath: learning in-hand push manipulation, rebuilt end to end."""
+
+__version__ = "0.1.0"

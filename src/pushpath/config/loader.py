@@ -1,0 +1,99 @@
+"""Compose and validate the config from ``conf/`` with Hydra's compose API."""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+from pathlib import Path
+from typing import Any
+
+from hydra import compose, initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
+from hydra.errors import HydraException
+from omegaconf import DictConfig, OmegaConf
+from omegaconf.errors import OmegaConfBaseException
+
+from .fields import ConfigError, validate
+from .schema import PushPathConfig
+from .store import register
+
+REPO_ROOT = Path(__file__).resolve().parents[3]
+CONF_DIR = REPO_ROOT / "conf"
+
+
+def compose_config(overrides: list[str] | tuple[str, ...] = (), conf_dir: Path = CONF_DIR) -> DictConfig:
+    """The composed, typed OmegaConf config (not yet range-checked).
+
+    Clears Hydra's global state first, so a notebook cell can run it again.
+    Raises :class:`ConfigError` for a wrong type, unknown key or missing value.
+    """
+    register()
+    GlobalHydra.instance().clear()
+    overrides = list(overrides)
+    try:
+        with initialize_config_dir(config_dir=str(Path(conf_dir).resolve()), version_base="1.3"):
+            cfg = compose(config_name="config", overrides=overrides)
+        missing = sorted(OmegaConf.missing_keys(cfg))
+        if missing:
+            raise ConfigError(f"config values missing: {', '.join(missing)} (set them in conf/)")
+        return cfg
+    except (HydraException, OmegaConfBaseException) as error:
+        raise ConfigError(_explain(error, overrides)) from None
+    finally:
+        GlobalHydra.instance().clear()
+
+
+def _explain(error: Exception, overrides: list[str]) -> str:
+    text = str(error).strip()
+    cause = error.__cause__
+    while cause is not None:  # Hydra wraps OmegaConf's precise message ("Value 'abc' ...")
+        text += "\n  " + str(cause).strip().replace("\n", "\n  ")
+        cause = cause.__cause__
+    given = " ".join(overrides) or "(none)"
+    return (
+        f"invalid config: {text}\n  overrides given: {given}\n"
+        "  fix: use a key and type from conf/ (see notebooks/00_parameters.ipynb or "
+        "`pushpath config` to print the composed config)"
+    )
+
+
+def load_config(overrides: list[str] | tuple[str, ...] = (), conf_dir: Path = CONF_DIR) -> PushPathConfig:
+    """Compose ``conf/`` with Hydra override strings and validate every value.
+
+    Returns the typed dataclass tree. Raises :class:`ConfigError` naming the
+    key and its allowed range before any work is done.
+    """
+    return to_validated(compose_config(overrides, conf_dir))
+
+
+def to_validated(cfg: DictConfig) -> PushPathConfig:
+    """Dataclass tree of a composed config, range-checked (raises ConfigError)."""
+    _reject_unknown_keys(cfg)
+    try:
+        obj = OmegaConf.to_object(cfg)
+    except OmegaConfBaseException as error:
+        raise ConfigError(f"invalid config: {error}") from None
+    validate(obj)
+    return obj
+
+
+def _reject_unknown_keys(node: DictConfig, prefix: str = "") -> None:
+    """Fail on keys a schema does not declare (Hydra's ``+key=`` appends bypass struct mode)."""
+    schema = OmegaConf.get_type(node)
+    known = {f.name for f in dataclasses.fields(schema)} if dataclasses.is_dataclass(schema) else None
+    for key in node.keys():
+        if known is not None and key not in known:
+            raise ConfigError(
+                f"unknown config key {prefix}{key}: {schema.__name__} has only "
+                f"{', '.join(sorted(known))}"
+            )
+        child = node._get_node(key)
+        if isinstance(child, DictConfig):
+            _reject_unknown_keys(child, f"{prefix}{key}.")
+
+
+def config_hash(section: Any) -> str:
+    """sha256 of a config (or a section of it) as sorted, resolved YAML."""
+    node = OmegaConf.structured(section) if not isinstance(section, DictConfig) else section
+    text = OmegaConf.to_yaml(node, resolve=True, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()

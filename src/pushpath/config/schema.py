@@ -1,0 +1,158 @@
+"""The structured-config schema of pushpath: one dataclass per config group.
+
+The values live in ``conf/`` (YAML, one file per group option); these
+dataclasses are the schema Hydra checks them against. Every field has a
+one-line doc and an allowed range (see :mod:`pushpath.config.fields`).
+Units are in the field names or docs: mm and deg at the config level.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from omegaconf import MISSING
+
+from .fields import ConfigError, param
+from .scene import GROUP_SCHEMAS as SCENE_SCHEMAS
+from .scene import SceneConfig
+from .sensors import GROUP_SCHEMAS as SENSOR_SCHEMAS
+from .sensors import SensorsConfig
+
+ANGLE_LIMIT_DEG = 90.0
+
+
+@dataclass
+class GridConfig:
+    """The density push grid P = [theta, alpha, P_l] (the study's Algorithm 1 of data collection)."""
+
+    lengths_mm: list[float] = param("push lengths P_l, mm", gt=0.0, le=50.0, min_len=1)
+    theta_min_deg: float = param("first theta (sideways direction), deg",
+                                 ge=-ANGLE_LIMIT_DEG, le=ANGLE_LIMIT_DEG)
+    theta_max_deg: float = param("last theta, deg", ge=-ANGLE_LIMIT_DEG, le=ANGLE_LIMIT_DEG)
+    theta_step_deg: float = param("theta spacing, deg", gt=0.0, le=180.0)
+    alpha_min_deg: float = param("first alpha (down/up tilt), deg",
+                                 ge=-ANGLE_LIMIT_DEG, le=ANGLE_LIMIT_DEG)
+    alpha_max_deg: float = param("last alpha, deg", ge=-ANGLE_LIMIT_DEG, le=ANGLE_LIMIT_DEG)
+    alpha_step_deg: float = param("alpha spacing, deg", gt=0.0, le=180.0)
+
+    def check(self, prefix: str) -> None:
+        for axis in ("theta", "alpha"):
+            low, high = getattr(self, f"{axis}_min_deg"), getattr(self, f"{axis}_max_deg")
+            if low > high:
+                raise ConfigError(
+                    f"{prefix}{axis}_min_deg={low} must not exceed {prefix}{axis}_max_deg={high}"
+                )
+        if sorted(self.lengths_mm) != list(self.lengths_mm) or len(set(self.lengths_mm)) != len(
+            self.lengths_mm
+        ):
+            raise ConfigError(f"{prefix}lengths_mm={self.lengths_mm} must be strictly increasing")
+
+
+@dataclass
+class RBFNConfig:
+    """Radial basis function network simulator, phi(x) = exp(-beta ||x - mu||^2)."""
+
+    surface_depths_mm: list[float] = param(
+        "push depths d of the study's visual regression figure, mm (beyond the grid = extrapolation)",
+        ge=0.0, le=50.0, min_len=1,
+    )
+
+
+@dataclass
+class RewardConfig:
+    """Return r = sum_{k=1}^{H-1} gamma^(H-k) k^T r_step(x_k) + end_factor * r_stepV(x_H)."""
+
+    name: str = param("reward condition", choices=("visual", "visual_haptic"))
+    k: list[float] = param("weights [visual, haptic] of the step rewards", ge=0.0, length=2)
+    end_factor: float = param("r_end = end_factor * r_stepV(x_H)", ge=0.0)
+    desired_rotation: list[float] = param(
+        "desired rotation direction V_r' (roll, pitch, yaw), normalised to a unit vector",
+        length=3,
+    )
+
+    def check(self, prefix: str) -> None:
+        if math.hypot(*self.desired_rotation) == 0.0:
+            raise ConfigError(f"{prefix}desired_rotation must be a non-zero vector")
+
+
+@dataclass
+class ReinforceConfig:
+    """Williams' episodic REINFORCE: the study's parameter table."""
+
+    name: str = param("agent", choices=("reinforce",))
+    state_dim: int = param("state dimensions n_s", ge=1)
+    action_dim: int = param("action dimensions n_u", ge=1)
+    hidden_units: int = param("hidden layer units n_h of the tanh MLP mean", ge=1)
+    learning_rate: float = param("learning rate alpha", gt=0.0)
+    gamma: float = param("discount factor gamma", gt=0.0, le=1.0)
+    sigma: float = param("policy standard deviation sigma (fixed), in the policy's action units", gt=0.0)
+    horizon: int = param("steps in one episode H", ge=1)
+    max_episodes: int = param("maximum episode number n_ep", ge=1)
+
+
+@dataclass
+class NACConfig:
+    """Peters' episodic Natural Actor-Critic: the study's parameter table."""
+
+    name: str = param("agent", choices=("nac",))
+    state_dim: int = param("state dimensions n_s", ge=1)
+    feature_dim: int = param("state feature dimensions n_sf (normalised Gaussian RBFs)", ge=1)
+    action_dim: int = param("action dimensions n_u", ge=1)
+    learning_rate: float = param("learning rate alpha", gt=0.0)
+    gamma: float = param("discount factor gamma", gt=0.0, le=1.0)
+    sigma: float = param("policy standard deviation sigma (fixed), in the policy's action units", gt=0.0)
+    horizon: int = param("steps in one episode n_step", ge=1)
+    max_episodes: int = param("maximum episode number n_ep", ge=1)
+    update: str = param(
+        "'standard': theta += alpha g_n; 'literal': the slide's (1 - alpha/n) theta + (alpha/n) g_n",
+        choices=("standard", "literal"),
+    )
+
+
+@dataclass
+class MetricsConfig:
+    """'Episodes before learned': normalised return, moving average, threshold."""
+
+    learned_threshold: float = param(
+        "learned when the moving average of the normalised return reaches this", gt=0.0, le=1.0
+    )
+    window: int = param("moving-average window, episodes", ge=1)
+
+
+@dataclass
+class ProfileConfig:
+    """Run size: 'full' is the study's sizes, 'smoke' is tiny, for tests."""
+
+    name: str = param("profile", choices=("full", "smoke"))
+
+
+@dataclass
+class PushPathConfig:
+    """The whole composed config (conf/config.yaml)."""
+
+    seed: int = param("base random seed; learner i uses seed + i", ge=0)
+    n_seeds: int = param("independent learners per condition", ge=1)
+    scene: SceneConfig = field(default_factory=SceneConfig)
+    sensors: SensorsConfig = MISSING
+    grid: GridConfig = MISSING
+    rbfn: RBFNConfig = MISSING
+    reward: RewardConfig = MISSING
+    agent: Any = MISSING  # ReinforceConfig | NACConfig, chosen by the agent group
+    metrics: MetricsConfig = MISSING
+    profile: ProfileConfig = MISSING
+
+
+# (group, schema name, dataclass): registered in Hydra's ConfigStore by store.register().
+GROUP_SCHEMAS: list[tuple[str, str, type]] = [
+    *SCENE_SCHEMAS,
+    *SENSOR_SCHEMAS,
+    ("grid", "schema", GridConfig),
+    ("rbfn", "schema", RBFNConfig),
+    ("reward", "schema", RewardConfig),
+    ("agent", "reinforce_schema", ReinforceConfig),
+    ("agent", "nac_schema", NACConfig),
+    ("metrics", "schema", MetricsConfig),
+    ("profile", "schema", ProfileConfig),
+]

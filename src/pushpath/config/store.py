@@ -1,0 +1,17 @@
+"""Registers the structured-config schemas in Hydra's ConfigStore."""
+
+from __future__ import annotations
+
+from hydra.core.config_store import ConfigStore
+
+from .schema import GROUP_SCHEMAS, PushPathConfig
+
+ROOT_SCHEMA = "pushpath_schema"
+
+
+def register() -> None:
+    """Store the root schema and every group's schema (idempotent)."""
+    store = ConfigStore.instance()
+    store.store(name=ROOT_SCHEMA, node=PushPathConfig)
+    for group, name, node in GROUP_SCHEMAS:
+        store.store(group=group, name=name, node=node)
