@@ -14,8 +14,22 @@ from .schema import (
 )
 
 __all__ = [
-    "CONF_DIR", "REPO_ROOT", "ConfigError", "GridConfig", "MetricsConfig", "NACConfig",
-    "ProfileConfig", "PushPathConfig", "RBFNConfig", "ReinforceConfig", "RewardConfig",
-    "compose_config", "config_hash", "doc_of", "load_config", "param", "to_validated",
+    "CONF_DIR",
+    "REPO_ROOT",
+    "ConfigError",
+    "GridConfig",
+    "MetricsConfig",
+    "NACConfig",
+    "ProfileConfig",
+    "PushPathConfig",
+    "RBFNConfig",
+    "ReinforceConfig",
+    "RewardConfig",
+    "compose_config",
+    "config_hash",
+    "doc_of",
+    "load_config",
+    "param",
+    "to_validated",
     "validate",
 ]

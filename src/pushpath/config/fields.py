@@ -37,8 +37,16 @@ def param(
     The default is MISSING: values live in ``conf/`` (the single source of
     truth); the dataclass is the schema. Bounds apply to each item of a list.
     """
-    meta = {"doc": doc, "gt": gt, "ge": ge, "lt": lt, "le": le, "choices": choices,
-            "min_len": min_len, "length": length}
+    meta = {
+        "doc": doc,
+        "gt": gt,
+        "ge": ge,
+        "lt": lt,
+        "le": le,
+        "choices": choices,
+        "min_len": min_len,
+        "length": length,
+    }
     if isinstance(default, (list, dict)):
         return dataclasses.field(default_factory=lambda: type(default)(default), metadata=meta)
     return dataclasses.field(default=default, metadata=meta)
@@ -88,9 +96,7 @@ def _check_field(key: str, value: Any, meta: dict[str, Any]) -> None:
             raise ConfigError(f"{key}={item!r} is not allowed: {describe_range(meta)}")
         if isinstance(item, (int, float)) and not isinstance(item, bool):
             if not _in_range(item, meta):
-                raise ConfigError(
-                    f"{key}={item!r} is out of range: allowed {describe_range(meta)}"
-                )
+                raise ConfigError(f"{key}={item!r} is out of range: allowed {describe_range(meta)}")
 
 
 def validate(node: Any, prefix: str = "") -> None:

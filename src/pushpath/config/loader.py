@@ -21,7 +21,9 @@ REPO_ROOT = Path(__file__).resolve().parents[3]
 CONF_DIR = REPO_ROOT / "conf"
 
 
-def compose_config(overrides: list[str] | tuple[str, ...] = (), conf_dir: Path = CONF_DIR) -> DictConfig:
+def compose_config(
+    overrides: list[str] | tuple[str, ...] = (), conf_dir: Path = CONF_DIR
+) -> DictConfig:
     """The composed, typed OmegaConf config (not yet range-checked).
 
     Clears Hydra's global state first, so a notebook cell can run it again.
@@ -57,7 +59,9 @@ def _explain(error: Exception, overrides: list[str]) -> str:
     )
 
 
-def load_config(overrides: list[str] | tuple[str, ...] = (), conf_dir: Path = CONF_DIR) -> PushPathConfig:
+def load_config(
+    overrides: list[str] | tuple[str, ...] = (), conf_dir: Path = CONF_DIR
+) -> PushPathConfig:
     """Compose ``conf/`` with Hydra override strings and validate every value.
 
     Returns the typed dataclass tree. Raises :class:`ConfigError` naming the
@@ -80,7 +84,9 @@ def to_validated(cfg: DictConfig) -> PushPathConfig:
 def _reject_unknown_keys(node: DictConfig, prefix: str = "") -> None:
     """Fail on keys a schema does not declare (Hydra's ``+key=`` appends bypass struct mode)."""
     schema = OmegaConf.get_type(node)
-    known = {f.name for f in dataclasses.fields(schema)} if dataclasses.is_dataclass(schema) else None
+    known = (
+        {f.name for f in dataclasses.fields(schema)} if dataclasses.is_dataclass(schema) else None
+    )
     for key in node.keys():
         if known is not None and key not in known:
             raise ConfigError(

@@ -25,15 +25,17 @@ ANGLE_LIMIT_DEG = 90.0
 
 @dataclass
 class GridConfig:
-    """The density push grid P = [theta, alpha, P_l] (the study's Algorithm 1 of data collection)."""
+    """The density push grid of pushes P = [theta, alpha, P_l]."""
 
     lengths_mm: list[float] = param("push lengths P_l, mm", gt=0.0, le=50.0, min_len=1)
-    theta_min_deg: float = param("first theta (sideways direction), deg",
-                                 ge=-ANGLE_LIMIT_DEG, le=ANGLE_LIMIT_DEG)
+    theta_min_deg: float = param(
+        "first theta (sideways direction), deg", ge=-ANGLE_LIMIT_DEG, le=ANGLE_LIMIT_DEG
+    )
     theta_max_deg: float = param("last theta, deg", ge=-ANGLE_LIMIT_DEG, le=ANGLE_LIMIT_DEG)
     theta_step_deg: float = param("theta spacing, deg", gt=0.0, le=180.0)
-    alpha_min_deg: float = param("first alpha (down/up tilt), deg",
-                                 ge=-ANGLE_LIMIT_DEG, le=ANGLE_LIMIT_DEG)
+    alpha_min_deg: float = param(
+        "first alpha (down/up tilt), deg", ge=-ANGLE_LIMIT_DEG, le=ANGLE_LIMIT_DEG
+    )
     alpha_max_deg: float = param("last alpha, deg", ge=-ANGLE_LIMIT_DEG, le=ANGLE_LIMIT_DEG)
     alpha_step_deg: float = param("alpha spacing, deg", gt=0.0, le=180.0)
 
@@ -55,8 +57,10 @@ class RBFNConfig:
     """Radial basis function network simulator, phi(x) = exp(-beta ||x - mu||^2)."""
 
     surface_depths_mm: list[float] = param(
-        "push depths d of the study's visual regression figure, mm (beyond the grid = extrapolation)",
-        ge=0.0, le=50.0, min_len=1,
+        "depths d of the visual regression figure, mm (past the grid: extrapolation)",
+        ge=0.0,
+        le=50.0,
+        min_len=1,
     )
 
 
@@ -87,7 +91,7 @@ class ReinforceConfig:
     hidden_units: int = param("hidden layer units n_h of the tanh MLP mean", ge=1)
     learning_rate: float = param("learning rate alpha", gt=0.0)
     gamma: float = param("discount factor gamma", gt=0.0, le=1.0)
-    sigma: float = param("policy standard deviation sigma (fixed), in the policy's action units", gt=0.0)
+    sigma: float = param("fixed policy standard deviation sigma, in action units", gt=0.0)
     horizon: int = param("steps in one episode H", ge=1)
     max_episodes: int = param("maximum episode number n_ep", ge=1)
 
@@ -102,11 +106,11 @@ class NACConfig:
     action_dim: int = param("action dimensions n_u", ge=1)
     learning_rate: float = param("learning rate alpha", gt=0.0)
     gamma: float = param("discount factor gamma", gt=0.0, le=1.0)
-    sigma: float = param("policy standard deviation sigma (fixed), in the policy's action units", gt=0.0)
+    sigma: float = param("fixed policy standard deviation sigma, in action units", gt=0.0)
     horizon: int = param("steps in one episode n_step", ge=1)
     max_episodes: int = param("maximum episode number n_ep", ge=1)
     update: str = param(
-        "'standard': theta += alpha g_n; 'literal': the slide's (1 - alpha/n) theta + (alpha/n) g_n",
+        "'standard': theta += alpha g_n; 'literal': (1 - alpha/n) theta + (alpha/n) g_n",
         choices=("standard", "literal"),
     )
 
