@@ -1,0 +1,49 @@
+# pushpath: two commands do all the set-up on a fresh machine.
+#   make reproduce   create .venv from environment.lock (if missing or older), run every notebook
+#   make test        create .venv likewise, run the test suite
+# Extra pip flags for other machines (see README, "Other machines"), e.g.
+#   make reproduce PIP_FLAGS="--extra-index-url https://download.pytorch.org/whl/cpu"
+
+PYTHON ?= python3.11
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.pushpath-installed
+PIP_FLAGS ?=
+OVERRIDES ?=
+
+.PHONY: setup reproduce test check lint lock clean-venv
+
+setup: $(STAMP)
+
+# The venv is rebuilt whenever environment.lock or pyproject.toml is newer than it.
+$(STAMP): environment.lock pyproject.toml
+	rm -rf $(VENV)
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --require-hashes --no-deps $(PIP_FLAGS) -r environment.lock
+	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation --editable .
+	$(BIN)/python -m ipykernel install --sys-prefix --name pushpath --display-name "Python (pushpath)"
+	$(BIN)/python -m pip check
+	touch $@
+
+reproduce: $(STAMP)
+	$(BIN)/pushpath reproduce $(OVERRIDES)
+
+# pytest exits 5 when it collected no test: make fails on any non-zero exit, so that fails too.
+test: $(STAMP)
+	$(BIN)/ruff check src tests benchmarks notebooks
+	$(BIN)/python -m pytest
+
+check: $(STAMP)
+	$(BIN)/pushpath check
+
+lint: $(STAMP)
+	$(BIN)/ruff check src tests benchmarks notebooks
+	$(BIN)/ruff format --check src tests benchmarks
+
+# Re-pin every package (with hashes) from requirements.in; needs a working .venv for pip-tools.
+lock: $(STAMP)
+	$(BIN)/pip-compile --quiet --generate-hashes --allow-unsafe --strip-extras \
+		--no-emit-index-url --no-emit-find-links --output-file environment.lock requirements.in
+
+clean-venv:
+	rm -rf $(VENV)

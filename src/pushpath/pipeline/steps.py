@@ -1,0 +1,52 @@
+"""The pipeline: numbered notebooks, what config each reads and which steps it needs."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Step:
+    """One notebook of the pipeline."""
+
+    number: str
+    """Two-digit prefix, e.g. '00'."""
+    notebook: str
+    """File name under notebooks/."""
+    config_sections: tuple[str, ...]
+    """Top-level config keys whose values the notebook reads (a change reruns it)."""
+    needs: tuple[str, ...] = ()
+    """Numbers of the steps whose outputs this one reads."""
+
+    @property
+    def name(self) -> str:
+        return self.notebook.removesuffix(".ipynb")
+
+
+STEPS: tuple[Step, ...] = (
+    Step("00", "00_parameters.ipynb", config_sections=("agent", "reward", "grid", "profile")),
+)
+
+
+def step_by_number(number: str, steps: tuple[Step, ...] = STEPS) -> Step:
+    """The step with this two-digit number; a clear error lists the known ones."""
+    for step in steps:
+        if step.number == number.zfill(2):
+            return step
+    known = ", ".join(f"{s.number} ({s.name})" for s in steps)
+    raise KeyError(f"no pipeline step {number!r}; known steps: {known}")
+
+
+def with_needs(number: str, steps: tuple[Step, ...] = STEPS) -> list[Step]:
+    """The step and, first, every step it needs (transitively), in pipeline order."""
+    wanted: set[str] = set()
+
+    def visit(n: str) -> None:
+        step = step_by_number(n, steps)
+        if step.number not in wanted:
+            wanted.add(step.number)
+            for need in step.needs:
+                visit(need)
+
+    visit(number)
+    return [s for s in steps if s.number in wanted]

@@ -1,0 +1,115 @@
+"""The composed config: the study's tables exactly, and bad input rejected at load."""
+
+from __future__ import annotations
+
+import dataclasses
+import typing
+
+import pytest
+
+from pushpath.config import ConfigError, load_config
+from pushpath.config.schema import GROUP_SCHEMAS, PushPathConfig
+from pushpath.study import AGENT_TABLES
+
+# The study's two parameter tables (DESIGN.md "Agents"; slides "Learning Parameters").
+REINFORCE = dict(state_dim=3, action_dim=2, hidden_units=8, learning_rate=0.005, gamma=0.8,
+                 sigma=0.4, horizon=12, max_episodes=2000)
+NAC = dict(state_dim=3, feature_dim=10, action_dim=2, learning_rate=0.5, gamma=0.8, sigma=0.2,
+           horizon=12, max_episodes=1000)
+
+
+@pytest.mark.parametrize(("agent", "table"), [("reinforce", REINFORCE), ("nac", NAC)])
+def test_agent_defaults_are_the_study_table(agent, table):
+    composed = load_config([f"agent={agent}"]).agent
+    assert {key: getattr(composed, key) for key in table} == table
+    assert composed.name == agent
+
+
+def test_study_transcription_matches_the_tables():
+    for agent, table in (("reinforce", REINFORCE), ("nac", NAC)):
+        assert {row.config_key: row.value for row in AGENT_TABLES[agent]} == table
+
+
+def test_nac_uses_the_standard_update_by_default():
+    assert load_config(["agent=nac"]).agent.update == "standard"
+
+
+@pytest.mark.parametrize(("reward", "k"), [("visual", [1.0, 0.0]), ("visual_haptic", [1.0, 0.01])])
+def test_reward_weights(reward, k):
+    cfg = load_config([f"reward={reward}"])
+    assert cfg.reward.k == k
+    assert cfg.reward.end_factor == 10.0
+    assert cfg.reward.desired_rotation == [0.0, 0.0, 1.0]
+
+
+def test_density_grid_is_the_studys_405_pushes():
+    grid = load_config().grid
+    assert grid.lengths_mm == [2.0, 4.0, 6.0, 8.0, 10.0]
+    assert (grid.theta_min_deg, grid.theta_max_deg, grid.theta_step_deg) == (-60.0, 60.0, 15.0)
+    assert (grid.alpha_min_deg, grid.alpha_max_deg, grid.alpha_step_deg) == (-60.0, 60.0, 15.0)
+    n_theta = int((grid.theta_max_deg - grid.theta_min_deg) / grid.theta_step_deg) + 1
+    n_alpha = int((grid.alpha_max_deg - grid.alpha_min_deg) / grid.alpha_step_deg) + 1
+    assert n_theta * n_alpha * len(grid.lengths_mm) == 405
+
+
+def test_full_profile_is_the_default_and_smoke_shrinks():
+    full, smoke = load_config(), load_config(["profile=smoke"])
+    assert full.profile.name == "full" and full.n_seeds == 30
+    assert smoke.profile.name == "smoke"
+    assert smoke.n_seeds < full.n_seeds
+    assert smoke.agent.max_episodes < full.agent.max_episodes
+    assert len(smoke.grid.lengths_mm) < len(full.grid.lengths_mm)
+
+
+def test_override_after_profile_wins():
+    assert load_config(["profile=smoke", "n_seeds=5"]).n_seeds == 5
+
+
+def test_composition_is_deterministic():
+    assert load_config(["agent=nac"]) == load_config(["agent=nac"])
+
+
+@pytest.mark.parametrize(
+    ("override", "named"),
+    [
+        ("agent.sigma=-1", "agent.sigma"),
+        ("agent.sigma=0", "(0, inf)"),
+        ("agent.gamma=0", "agent.gamma"),
+        ("agent.gamma=1.01", "(0, 1]"),
+        ("agent.learning_rate=-0.1", "agent.learning_rate"),
+        ("agent.max_episodes=0", "agent.max_episodes"),
+        ("grid.theta_min_deg=-91", "[-90, 90]"),
+        ("grid.alpha_max_deg=120", "grid.alpha_max_deg"),
+        ("grid.lengths_mm=[-2,4]", "grid.lengths_mm"),
+        ("grid.lengths_mm=[4,2]", "strictly increasing"),
+        ("grid.theta_min_deg=70", "must not exceed"),
+        ("reward.k=[1]", "reward.k"),
+        ("reward.desired_rotation=[0,0,0]", "non-zero"),
+        ("metrics.learned_threshold=1.5", "metrics.learned_threshold"),
+        ("agent.sigma=abc", "agent.sigma"),
+        ("agent.sigma=nan", "agent.sigma"),
+        ("agent.horizon=2.5", "agent.horizon"),
+        ("agent.nonsense=1", "nonsense"),
+        ("+agent.nonsense=1", "unknown config key agent.nonsense"),
+        ("+nonsense=1", "unknown config key nonsense"),
+        ("agent=ppo", "Could not find 'agent/ppo'"),
+        ("scene/object=cube", "Could not find 'scene/object/cube'"),
+        ("reward=haptic", "Could not find 'reward/haptic'"),
+    ],
+)
+def test_bad_input_fails_at_load_naming_the_key(override, named):
+    with pytest.raises(ConfigError) as error:
+        load_config([override])
+    assert named in str(error.value)
+
+
+def test_every_field_has_a_one_line_doc():
+    classes = {PushPathConfig, *(node for _, _, node in GROUP_SCHEMAS)}
+    for cls in classes:
+        hints = typing.get_type_hints(cls)
+        for field in dataclasses.fields(cls):
+            is_group = hints[field.name] is typing.Any or dataclasses.is_dataclass(hints[field.name])
+            if is_group:
+                continue  # a config group: documented by its own dataclass
+            doc = field.metadata.get("doc")
+            assert doc and "\n" not in doc, f"{cls.__name__}.{field.name} needs a one-line doc"

@@ -1,0 +1,73 @@
+"""Every notebook: stored clean, parameterised, registered, and runs under the smoke profile."""
+
+from __future__ import annotations
+
+import ast
+
+import nbformat
+import pandas as pd
+import pytest
+
+from pushpath.pipeline import STEPS, reproduce
+from pushpath.pipeline.runner import NOTEBOOKS_DIR
+
+NOTEBOOKS = sorted(NOTEBOOKS_DIR.glob("*.ipynb"))
+
+
+def test_there_are_notebooks():
+    assert NOTEBOOKS, "notebooks/ is empty"
+
+
+def test_every_notebook_is_a_pipeline_step():
+    assert sorted(p.name for p in NOTEBOOKS) == sorted(s.notebook for s in STEPS)
+    assert [s.number for s in STEPS] == sorted(s.number for s in STEPS)
+    for step in STEPS:
+        assert step.notebook.startswith(step.number + "_")
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_notebook_is_stored_clean_and_parameterised(path):
+    nb = nbformat.read(path, as_version=4)
+    nbformat.validate(nb)
+    code = [c for c in nb.cells if c.cell_type == "code"]
+    assert all(not c.outputs and c.execution_count is None for c in code), "stored with outputs"
+    tagged = [c for c in nb.cells if "parameters" in c.metadata.get("tags", [])]
+    assert len(tagged) == 1, "exactly one cell tagged 'parameters'"
+    assigned = {}
+    for node in ast.parse(tagged[0].source).body:
+        assert isinstance(node, ast.AnnAssign), "the parameters cell only assigns parameters"
+        assigned[node.target.id] = ast.literal_eval(node.value)
+    assert assigned.get("overrides") == [], "parameters cell holds `overrides: list = []`"
+    assert set(assigned) <= {"overrides", "results_dir"}
+    assert nb.metadata["kernelspec"]["name"] == "pushpath"
+
+
+@pytest.fixture(scope="module")
+def smoke_results(tmp_path_factory):
+    results = tmp_path_factory.mktemp("results")
+    outcomes = reproduce(["profile=smoke"], results_dir=results, log=lambda _: None)
+    return results, outcomes
+
+
+def test_every_notebook_runs_under_smoke(smoke_results):
+    results, outcomes = smoke_results
+    assert [o.status for o in outcomes] == ["ran"] * len(STEPS)
+    for step in STEPS:
+        assert (results / "notebooks" / step.notebook).is_file()
+        assert (results / "manifests" / f"{step.number}.json").is_file()
+
+
+def test_parameters_notebook_reports_smoke_changes(smoke_results):
+    results, _ = smoke_results
+    table = pd.read_csv(results / "tables" / "parameters.csv")
+    differing = set(table.loc[~table.matches, "config_key"])
+    assert differing == {"agent.max_episodes", "grid.theta_step_deg", "grid.alpha_step_deg",
+                         "grid.lengths_mm"}
+    assert not (results / ".staging").exists() or not any((results / ".staging").iterdir())
+
+
+def test_parameters_notebook_full_profile_matches_study(tmp_path):
+    reproduce([], only="00", results_dir=tmp_path, log=lambda _: None)
+    table = pd.read_csv(tmp_path / "tables" / "parameters.csv")
+    assert table.matches.all(), table[~table.matches]
+    assert len(table) == 27

@@ -1,0 +1,118 @@
+"""The pipeline runner on small synthetic notebooks: skip, rerun, fail safely."""
+
+from __future__ import annotations
+
+import json
+
+import nbformat
+import pytest
+
+from pushpath.pipeline import PipelineError, Step, reproduce
+from pushpath.pipeline.manifest import read_manifest
+
+WRITE_TABLE = """
+from pathlib import Path
+from pushpath.config import load_config
+cfg = load_config(overrides)
+out = Path(results_dir) / "tables"
+out.mkdir(parents=True, exist_ok=True)
+(out / "sigma.csv").write_text(f"sigma\\n{cfg.agent.sigma}\\n")
+"""
+
+READ_TABLE_THEN_FAIL = """
+from pathlib import Path
+sigma = float((Path(results_dir).parent.parent / "tables" / "sigma.csv").read_text().split()[1])
+raise RuntimeError(f"deliberate failure after reading sigma={sigma}")
+"""
+
+
+def _notebook(path, body):
+    nb = nbformat.v4.new_notebook()
+    nb.metadata["kernelspec"] = {"name": "pushpath", "display_name": "pushpath", "language": "python"}
+    params = nbformat.v4.new_code_cell('overrides: list = []\nresults_dir: str = ""')
+    params.metadata["tags"] = ["parameters"]
+    nb.cells = [params, nbformat.v4.new_code_cell(body)]
+    nbformat.write(nb, path)
+
+
+@pytest.fixture
+def project(tmp_path):
+    notebooks, results = tmp_path / "notebooks", tmp_path / "results"
+    notebooks.mkdir()
+    _notebook(notebooks / "00_table.ipynb", WRITE_TABLE)
+    _notebook(notebooks / "01_fail.ipynb", READ_TABLE_THEN_FAIL)
+    steps = (
+        Step("00", "00_table.ipynb", config_sections=("agent",)),
+        Step("01", "01_fail.ipynb", config_sections=("grid",), needs=("00",)),
+    )
+    return dict(steps=steps, notebooks_dir=notebooks, results_dir=results, log=lambda _: None)
+
+
+def _statuses(outcomes):
+    return [o.status for o in outcomes]
+
+
+def test_second_run_skips_and_changes_rerun(project):
+    first = reproduce([], only="00", **project)
+    assert _statuses(first) == ["ran"]
+    table = project["results_dir"] / "tables" / "sigma.csv"
+    assert table.read_text() == "sigma\n0.4\n"
+    assert (project["results_dir"] / "notebooks" / "00_table.ipynb").is_file()
+
+    assert _statuses(reproduce([], only="00", **project)) == ["skipped"]
+    # a section the step does not read: still skipped
+    assert _statuses(reproduce(["grid.theta_step_deg=30"], only="00", **project)) == ["skipped"]
+    # a section it reads: reruns, and the output follows the override
+    assert _statuses(reproduce(["agent.sigma=0.3"], only="00", **project)) == ["ran"]
+    assert table.read_text() == "sigma\n0.3\n"
+    # --force reruns though nothing changed
+    assert _statuses(reproduce(["agent.sigma=0.3"], only="00", force=True, **project)) == ["ran"]
+    # a damaged output reruns the step
+    table.write_text("sigma\n99\n")
+    assert _statuses(reproduce(["agent.sigma=0.3"], only="00", **project)) == ["ran"]
+    assert table.read_text() == "sigma\n0.3\n"
+
+
+def test_manifest_records_hashes_and_time(project):
+    reproduce(["agent=nac"], only="00", **project)
+    manifest = read_manifest(project["results_dir"], "00")
+    assert set(manifest.fingerprint) == {"notebook", "config", "source", "inputs"}
+    assert set(manifest.fingerprint["config"]) == {"agent"}
+    assert "tables/sigma.csv" in manifest.outputs
+    assert manifest.overrides == ["agent=nac"]
+    assert manifest.wall_s > 0
+    raw = json.loads((project["results_dir"] / "manifests" / "00.json").read_text())
+    assert raw["package_version"]
+
+
+def test_failing_step_names_cell_and_keeps_earlier_results(project):
+    reproduce([], only="00", **project)
+    before = (project["results_dir"] / "tables" / "sigma.csv").read_text()
+    with pytest.raises(PipelineError) as error:
+        reproduce([], **project)
+    message = str(error.value)
+    assert "step 01 (01_fail.ipynb) failed in cell" in message
+    assert "RuntimeError" in message and "deliberate failure after reading sigma=0.4" in message
+    assert (project["results_dir"] / "tables" / "sigma.csv").read_text() == before
+    assert read_manifest(project["results_dir"], "01") is None  # no manifest for a failed step
+    assert not (project["results_dir"] / "notebooks" / "01_fail.ipynb").exists()
+
+
+def test_only_runs_what_the_step_needs(project):
+    with pytest.raises(PipelineError):
+        reproduce([], only="01", **project)
+    # 00 ran first, as 01 needs it
+    assert read_manifest(project["results_dir"], "00") is not None
+
+
+def test_bad_override_fails_before_any_step(project):
+    from pushpath.config import ConfigError
+
+    with pytest.raises(ConfigError, match="agent.sigma"):
+        reproduce(["agent.sigma=-1"], **project)
+    assert not project["results_dir"].exists()
+
+
+def test_unknown_step_is_named(project):
+    with pytest.raises(KeyError, match="known steps: 00"):
+        reproduce([], only="07", **project)
