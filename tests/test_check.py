@@ -23,9 +23,12 @@ def test_table_drift_is_named():
 
 def test_exact_tolerance_for_parameters():
     committed = pd.DataFrame({"composed": [0.4]})
-    assert compare_tables("tables/parameters.csv", committed, pd.DataFrame({"composed": [0.4]})) == []
-    assert compare_tables("tables/parameters.csv", committed,
-                          pd.DataFrame({"composed": [0.4 + 1e-12]}))
+    assert (
+        compare_tables("tables/parameters.csv", committed, pd.DataFrame({"composed": [0.4]})) == []
+    )
+    assert compare_tables(
+        "tables/parameters.csv", committed, pd.DataFrame({"composed": [0.4 + 1e-12]})
+    )
 
 
 def test_json_drift_and_missing_keys():

@@ -12,10 +12,26 @@ from pushpath.config.schema import GROUP_SCHEMAS, PushPathConfig
 from pushpath.study import AGENT_TABLES
 
 # The study's two parameter tables (DESIGN.md "Agents"; slides "Learning Parameters").
-REINFORCE = dict(state_dim=3, action_dim=2, hidden_units=8, learning_rate=0.005, gamma=0.8,
-                 sigma=0.4, horizon=12, max_episodes=2000)
-NAC = dict(state_dim=3, feature_dim=10, action_dim=2, learning_rate=0.5, gamma=0.8, sigma=0.2,
-           horizon=12, max_episodes=1000)
+REINFORCE = dict(
+    state_dim=3,
+    action_dim=2,
+    hidden_units=8,
+    learning_rate=0.005,
+    gamma=0.8,
+    sigma=0.4,
+    horizon=12,
+    max_episodes=2000,
+)
+NAC = dict(
+    state_dim=3,
+    feature_dim=10,
+    action_dim=2,
+    learning_rate=0.5,
+    gamma=0.8,
+    sigma=0.2,
+    horizon=12,
+    max_episodes=1000,
+)
 
 
 @pytest.mark.parametrize(("agent", "table"), [("reinforce", REINFORCE), ("nac", NAC)])
@@ -108,7 +124,9 @@ def test_every_field_has_a_one_line_doc():
     for cls in classes:
         hints = typing.get_type_hints(cls)
         for field in dataclasses.fields(cls):
-            is_group = hints[field.name] is typing.Any or dataclasses.is_dataclass(hints[field.name])
+            is_group = hints[field.name] is typing.Any or dataclasses.is_dataclass(
+                hints[field.name]
+            )
             if is_group:
                 continue  # a config group: documented by its own dataclass
             doc = field.metadata.get("doc")

@@ -61,8 +61,12 @@ def test_parameters_notebook_reports_smoke_changes(smoke_results):
     results, _ = smoke_results
     table = pd.read_csv(results / "tables" / "parameters.csv")
     differing = set(table.loc[~table.matches, "config_key"])
-    assert differing == {"agent.max_episodes", "grid.theta_step_deg", "grid.alpha_step_deg",
-                         "grid.lengths_mm"}
+    assert differing == {
+        "agent.max_episodes",
+        "grid.theta_step_deg",
+        "grid.alpha_step_deg",
+        "grid.lengths_mm",
+    }
     assert not (results / ".staging").exists() or not any((results / ".staging").iterdir())
 
 

@@ -28,7 +28,11 @@ raise RuntimeError(f"deliberate failure after reading sigma={sigma}")
 
 def _notebook(path, body):
     nb = nbformat.v4.new_notebook()
-    nb.metadata["kernelspec"] = {"name": "pushpath", "display_name": "pushpath", "language": "python"}
+    nb.metadata["kernelspec"] = {
+        "name": "pushpath",
+        "display_name": "pushpath",
+        "language": "python",
+    }
     params = nbformat.v4.new_code_cell('overrides: list = []\nresults_dir: str = ""')
     params.metadata["tags"] = ["parameters"]
     nb.cells = [params, nbformat.v4.new_code_cell(body)]

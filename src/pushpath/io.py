@@ -58,7 +58,7 @@ def file_sha256(path: Path) -> str:
 
 
 def tree_sha256(root: Path, pattern: str = "*.py") -> str:
-    """sha256 over the relative paths and contents of the files under ``root`` matching ``pattern``."""
+    """sha256 over the relative paths and contents of the files matching ``pattern`` under root."""
     digest = hashlib.sha256()
     for path in sorted(Path(root).rglob(pattern)):
         digest.update(str(path.relative_to(root)).encode())

@@ -45,7 +45,10 @@ NAC_TABLE: tuple[TableRow, ...] = (
 
 AGENT_TABLES: dict[str, tuple[TableRow, ...]] = {"reinforce": REINFORCE_TABLE, "nac": NAC_TABLE}
 
-REWARD_WEIGHTS: dict[str, tuple[float, float]] = {"visual": (1.0, 0.0), "visual_haptic": (1.0, 0.01)}
+REWARD_WEIGHTS: dict[str, tuple[float, float]] = {
+    "visual": (1.0, 0.0),
+    "visual_haptic": (1.0, 0.01),
+}
 """k = [1 0]^T (visual only) and k = [1 1/100]^T (visual-haptic)."""
 
 GRID = {

@@ -51,8 +51,10 @@ class Drift:
     tolerance: str
 
     def __str__(self) -> str:
-        return (f"{self.file} [{self.where}]: committed {self.committed!r}, fresh "
-                f"{self.fresh!r} ({self.tolerance})")
+        return (
+            f"{self.file} [{self.where}]: committed {self.committed!r}, fresh "
+            f"{self.fresh!r} ({self.tolerance})"
+        )
 
 
 def tolerance_for(file: str, where: str) -> Tolerance:
@@ -84,8 +86,15 @@ def compare_values(file: str, where: str, committed: object, fresh: object) -> D
 def compare_tables(file: str, committed: pd.DataFrame, fresh: pd.DataFrame) -> list[Drift]:
     """Cell-by-cell drifts between two versions of a CSV table."""
     if list(committed.columns) != list(fresh.columns) or len(committed) != len(fresh):
-        return [Drift(file, "shape", (list(committed.columns), len(committed)),
-                      (list(fresh.columns), len(fresh)), "columns and row count must match")]
+        return [
+            Drift(
+                file,
+                "shape",
+                (list(committed.columns), len(committed)),
+                (list(fresh.columns), len(fresh)),
+                "columns and row count must match",
+            )
+        ]
     drifts = []
     for column in committed.columns:
         for row, (old, new) in enumerate(zip(committed[column], fresh[column], strict=True)):
@@ -98,17 +107,25 @@ def compare_tables(file: str, committed: pd.DataFrame, fresh: pd.DataFrame) -> l
 
 def _flatten(obj: object, prefix: str = "") -> dict[str, object]:
     if isinstance(obj, dict):
-        return {k: v for key, value in obj.items() for k, v in _flatten(value, f"{prefix}{key}.").items()}
+        return {
+            k: v
+            for key, value in obj.items()
+            for k, v in _flatten(value, f"{prefix}{key}.").items()
+        }
     if isinstance(obj, list):
-        return {k: v for i, value in enumerate(obj) for k, v in _flatten(value, f"{prefix}{i}.").items()}
+        return {
+            k: v for i, value in enumerate(obj) for k, v in _flatten(value, f"{prefix}{i}.").items()
+        }
     return {prefix.rstrip("."): obj}
 
 
 def compare_json(file: str, committed: object, fresh: object) -> list[Drift]:
     """Key-by-key drifts between two versions of a JSON metrics file."""
     old, new = _flatten(committed), _flatten(fresh)
-    drifts = [Drift(file, key, old.get(key, "<absent>"), new.get(key, "<absent>"), "key sets differ")
-              for key in sorted(set(old) ^ set(new))]
+    drifts = [
+        Drift(file, key, old.get(key, "<absent>"), new.get(key, "<absent>"), "key sets differ")
+        for key in sorted(set(old) ^ set(new))
+    ]
     for key in sorted(set(old) & set(new)):
         drift = compare_values(file, key, old[key], new[key])
         if drift is not None:
@@ -119,7 +136,10 @@ def compare_json(file: str, committed: object, fresh: object) -> list[Drift]:
 def _committed_files(ref: str, repo: Path) -> dict[str, bytes]:
     listing = subprocess.run(
         ["git", "ls-tree", "-r", "--name-only", ref, "results/"],
-        cwd=repo, check=True, capture_output=True, text=True,
+        cwd=repo,
+        check=True,
+        capture_output=True,
+        text=True,
     ).stdout.split()
     files = {}
     for path in listing:
@@ -131,8 +151,9 @@ def _committed_files(ref: str, repo: Path) -> dict[str, bytes]:
     return files
 
 
-def check_results(results_dir: Path | None = None, ref: str = "HEAD",
-                  repo: Path = REPO_ROOT) -> list[Drift]:
+def check_results(
+    results_dir: Path | None = None, ref: str = "HEAD", repo: Path = REPO_ROOT
+) -> list[Drift]:
     """Every drift of ``results_dir`` (default: the repo's results/) from the files at ``ref``."""
     results_dir = Path(results_dir or repo / "results")
     drifts = []

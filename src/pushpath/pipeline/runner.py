@@ -75,8 +75,10 @@ def fingerprint(step: Step, cfg, notebooks_dir: Path, results_dir: Path) -> dict
 
 def _is_current(step: Step, prints: dict, results_dir: Path) -> bool:
     manifest = read_manifest(results_dir, step.number)
-    return manifest is not None and manifest.fingerprint == prints and manifest.outputs_intact(
-        results_dir
+    return (
+        manifest is not None
+        and manifest.fingerprint == prints
+        and manifest.outputs_intact(results_dir)
     )
 
 
