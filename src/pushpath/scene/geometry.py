@@ -1,0 +1,53 @@
+"""Push directions and push parameters: d(theta, alpha) and its inverse.
+
+Convention (palm frame = world frame, see :mod:`pushpath.config.scene`): the
+pusher sits on the object's ``-x`` face and its nominal push is ``+x``.
+
+    d(theta, alpha) = [cos(alpha) cos(theta), cos(alpha) sin(theta), -sin(alpha)]
+
+``theta`` (deg) turns the direction in the palm plane, positive towards
+``+y``; ``alpha`` (deg) tilts it, positive *down* into the palm (the study's
+down-vs-forward trade-off), negative up, away from the palm.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def direction(theta_deg: float, alpha_deg: float) -> np.ndarray:
+    """Unit push direction d(theta, alpha) in the palm frame (angles in deg)."""
+    t, a = math.radians(theta_deg), math.radians(alpha_deg)
+    return np.array([math.cos(a) * math.cos(t), math.cos(a) * math.sin(t), -math.sin(a)])
+
+
+def push_params(displacement_mm: np.ndarray) -> tuple[float, float, float]:
+    """Push parameters (theta_deg, alpha_deg, length_mm) of a cumulative displacement (mm).
+
+    The inverse of ``length * direction(theta, alpha)``; a zero displacement
+    gives (0, 0, 0).
+    """
+    x, y, z = (float(v) for v in displacement_mm)
+    length = math.sqrt(x * x + y * y + z * z)
+    if length == 0.0:
+        return 0.0, 0.0, 0.0
+    theta = math.degrees(math.atan2(y, x))
+    alpha = math.degrees(math.asin(max(-1.0, min(1.0, -z / length))))
+    return theta, alpha, length
+
+
+def quat_from_z_to(axis: np.ndarray) -> tuple[float, float, float, float]:
+    """Quaternion (x, y, z, w) rotating the local z axis onto the unit vector ``axis``."""
+    a = np.asarray(axis, dtype=float)
+    a = a / np.linalg.norm(a)
+    z = np.array([0.0, 0.0, 1.0])
+    c = float(np.dot(z, a))
+    if c > 1.0 - 1e-12:
+        return (0.0, 0.0, 0.0, 1.0)
+    if c < -1.0 + 1e-12:
+        return (1.0, 0.0, 0.0, 0.0)
+    v = np.cross(z, a)
+    s = math.sqrt((1.0 + c) * 2.0)
+    return (float(v[0] / s), float(v[1] / s), float(v[2] / s), s / 2.0)
