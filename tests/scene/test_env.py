@@ -1,0 +1,46 @@
+"""The Gymnasium environment pushpath/BulletPush-v0."""
+
+from __future__ import annotations
+
+import warnings
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.utils.env_checker import check_env
+
+import pushpath.scene  # noqa: F401  (registers the env)
+from pushpath.scene import ENV_ID
+
+
+def test_env_passes_check_env():
+    env = gym.make(ENV_ID)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped, skip_render_check=True)
+    env.close()
+
+
+def test_episode_return_is_the_studys_formula():
+    env = gym.make(ENV_ID).unwrapped
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (6,) and obs[2] == 0.0
+    total, steps, info = 0.0, 0, {}
+    terminated = False
+    while not terminated:
+        obs, reward, terminated, truncated, info = env.step(np.array([0.5, 0.0], np.float32))
+        total += reward
+        steps += 1
+    assert steps == env.horizon and info["valid"]
+    assert obs[2] == np.float32(env.p_max)  # cumulative push reached P_max
+    assert obs[0] == np.float32(30.0)  # action 0.5 -> theta = 30 deg
+    # visual-only reward: positive yaw desired, theta = 30 turns the object negative
+    assert info["r_stepV"] < -2.0 and total < 0
+    env.close()
+
+
+def test_env_render():
+    env = gym.make(ENV_ID, render_mode="rgb_array")
+    env.reset(seed=1)
+    img = env.render()
+    assert img.shape == (480, 640, 3) and img.dtype == np.uint8
+    env.close()
