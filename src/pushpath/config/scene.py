@@ -229,7 +229,7 @@ class SceneConfig:
         omega_dt = self.physics.timestep_s * (stiff / m) ** 0.5
         if omega_dt > 1.0:
             raise ConfigError(
-                f"{prefix}support.s1_stiffness_n_per_m={stiff}: with timestep_s="
+                f"{prefix}support: mount stiffness {stiff} N/m with timestep_s="
                 f"{self.physics.timestep_s} and finger_mass_g={self.physics.finger_mass_g} the "
                 f"explicit mount spring needs dt*sqrt(k/m) <= 1 (got {omega_dt:.2f})"
             )
