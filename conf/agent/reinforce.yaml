@@ -12,3 +12,6 @@ gamma: 0.8
 sigma: 0.4
 horizon: 12
 max_episodes: 2000
+# Decided here (not in the slides): the divergence bound. The MLP's weights act on inputs
+# in [-1, 1] and produce angles in rad; a norm of 1e3 is far past any meaningful policy.
+max_param_norm: 1000.0

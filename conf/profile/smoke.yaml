@@ -9,3 +9,9 @@ grid:
   alpha_step_deg: 60.0
 agent:
   max_episodes: 20
+rbfn:
+  centre_counts: [16, 32]
+  betas: [1.0, 2.0]
+  ridges: [1.0e-4, 1.0e-2]
+  folds: 3
+  interpolator_smoothings: [0.0, 1.0e-2]

@@ -56,6 +56,19 @@ class GridConfig:
 class RBFNConfig:
     """Radial basis function network simulator, phi(x) = exp(-beta ||x - mu||^2)."""
 
+    centre_counts: list[int] = param("candidate numbers of centres (k-means)", ge=1, min_len=1)
+    betas: list[float] = param("candidate widths beta, on inputs normalised to [-1, 1]", gt=0.0,
+                               min_len=1)
+    ridges: list[float] = param("candidate ridge penalties on the weights", ge=0.0, min_len=1)
+    folds: int = param("cross-validation folds, grouped by push", ge=2)
+    fit_seed: int = param("seed of k-means and of the fold split", ge=0)
+    finetune_epochs: int = param("full-batch Adam epochs on all parameters after the closed form",
+                                 ge=0)
+    interpolator_smoothings: list[float] = param(
+        "smoothing values tried for the scipy RBFInterpolator baseline", ge=0.0, min_len=1
+    )
+    initial_noise_deg: float = param("std of the initial state's theta and alpha, deg", ge=0.0)
+    initial_noise_mm: float = param("std of the initial state's P_l (then |.|), mm", ge=0.0)
     surface_depths_mm: list[float] = param(
         "depths d of the visual regression figure, mm (past the grid: extrapolation)",
         ge=0.0,
@@ -94,6 +107,9 @@ class ReinforceConfig:
     sigma: float = param("fixed policy standard deviation sigma, in action units", gt=0.0)
     horizon: int = param("steps in one episode H", ge=1)
     max_episodes: int = param("maximum episode number n_ep", ge=1)
+    max_param_norm: float = param(
+        "divergence bound: a learner stops with an error when ||theta|| exceeds this", gt=0.0
+    )
 
 
 @dataclass
@@ -112,6 +128,11 @@ class NACConfig:
     update: str = param(
         "'standard': theta += alpha g_n; 'literal': (1 - alpha/n) theta + (alpha/n) g_n",
         choices=("standard", "literal"),
+    )
+    batch_size: int = param("episodes m per eNAC batch (one natural-gradient update each)", ge=1)
+    ridge: float = param("ridge lambda added to the mean Fisher <psi psi^T> in the solves", ge=0.0)
+    max_param_norm: float = param(
+        "divergence bound: a learner stops with an error when ||theta|| exceeds this", gt=0.0
     )
 
 

@@ -1,0 +1,229 @@
+"""The learned simulator's approximators: one visual RBFN and three haptic RBFNs.
+
+As in the study: the visual approximator maps a push ``[theta, alpha, P_l]``
+to the object's rotation ``V_r`` (roll, pitch, yaw; deg); three haptic
+approximators map it to the pressures ``pk1, pk2, pk4`` (PDC counts) of the
+pusher, the fixed support and the spring support.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import torch
+
+from ..io import write_bytes_atomic, write_json_atomic
+from .crossval import Search, folds, out_of_fold, rbfn_predictor, scores, search_rbfn
+from .rbfn import RBFN, finetune, fit_rbfn
+
+INPUTS = ("theta_deg", "alpha_deg", "length_mm")
+VISUAL = ("roll_deg", "pitch_deg", "yaw_deg")
+HAPTIC = ("pk1", "pk2", "pk4")
+APPROXIMATORS: dict[str, tuple[str, ...]] = {
+    "visual": VISUAL,
+    "pk1": ("pk1",),
+    "pk2": ("pk2",),
+    "pk4": ("pk4",),
+}
+"""Approximator name -> the data columns it predicts."""
+
+
+@dataclass
+class Surrogate:
+    """The four fitted approximators and what they were fitted on.
+
+    ``low``/``high`` ``(3,)``: the input range the networks are trusted on
+    (theta, alpha in deg; P_l in mm, from 0: a zero push is no push).
+    ``pk_ref`` ``(3,)``: pK' of the initial stable grasp, PDC counts.
+    """
+
+    models: dict[str, RBFN]
+    low: np.ndarray
+    high: np.ndarray
+    pk_ref: np.ndarray
+    card: dict = field(default_factory=dict)
+
+    def visual(self, x: torch.Tensor) -> torch.Tensor:
+        """V_r ``(B, 3)`` (roll, pitch, yaw; deg) of push parameters ``(B, 3)``."""
+        return self.models["visual"](x)
+
+    def haptic(self, x: torch.Tensor) -> torch.Tensor:
+        """pK ``(B, 3)`` (pk1, pk2, pk4; PDC) of push parameters ``(B, 3)``."""
+        return torch.cat([self.models[name](x) for name in HAPTIC], dim=-1)
+
+    def save(self, directory: Path) -> None:
+        """``rbfn.pt`` (tensors only) and ``rbfn_card.json`` (inputs, units, ranges, CV scores)."""
+        tensors = {
+            f"{name}.{key}": value.detach().clone()
+            for name, model in self.models.items()
+            for key, value in model.state_dict().items()
+        }
+        tensors.update(
+            low=torch.as_tensor(self.low),
+            high=torch.as_tensor(self.high),
+            pk_ref=torch.as_tensor(self.pk_ref),
+        )
+        import io
+
+        buffer = io.BytesIO()
+        torch.save(tensors, buffer)
+        write_bytes_atomic(Path(directory) / "rbfn.pt", buffer.getvalue())
+        write_json_atomic(Path(directory) / "rbfn_card.json", self.card)
+
+    @classmethod
+    def load(cls, directory: Path) -> Surrogate:
+        """Load a saved surrogate (``weights_only=True``: tensors, no pickled code)."""
+        directory = Path(directory)
+        missing = [n for n in ("rbfn.pt", "rbfn_card.json") if not (directory / n).is_file()]
+        if missing:
+            raise FileNotFoundError(
+                f"no fitted RBFN simulator in {directory} (missing {', '.join(missing)}): "
+                "run `pushpath reproduce --only 03` to fit it"
+            )
+        tensors = torch.load(directory / "rbfn.pt", weights_only=True)
+        card = json.loads((directory / "rbfn_card.json").read_text())
+        models = {}
+        for name, outputs in APPROXIMATORS.items():
+            state = {k.split(".", 1)[1]: v for k, v in tensors.items() if k.startswith(name + ".")}
+            model = RBFN(state["centres"], 1.0, len(outputs), state["low"], state["high"])
+            model.load_state_dict(state)
+            models[name] = model.requires_grad_(False)
+        return cls(
+            models, tensors["low"].numpy(), tensors["high"].numpy(), tensors["pk_ref"].numpy(), card
+        )
+
+
+def anchor_rows(frame: pd.DataFrame, pk_ref: np.ndarray) -> pd.DataFrame:
+    """Zero-length pushes, one per measured direction: V_r = 0 and pK = pK' exactly.
+
+    A push of length 0 is no push (the scene's tests check it changes nothing);
+    these rows pin the networks at the state every episode starts from, which
+    lies below the shortest measured push.
+    """
+    directions = frame[["theta_deg", "alpha_deg"]].drop_duplicates().reset_index(drop=True)
+    anchors = directions.assign(length_mm=0.0)
+    for column in VISUAL:
+        anchors[column] = 0.0
+    for column, value in zip(HAPTIC, pk_ref, strict=True):
+        anchors[column] = float(value)
+    return anchors
+
+
+@dataclass
+class FitReport:
+    """Everything the fit measured, for notebook 03."""
+
+    searches: dict[str, Search]
+    scores: pd.DataFrame
+    """Held-out RMSE and R^2 per output: columns ``approximator, output, rmse, r2``."""
+    held_out: pd.DataFrame
+    """Measured and held-out predicted value per valid push and output."""
+
+
+def fit_surrogate(
+    frame: pd.DataFrame, pk_ref: np.ndarray, rbfn_cfg, data_hash: str = ""
+) -> tuple[Surrogate, FitReport]:
+    """Fit the four approximators on the valid pushes of ``frame``, hyper-parameters by CV.
+
+    ``frame`` has the density-push columns (INPUTS, VISUAL, HAPTIC, ``valid``).
+    Zero-push anchor rows join every training set; scores are on measured pushes only.
+    """
+    valid = frame[frame["valid"].astype(bool)].reset_index(drop=True)
+    if valid.empty:
+        raise ValueError(
+            "no valid pushes to fit the RBFN simulator on: rerun step 02 and check "
+            "its invalid-push reasons"
+        )
+    values = valid[list(INPUTS) + list(VISUAL) + list(HAPTIC)].to_numpy(dtype=float)
+    if not np.isfinite(values).all():
+        raise ValueError(
+            "NaN or inf in the valid pushes' inputs or outputs: the data set is "
+            "corrupt; regenerate it with `pushpath reproduce --only 02 --force`"
+        )
+    anchors = anchor_rows(valid, pk_ref)
+    x = valid[list(INPUTS)].to_numpy(float)
+    x_anchor = anchors[list(INPUTS)].to_numpy(float)
+    low = np.array([x[:, 0].min(), x[:, 1].min(), 0.0])
+    high = x.max(0)
+    splits = folds(x, rbfn_cfg.folds, rbfn_cfg.fit_seed)
+    searches, models, score_rows, held_rows = {}, {}, [], []
+    for name, columns in APPROXIMATORS.items():
+        y = valid[list(columns)].to_numpy(float)
+        y_anchor = anchors[list(columns)].to_numpy(float)
+        search = search_rbfn_anchored(x, y, x_anchor, y_anchor, splits, low, high, rbfn_cfg)
+        searches[name] = search
+        predict = with_anchors(
+            rbfn_predictor(search.best, low, high, rbfn_cfg.fit_seed, rbfn_cfg.finetune_epochs),
+            x_anchor,
+            y_anchor,
+        )
+        held_out = out_of_fold(predict, x, y, splits)
+        score_rows.append(scores(y, held_out, list(columns)).assign(approximator=name))
+        for k, column in enumerate(columns):
+            held_rows.append(
+                pd.DataFrame(
+                    {
+                        **{c: x[:, i] for i, c in enumerate(INPUTS)},
+                        "output": column,
+                        "measured": y[:, k],
+                        "predicted": held_out[:, k],
+                    }
+                )
+            )
+        x_all, y_all = np.vstack([x, x_anchor]), np.vstack([y, y_anchor])
+        model = fit_rbfn(x_all, y_all, search.best, low, high, rbfn_cfg.fit_seed)
+        models[name] = finetune(
+            model, x_all, y_all, search.best.ridge, rbfn_cfg.finetune_epochs
+        ).requires_grad_(False)
+    table = pd.concat(score_rows, ignore_index=True)[["approximator", "output", "rmse", "r2"]]
+    card = {
+        "inputs": {
+            "names": list(INPUTS),
+            "units": ["deg", "deg", "mm"],
+            "low": low.tolist(),
+            "high": high.tolist(),
+        },
+        "outputs": {name: list(columns) for name, columns in APPROXIMATORS.items()},
+        "units": {"visual": "deg (rotation vector)", "haptic": "PDC counts"},
+        "pk_ref": [float(v) for v in pk_ref],
+        "hyper": {name: vars(s.best) for name, s in searches.items()},
+        "cv_scores": table.to_dict(orient="records"),
+        "n_valid_pushes": len(valid),
+        "data_hash": data_hash,
+    }
+    surrogate = Surrogate(models, low, high, np.asarray(pk_ref, float), card)
+    return surrogate, FitReport(searches, table, pd.concat(held_rows, ignore_index=True))
+
+
+def with_anchors(predict, x_anchor: np.ndarray, y_anchor: np.ndarray):
+    """A fit-and-predict that always trains on the anchor rows too."""
+
+    def anchored(x_train, y_train, x_test):
+        return predict(np.vstack([x_train, x_anchor]), np.vstack([y_train, y_anchor]), x_test)
+
+    return anchored
+
+
+def search_rbfn_anchored(x, y, x_anchor, y_anchor, splits, low, high, rbfn_cfg) -> Search:
+    """:func:`search_rbfn` with the anchor rows added to every training fold."""
+    n = len(x)
+    x_all, y_all = np.vstack([x, x_anchor]), np.vstack([y, y_anchor])
+    anchor_index = np.arange(n, len(x_all))
+    anchored_splits = [(np.concatenate([train, anchor_index]), test) for train, test in splits]
+    # held-out rows are measured pushes only: the anchors are in every training set
+    return search_rbfn(
+        x_all,
+        y_all,
+        anchored_splits,
+        low,
+        high,
+        rbfn_cfg.centre_counts,
+        rbfn_cfg.betas,
+        rbfn_cfg.ridges,
+        rbfn_cfg.fit_seed,
+        n_scored=n,
+    )
