@@ -1,0 +1,197 @@
+"""Peters' episodic Natural Actor-Critic (the slides' Algorithm 2), batched over learners.
+
+Repeat, for every learner at once: run a batch of ``m`` episodes with
+``pi_theta``; with ``psi_i = sum_k grad log pi(u_k | x_k)`` the eligibility and
+``R_i`` the study's return of episode i, form (sums over the batch, which is
+how the slide's ``<.>`` must be read for its ``Q`` to be right, see below)
+
+    F     = sum_i psi_i psi_i^T + m lambda I       Fisher matrix (ridge lambda)
+    g     = sum_i psi_i R_i                        vanilla gradient
+    phi   = sum_i psi_i                            eligibility
+    r_bar = sum_i R_i                              average reward (times m)
+    Q     = (1/m) (1 + phi^T (m F - phi phi^T)^-1 phi)
+    b     = Q (r_bar - phi^T F^-1 g)               baseline
+    g_n   = F^-1 (g - phi b)                       natural gradient
+
+and update ``theta += alpha g_n`` (``update: standard``) or, the slide's literal
+form, ``theta = (1 - alpha/n) theta + (alpha/n) g_n`` (``update: literal``) with
+``n`` the 1-based index of the update (the slide leaves ``n`` undefined; as
+Algorithm 1's ``1/j``, it makes ``theta`` a damped running average of the
+``g_n``: a parameter set to a gradient, the dimensional oddity DESIGN.md notes).
+
+Why these formulas: ``(g_n, b)`` is the least-squares fit of the returns by the
+compatible function, ``R_i ~ psi_i^T w + b``; its normal equations
+``F w + phi b = g``, ``phi^T w + m b = r_bar`` solve to exactly the above with
+sums (with batch means the slide's ``Q`` would be off by ``m`` in its second
+term). The ridge ``m lambda I`` is ``lambda I`` added to the mean Fisher
+``<psi psi^T>``: ridge regression on ``w`` with an unpenalised baseline. It
+keeps both solves well posed when ``m <= P`` (e.g. the last, partial batch)
+and is the only regularisation: the solves are Cholesky solves that raise if
+a matrix is still not positive definite, never a silent pseudo-inverse.
+
+Budget: ``max_episodes`` episodes in batches of ``m``; the last batch is
+smaller when ``m`` does not divide the budget. Shapes: ``L`` learners, ``m``
+episodes a batch, ``P`` parameters.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+from tqdm.auto import tqdm
+
+from ..tasks import BatchedTask
+from .learners import EpisodeLog, Learners, TrainingResult, check_divergence, haptic_term
+from .policies import DTYPE, GaussianPolicy, RBFGaussianPolicy
+from .reinforce import check_dimensions
+from .rollout import EpisodeNoise, rollout
+
+
+class SingularFisherError(ArithmeticError):
+    """A linear system of eNAC is not positive definite even with the configured ridge."""
+
+    def __init__(self, message: str, learner: int):
+        super().__init__(message)
+        self.learner = learner
+
+
+@dataclass(frozen=True)
+class NaturalGradient:
+    natural_gradient: torch.Tensor  # g_n (L, P)
+    baseline: torch.Tensor  # b (L,)
+
+
+def enac_policy(task: BatchedTask, cfg) -> RBFGaussianPolicy:
+    """The table's policy: Gaussian, linear in ``feature_dim`` normalised RBF features."""
+    return RBFGaussianPolicy(
+        task.state_low, task.state_high, cfg.feature_dim, task.action_dim, cfg.sigma
+    )
+
+
+def _cholesky(matrix: torch.Tensor, what: str) -> torch.Tensor:
+    factor, info = torch.linalg.cholesky_ex(matrix)
+    if (info != 0).any():
+        learner = int(torch.nonzero(info)[0])
+        raise SingularFisherError(
+            f"{what} of learner {learner} is not positive definite; increase agent.ridge "
+            "or the batch size agent.batch_size",
+            learner,
+        )
+    return factor
+
+
+def enac_natural_gradient(
+    eligibility: torch.Tensor, returns: torch.Tensor, ridge: float
+) -> NaturalGradient:
+    """Natural gradient ``g_n (L, P)`` and baseline ``b (L,)`` of one batch per learner.
+
+    ``eligibility`` ``psi (L, m, P)`` (summed scores of each episode),
+    ``returns`` ``R (L, m)``, ``ridge`` ``lambda`` added to the mean Fisher.
+    """
+    m, n_params = eligibility.shape[1], eligibility.shape[2]
+    eye = torch.eye(n_params, dtype=eligibility.dtype)
+    fisher = torch.einsum("lip,liq->lpq", eligibility, eligibility) + m * ridge * eye
+    vanilla = torch.einsum("lip,li->lp", eligibility, returns)
+    phi = eligibility.sum(dim=1)
+    reward_sum = returns.sum(dim=1)
+
+    fisher_factor = _cholesky(fisher, "Fisher matrix F")
+    solved = torch.cholesky_solve(torch.stack([vanilla, phi], dim=-1), fisher_factor)
+    fisher_inv_g, fisher_inv_phi = solved[..., 0], solved[..., 1]
+    centred = m * fisher - phi.unsqueeze(-1) * phi.unsqueeze(-2)  # m F - phi phi^T
+    centred_inv_phi = torch.cholesky_solve(
+        phi.unsqueeze(-1), _cholesky(centred, "m F - phi phi^T")
+    )[..., 0]
+    q = (1.0 + (phi * centred_inv_phi).sum(-1)) / m
+    baseline = q * (reward_sum - (phi * fisher_inv_g).sum(-1))
+    natural = fisher_inv_g - fisher_inv_phi * baseline.unsqueeze(-1)  # F^-1 (g - phi b)
+    return NaturalGradient(natural_gradient=natural, baseline=baseline)
+
+
+def apply_update(
+    params: torch.Tensor, natural: torch.Tensor, learning_rate: float, update: int, rule: str
+) -> torch.Tensor:
+    """``theta += alpha g_n`` ('standard') or ``(1 - alpha/n) theta + (alpha/n) g_n`` ('literal').
+
+    ``n`` = ``update``, the 1-based index of this update.
+    """
+    if rule == "standard":
+        return params + learning_rate * natural
+    if rule == "literal":
+        step = learning_rate / update
+        return (1.0 - step) * params + step * natural
+    raise ValueError(f"agent.update={rule!r}: expected 'standard' or 'literal'")
+
+
+def train_enac(
+    task: BatchedTask,
+    cfg,
+    learners: Learners,
+    *,
+    policy: GaussianPolicy | None = None,
+    initial_params: torch.Tensor | None = None,
+    progress: bool = False,
+) -> TrainingResult:
+    """Train ``L`` independent eNAC learners together for ``cfg.max_episodes`` episodes.
+
+    ``cfg`` is a :class:`~pushpath.config.NACConfig` (``batch_size`` = m,
+    ``ridge``, ``update``). ``policy`` defaults to the table's RBF policy,
+    which starts at ``W = 0``. Raises :class:`DivergenceError` naming seed and
+    episode, :class:`SingularFisherError` if a solve is not positive definite.
+    """
+    check_dimensions(task, cfg)
+    policy = policy or enac_policy(task, cfg)
+    generators = learners.generators()
+    if initial_params is None:
+        initial_params = torch.stack([policy.initial_params(g) for g in generators])
+    params = initial_params.clone().to(DTYPE)
+    noise = EpisodeNoise(generators, task)
+    n, k = len(learners), learners.reward_weights
+    nominal_start = task.reset(torch.zeros(n, task.state_dim, dtype=DTYPE)).unsqueeze(1)
+    log = EpisodeLog(n, cfg.max_episodes, task.action_dim)
+
+    done, update = 0, 0
+    with tqdm(total=cfg.max_episodes, desc="eNAC", disable=not progress) as bar:
+        while done < cfg.max_episodes:
+            update += 1
+            size = min(cfg.batch_size, cfg.max_episodes - done)  # the last batch may be partial
+            initial_noise, action_noise = noise.next(size)
+            batch = rollout(
+                task, policy, params, initial_noise, action_noise, k, cfg.gamma, learners.end_factor
+            )
+            check_divergence(learners, done + 1, batch.returns, params, cfg.max_param_norm)
+            try:
+                natural = enac_natural_gradient(batch.eligibility, batch.returns, cfg.ridge)
+            except SingularFisherError as error:
+                i = error.learner
+                raise SingularFisherError(
+                    f"seed {learners.seeds[i]}, condition {learners.conditions[i]!r}, "
+                    f"episodes {done + 1}-{done + size}: {error}",
+                    i,
+                ) from None
+            log.record(
+                slice(done, done + size),
+                update,
+                batch.returns,
+                batch.step_rewards,
+                haptic_term(batch.step_rewards, k, cfg.gamma),
+                natural.baseline,
+                params,
+                policy.mean(params, nominal_start)[:, 0],
+            )
+            params = apply_update(
+                params, natural.natural_gradient, cfg.learning_rate, update, cfg.update
+            )
+            check_divergence(learners, done + 1, batch.returns, params, cfg.max_param_norm)
+            done += size
+            bar.update(size)
+
+    return TrainingResult(
+        agent="nac",
+        learners=learners,
+        policy=policy,
+        initial_params=initial_params,
+        params=params,
+        log=log.frame("nac", learners),
+    )

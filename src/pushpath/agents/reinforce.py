@@ -1,0 +1,111 @@
+"""Williams' episodic REINFORCE (the slides' Algorithm 1), batched over learners.
+
+For each episode j = 1, 2, ... and every learner at once:
+
+    run one episode with pi_theta, return r
+    e     = sum_k grad_theta log pi(u_k | x_k)     (the slide writes grad pi; log is meant)
+    b     = b + (r - b) / j                        running mean of the returns, incl. this one
+    theta = theta + alpha (r - b) e
+
+with the table's alpha = 0.005, sigma = 0.4 and the tanh MLP 3-8-2 mean
+(:class:`MLPGaussianPolicy`). Shapes: ``L`` learners, ``P`` parameters.
+"""
+
+from __future__ import annotations
+
+import torch
+from tqdm.auto import tqdm
+
+from ..tasks import BatchedTask
+from .learners import EpisodeLog, Learners, TrainingResult, check_divergence, haptic_term
+from .policies import DTYPE, GaussianPolicy, MLPGaussianPolicy
+from .rollout import EpisodeNoise, rollout
+
+
+def reinforce_policy(task: BatchedTask, cfg) -> MLPGaussianPolicy:
+    """The table's policy: Gaussian, tanh MLP mean on the state normalised by the task's box."""
+    return MLPGaussianPolicy(
+        task.state_low, task.state_high, cfg.hidden_units, task.action_dim, cfg.sigma
+    )
+
+
+def reinforce_gradient(
+    returns: torch.Tensor, eligibility: torch.Tensor, baseline: torch.Tensor
+) -> torch.Tensor:
+    """Per-episode gradient estimates ``(r - b) e`` ``(L, E, P)``.
+
+    ``returns (L, E)``, ``eligibility (L, E, P)``, ``baseline (L,)``. Unbiased
+    for grad J when ``b`` does not depend on the episode (``E[e] = 0``).
+    """
+    return (returns - baseline.unsqueeze(1)).unsqueeze(-1) * eligibility
+
+
+def check_dimensions(task: BatchedTask, cfg) -> None:
+    """The agent's table must describe the task it trains on."""
+    pairs = {
+        "state_dim": task.state_dim,
+        "action_dim": task.action_dim,
+        "horizon": task.horizon,
+    }
+    for key, value in pairs.items():
+        if getattr(cfg, key) != value:
+            raise ValueError(f"agent.{key}={getattr(cfg, key)} but the task has {key}={value}")
+
+
+def train_reinforce(
+    task: BatchedTask,
+    cfg,
+    learners: Learners,
+    *,
+    policy: GaussianPolicy | None = None,
+    initial_params: torch.Tensor | None = None,
+    progress: bool = False,
+) -> TrainingResult:
+    """Train ``L`` independent REINFORCE learners together for ``cfg.max_episodes`` episodes.
+
+    ``cfg`` is a :class:`~pushpath.config.ReinforceConfig`. ``policy`` defaults
+    to the table's MLP; ``initial_params (L, P)`` default to each learner's
+    own draw (:meth:`GaussianPolicy.initial_params` from its generator, before
+    any episode noise). Raises :class:`DivergenceError` naming seed and episode.
+    """
+    check_dimensions(task, cfg)
+    policy = policy or reinforce_policy(task, cfg)
+    generators = learners.generators()
+    if initial_params is None:
+        initial_params = torch.stack([policy.initial_params(g) for g in generators])
+    params = initial_params.clone().to(DTYPE)
+    noise = EpisodeNoise(generators, task)
+    n, k = len(learners), learners.reward_weights
+    nominal_start = task.reset(torch.zeros(n, task.state_dim, dtype=DTYPE)).unsqueeze(1)
+    log = EpisodeLog(n, cfg.max_episodes, task.action_dim)
+    baseline = torch.zeros(n, dtype=DTYPE)
+
+    for j in tqdm(range(1, cfg.max_episodes + 1), desc="REINFORCE", disable=not progress):
+        initial_noise, action_noise = noise.next(1)
+        episode = rollout(
+            task, policy, params, initial_noise, action_noise, k, cfg.gamma, learners.end_factor
+        )
+        returns = episode.returns[:, 0]  # (L,)
+        baseline = baseline + (returns - baseline) / j  # updated before the step, as Algorithm 1
+        log.record(
+            slice(j - 1, j),
+            j,
+            episode.returns,
+            episode.step_rewards,
+            haptic_term(episode.step_rewards, k, cfg.gamma),
+            baseline,
+            params,
+            policy.mean(params, nominal_start)[:, 0],
+        )
+        gradient = reinforce_gradient(episode.returns, episode.eligibility, baseline)[:, 0]
+        params = params + cfg.learning_rate * gradient
+        check_divergence(learners, j, episode.returns, params, cfg.max_param_norm)
+
+    return TrainingResult(
+        agent="reinforce",
+        learners=learners,
+        policy=policy,
+        initial_params=initial_params,
+        params=params,
+        log=log.frame("reinforce", learners),
+    )
