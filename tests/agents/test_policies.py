@@ -30,7 +30,9 @@ def policies():
 def sample(policy, learners=3, episodes=4, seed=0):
     generator = torch.Generator().manual_seed(seed)
     params = torch.randn(learners, policy.n_params, generator=generator, dtype=DTYPE)
-    states = LOW + (HIGH - LOW) * torch.rand(learners, episodes, 3, generator=generator, dtype=DTYPE)
+    states = LOW + (HIGH - LOW) * torch.rand(
+        learners, episodes, 3, generator=generator, dtype=DTYPE
+    )
     actions = torch.randn(learners, episodes, 2, generator=generator, dtype=DTYPE)
     return params, states, actions
 

@@ -137,8 +137,11 @@ class EpisodeLog:
         params: torch.Tensor,
         start_action: torch.Tensor,
     ) -> None:
-        """Store episodes ``episodes`` (E of them): returns ``(L, E)``, step rewards ``(L, E, H, 2)``,
-        haptic terms ``(L, E)``, baseline ``(L,)``, params ``(L, P)``, start mean ``(L, A)``."""
+        """Store the E episodes at ``episodes``.
+
+        Returns ``(L, E)``, step rewards ``(L, E, H, 2)``, haptic terms ``(L, E)``,
+        baseline ``(L,)``, params ``(L, P)``, policy mean at the nominal start ``(L, A)``.
+        """
         c = self.columns
         c["update"][:, episodes] = update
         c["return"][:, episodes] = returns

@@ -237,8 +237,8 @@ class MLPGaussianPolicy(GaussianPolicy):
 
     def initial_params(self, generator: torch.Generator) -> torch.Tensor:
         fan_ins = (self.state_dim, self.state_dim, self.hidden_units, self.hidden_units)
-        bounds = torch.cat(
-            [torch.full((size,), 1.0 / math.sqrt(fan)) for size, fan in zip(self.sizes, fan_ins)]
-        ).to(DTYPE)
+        blocks = zip(self.sizes, fan_ins, strict=True)
+        bounds = torch.cat([torch.full((size,), 1.0 / math.sqrt(fan)) for size, fan in blocks])
+        bounds = bounds.to(DTYPE)
         uniform = torch.rand(self.n_params, generator=generator, dtype=DTYPE)
         return (2.0 * uniform - 1.0) * bounds

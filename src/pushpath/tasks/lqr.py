@@ -145,7 +145,7 @@ def state_moments(
 def expected_step_rewards(
     task: LinearQuadraticTask, gain: torch.Tensor, sigma: float
 ) -> torch.Tensor:
-    """``E[[r_stepV(x_t), r_stepH(x_t)]]`` for t = 1..H: ``(..., H, 2)``, differentiable in ``W``."""
+    """``E[[r_stepV(x_t), r_stepH(x_t)]]`` for t = 1..H: ``(..., H, 2)``; differentiable in W."""
     means, covs = state_moments(task, gain, sigma)
     means, covs = means[..., 1:, :], covs[..., 1:, :, :]  # rewards are of the next states
 
