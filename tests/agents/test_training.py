@@ -65,23 +65,25 @@ def test_same_seed_same_numbers_and_conditions_share_their_noise(agent, task, le
 
 SUBPROCESS = """
 import sys
-from pushpath.agents import Learners, train_{agent}
+from pushpath.agents import Learners, train_enac, train_reinforce
 from pushpath.config import load_config
 from pushpath.tasks.lqr import LinearQuadraticTask
 rewards = [load_config([f"reward={{n}}"]).reward for n in ("visual", "visual_haptic")]
-cfg = load_config(["agent={name}", "agent.max_episodes={episodes}"]).agent
-result = train_{agent}(LinearQuadraticTask.default(), cfg, Learners.grid([3, 4], rewards))
-result.log.to_csv(sys.argv[1], index=False, float_format="%.17g")
+learners = Learners.grid([3, 4], rewards)
+runs = (("reinforce", train_reinforce, {reinforce}), ("nac", train_enac, {nac}))
+for agent, train, episodes in runs:
+    cfg = load_config([f"agent={{agent}}", f"agent.max_episodes={{episodes}}"]).agent
+    result = train(LinearQuadraticTask.default(), cfg, learners)
+    result.log.to_csv(f"{{sys.argv[1]}}/{{agent}}.csv", index=False, float_format="%.17g")
 """
 
 
 def test_same_numbers_in_a_separate_process(task, learners, tmp_path):
-    for agent, function in (("reinforce", "reinforce"), ("nac", "enac")):
-        path = tmp_path / f"{agent}.csv"
-        code = SUBPROCESS.format(agent=function, name=agent, episodes=EPISODES[agent])
-        subprocess.run([sys.executable, "-c", code, str(path)], check=True, timeout=120)
+    code = SUBPROCESS.format(**EPISODES)
+    subprocess.run([sys.executable, "-c", code, str(tmp_path)], check=True, timeout=120)
+    for agent in ("reinforce", "nac"):
         here = run(agent, task, learners).log
-        there = pd.read_csv(path)
+        there = pd.read_csv(tmp_path / f"{agent}.csv")
         for column in NUMERIC:
             assert (there[column].to_numpy() == here[column].to_numpy()).all(), column
 

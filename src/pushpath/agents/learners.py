@@ -174,7 +174,7 @@ class EpisodeLog:
 def haptic_term(step_rewards: torch.Tensor, reward_weights: torch.Tensor, gamma: float):
     """The haptic part ``(L, E)`` of the study's return (the r_end term is visual only)."""
     discount = return_weights(step_rewards.shape[-2], gamma, step_rewards.dtype)
-    return reward_weights[:, 1:2] * (step_rewards[..., 1] * discount).sum(-1)
+    return reward_weights[:, 1:2] * (step_rewards[..., 1] * discount).sum(-1) + 0.0  # no -0.0
 
 
 def check_divergence(

@@ -109,7 +109,7 @@ class LinearFeaturePolicy(GaussianPolicy):
     def _forward(self, params, states):
         phi = self.features(states)
         weights = params.view(params.shape[0], self.action_dim, self.n_features)
-        return torch.einsum("lef,laf->lea", phi, weights), phi
+        return phi @ weights.transpose(1, 2), phi  # (L, E, F) @ (L, F, A)
 
     def _backward(self, params, phi, delta):
         score = delta.unsqueeze(-1) * phi.unsqueeze(-2)  # (L, E, A, F): delta phi^T
@@ -180,11 +180,19 @@ class RBFGaussianPolicy(LinearFeaturePolicy):
         super().__init__(n_features, action_dim, sigma)
         self.state_low, self.state_high = state_low.to(DTYPE), state_high.to(DTYPE)
         self.centres, self.width = rbf_centres(n_features, state_low.shape[0])
+        # -||z - c||^2 / (2 w^2) = z.c / w^2 - ||c||^2 / (2 w^2) - ||z||^2 / (2 w^2); the last
+        # term is the same for every feature and cancels in the normalisation, so the logits
+        # are affine in z, and z is affine in x: logits = x M + d.
+        scale = 2.0 / (self.state_high - self.state_low)  # z = scale * x + shift
+        shift = -1.0 - scale * self.state_low
+        per_z = (self.centres / self.width**2).T  # (S, F)
+        self._logit_weights = (scale.unsqueeze(1) * per_z).contiguous()
+        self._logit_bias = shift @ per_z - (self.centres**2).sum(-1) / (2.0 * self.width**2)
 
     def features(self, states: torch.Tensor) -> torch.Tensor:
-        z = normalise(states, self.state_low, self.state_high)
-        squared = ((z.unsqueeze(-2) - self.centres) ** 2).sum(-1)  # (L, E, F)
-        return torch.softmax(-squared / (2.0 * self.width**2), dim=-1)
+        logits = states @ self._logit_weights + self._logit_bias  # (L, E, F)
+        weights = (logits - logits.amax(-1, keepdim=True)).exp()  # a softmax, without overflow
+        return weights / weights.sum(-1, keepdim=True)
 
 
 class MLPGaussianPolicy(GaussianPolicy):
@@ -220,15 +228,15 @@ class MLPGaussianPolicy(GaussianPolicy):
     def _forward(self, params, states):
         w1, b1, w2, b2 = self.unpack(params)
         z = normalise(states, self.state_low, self.state_high)
-        hidden = torch.tanh(torch.einsum("les,lhs->leh", z, w1) + b1.unsqueeze(1))
-        mean = torch.einsum("leh,lah->lea", hidden, w2) + b2.unsqueeze(1)
+        hidden = torch.tanh(z @ w1.transpose(1, 2) + b1.unsqueeze(1))  # (L, E, Hd)
+        mean = hidden @ w2.transpose(1, 2) + b2.unsqueeze(1)  # (L, E, A)
         return mean, (z, hidden)
 
     def _backward(self, params, cache, delta):
         z, hidden = cache
         _, _, w2, _ = self.unpack(params)
         grad_w2 = delta.unsqueeze(-1) * hidden.unsqueeze(-2)  # (L, E, A, Hd)
-        grad_pre = torch.einsum("lea,lah->leh", delta, w2) * (1.0 - hidden**2)  # tanh' = 1 - h^2
+        grad_pre = (delta @ w2) * (1.0 - hidden**2)  # (L, E, Hd); tanh' = 1 - h^2
         grad_w1 = grad_pre.unsqueeze(-1) * z.unsqueeze(-2)  # (L, E, Hd, S)
         lead = delta.shape[:-1]
         return torch.cat(

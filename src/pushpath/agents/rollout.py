@@ -21,7 +21,7 @@ import torch
 from ..tasks import BatchedTask, study_return
 from .policies import DTYPE, GaussianPolicy
 
-NOISE_BLOCK_EPISODES = 64
+NOISE_BLOCK_EPISODES = 250
 
 
 class EpisodeNoise:

@@ -108,8 +108,8 @@ class LinearQuadraticTask:
     def step_rewards(self, states: torch.Tensor) -> torch.Tensor:
         """``[r_stepV, r_stepH]`` ``(..., 2)`` of states ``(..., S)``."""
         offset = states - self.visual_target
-        visual = -torch.einsum("...i,ij,...j->...", offset, self.visual_weight, offset)
-        haptic = -torch.einsum("...i,ij,...j->...", states, self.haptic_weight, states)
+        visual = -((offset @ self.visual_weight) * offset).sum(-1)
+        haptic = -((states @ self.haptic_weight) * states).sum(-1)
         return torch.stack([visual, haptic], dim=-1)
 
     def step(

@@ -1,0 +1,129 @@
+"""The training app: ``n_seeds`` learners of one agent under one reward condition.
+
+A Hydra app over the repo's ``conf/``, so overrides and multirun sweeps work::
+
+    python -m pushpath.agents.app agent=nac reward=visual_haptic n_seeds=30
+    python -m pushpath.agents.app -m agent=reinforce,nac reward=visual,visual_haptic \\
+        hydra/launcher=joblib            # or hydra/launcher=submitit_local
+
+Learner ``i`` uses seed ``cfg.seed + i``. Each run (each sweep job) writes to
+its folder (``train.output_dir`` when set, else Hydra's run or sweep job dir):
+
+- ``learning_log.csv``: the tidy log, one row per seed and episode
+  (:data:`pushpath.agents.LOG_COLUMNS`);
+- ``final_params.csv``: each learner's initial and final policy parameters,
+  one row per learner and parameter index;
+- ``run.json``: agent, reward condition, seeds, task, episodes, seconds, and
+  the sha256 of the composed config.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import hydra
+import pandas as pd
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig
+
+from ..config import CONF_DIR, ConfigError, PushPathConfig, config_hash, to_validated
+from ..config.store import register
+from ..io import write_csv_atomic, write_json_atomic
+from ..tasks import BatchedTask
+from ..tasks.lqr import LinearQuadraticTask
+from .enac import train_enac
+from .learners import Learners, TrainingResult, save_log
+from .reinforce import train_reinforce
+
+LOG_NAME = "learning_log.csv"
+PARAMS_NAME = "final_params.csv"
+SUMMARY_NAME = "run.json"
+DEFAULT_LQR_INITIAL_STD = 0.05  # used until the `task` group is wired into conf/config.yaml
+
+register()  # the structured schemas must be in Hydra's ConfigStore before @hydra.main composes
+
+
+def make_task(cfg: PushPathConfig) -> BatchedTask:
+    """The task the learners train on, from ``cfg.task`` (the LQR while it is not configured)."""
+    task_cfg = getattr(cfg, "task", None)
+    name = getattr(task_cfg, "name", "lqr")
+    if name == "lqr":
+        initial_std = getattr(task_cfg, "initial_std", DEFAULT_LQR_INITIAL_STD)
+        return LinearQuadraticTask.default(horizon=cfg.agent.horizon, initial_std=initial_std)
+    raise ConfigError(f"task.name={name!r}: the training app knows only 'lqr' so far")
+
+
+def train(
+    cfg: PushPathConfig, task: BatchedTask | None = None, progress: bool = False
+) -> TrainingResult:
+    """Train ``cfg.n_seeds`` learners of ``cfg.agent`` under ``cfg.reward``, batched."""
+    task = task if task is not None else make_task(cfg)
+    seeds = [cfg.seed + i for i in range(cfg.n_seeds)]
+    learners = Learners.grid(seeds, [cfg.reward])
+    trainer = {"reinforce": train_reinforce, "nac": train_enac}[cfg.agent.name]
+    return trainer(task, cfg.agent, learners, progress=progress)
+
+
+def output_dir_of(cfg: PushPathConfig) -> Path:
+    configured = getattr(getattr(cfg, "train", None), "output_dir", "")
+    if configured:
+        return Path(configured)
+    if HydraConfig.initialized():
+        return Path(HydraConfig.get().runtime.output_dir)
+    raise ConfigError("no output folder: set train.output_dir or run under Hydra")
+
+
+def params_frame(result: TrainingResult) -> pd.DataFrame:
+    """Initial and final parameters, one row per learner and parameter index."""
+    n, n_params = result.params.shape
+    learners = result.learners
+    index = [(i, p) for i in range(n) for p in range(n_params)]
+    return pd.DataFrame(
+        {
+            "agent": result.agent,
+            "condition": [learners.conditions[i] for i, _ in index],
+            "seed": [learners.seeds[i] for i, _ in index],
+            "learner": [i for i, _ in index],
+            "param": [p for _, p in index],
+            "initial": result.initial_params.reshape(-1).numpy(),
+            "final": result.params.reshape(-1).numpy(),
+        }
+    )
+
+
+def run(cfg: DictConfig, output_dir: Path | None = None) -> Path:
+    """Validate the composed config, train, write the log; returns the log's path."""
+    validated = to_validated(cfg)
+    folder = Path(output_dir) if output_dir is not None else output_dir_of(validated)
+    progress = getattr(getattr(validated, "train", None), "progress", sys.stderr.isatty())
+    task = make_task(validated)
+    start = time.perf_counter()
+    result = train(validated, task, progress=progress)
+    seconds = time.perf_counter() - start
+    path = save_log(result.log, folder / LOG_NAME)
+    write_csv_atomic(folder / PARAMS_NAME, params_frame(result))
+    write_json_atomic(
+        folder / SUMMARY_NAME,
+        {
+            "agent": validated.agent.name,
+            "reward": validated.reward.name,
+            "seeds": list(result.learners.seeds),
+            "task": type(task).__name__,
+            "episodes": validated.agent.max_episodes,
+            "seconds": round(seconds, 3),
+            "config_sha256": config_hash(cfg),
+        },
+    )
+    return path
+
+
+@hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")
+def main(cfg: DictConfig) -> None:
+    path = run(cfg)
+    print(f"pushpath train: wrote {path}")
+
+
+if __name__ == "__main__":
+    main()

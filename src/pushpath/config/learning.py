@@ -1,0 +1,36 @@
+"""Schema of the learning run: which task the learners train on, and where the log goes.
+
+Groups ``task`` and ``train`` (values in ``conf/task/*.yaml``,
+``conf/train/default.yaml``). The agents' own parameters are in
+:class:`~pushpath.config.schema.ReinforceConfig` / ``NACConfig``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .fields import param
+
+TASKS = ("lqr",)
+
+
+@dataclass
+class LQRTaskConfig:
+    """The linear-quadratic test task (pushpath.tasks.lqr), push-shaped: S = 3, A = 2."""
+
+    name: str = param("task the learners train on", choices=TASKS)
+    initial_std: float = param("std of the initial state around its mean, state units", ge=0.0)
+
+
+@dataclass
+class TrainConfig:
+    """The training app (pushpath.agents.app): output and progress display."""
+
+    output_dir: str = param("folder of the training log; '' = Hydra's run or sweep job dir")
+    progress: bool = param("show tqdm progress bars")
+
+
+GROUP_SCHEMAS = [
+    ("task", "lqr_schema", LQRTaskConfig),
+    ("train", "schema", TrainConfig),
+]

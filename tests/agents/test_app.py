@@ -1,0 +1,75 @@
+"""The Hydra training app: in process, and a real joblib multirun in a subprocess."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from types import SimpleNamespace
+
+import pandas as pd
+import pytest
+
+from pushpath.agents.app import LOG_NAME, PARAMS_NAME, SUMMARY_NAME, make_task, run
+from pushpath.config import ConfigError, compose_config
+from pushpath.tasks.lqr import LinearQuadraticTask
+
+SMOKE = ["profile=smoke", "agent=nac", "reward=visual_haptic"]
+
+
+@pytest.fixture(scope="module")
+def smoke_run(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("train")
+    path = run(compose_config(SMOKE), output_dir=folder)
+    return folder, pd.read_csv(path)
+
+
+def test_app_writes_the_tidy_log_params_and_summary(smoke_run):
+    folder, log = smoke_run
+    assert len(log) == 2 * 20  # smoke: 2 seeds x 20 episodes
+    assert sorted(log.seed.unique()) == [0, 1]
+    assert set(log.condition) == {"visual_haptic"} and set(log.agent) == {"nac"}
+    params = pd.read_csv(folder / PARAMS_NAME)
+    assert len(params) == 2 * 2 * 10  # learners x (A x features)
+    summary = json.loads((folder / SUMMARY_NAME).read_text())
+    assert summary["agent"] == "nac" and summary["reward"] == "visual_haptic"
+    assert summary["seeds"] == [0, 1] and summary["task"] == "LinearQuadraticTask"
+
+
+def test_make_task_is_the_lqr_until_another_task_is_configured():
+    cfg = SimpleNamespace(agent=SimpleNamespace(horizon=12))
+    assert isinstance(make_task(cfg), LinearQuadraticTask)
+    cfg.task = SimpleNamespace(name="rbfn")
+    with pytest.raises(ConfigError, match="task.name='rbfn'"):
+        make_task(cfg)
+
+
+def test_invalid_config_is_rejected_before_training(tmp_path):
+    with pytest.raises(ConfigError, match="agent.ridge"):
+        run(compose_config([*SMOKE, "agent.ridge=-1"]), output_dir=tmp_path)
+    assert not (tmp_path / LOG_NAME).exists()
+
+
+def test_joblib_multirun_sweeps_agents_and_rewards(tmp_path, smoke_run):
+    command = [
+        sys.executable,
+        "-m",
+        "pushpath.agents.app",
+        "-m",
+        "agent=reinforce,nac",
+        "reward=visual,visual_haptic",
+        "profile=smoke",
+        "hydra/launcher=joblib",
+        "hydra.launcher.n_jobs=2",
+        f"hydra.sweep.dir={tmp_path}",
+    ]
+    subprocess.run(command, check=True, timeout=180, capture_output=True)
+    jobs = {}
+    for summary_path in tmp_path.glob(f"*/{SUMMARY_NAME}"):
+        summary = json.loads(summary_path.read_text())
+        jobs[(summary["agent"], summary["reward"])] = summary_path.parent
+    assert set(jobs) == {(a, r) for a in ("reinforce", "nac") for r in ("visual", "visual_haptic")}
+    # the job in a worker process gives exactly the numbers of the in-process run
+    _, in_process = smoke_run
+    worker = pd.read_csv(jobs[("nac", "visual_haptic")] / LOG_NAME)
+    pd.testing.assert_frame_equal(worker, in_process)
