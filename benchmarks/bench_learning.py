@@ -1,9 +1,12 @@
 """Learning throughput: 30 seeds x 2 reward conditions batched, against one learner at a time.
 
 Both agents with their full budgets (REINFORCE 2000, eNAC 1000 episodes) and
-the study's tables, on the push-shaped linear-quadratic task
-(:class:`pushpath.tasks.lqr.LinearQuadraticTask`), on one core
-(``torch.set_num_threads(1)``). The batched run trains all 60 learners in one
+the study's tables, on one core (``torch.set_num_threads(1)``), on two tasks:
+the push-shaped linear-quadratic task
+(:class:`pushpath.tasks.lqr.LinearQuadraticTask`, key ``lqr``) and the RBFN
+simulator (:class:`pushpath.surrogate.RBFNPushTask`, key ``rbfn``; the fitted
+simulator in results/surrogate when it exists, else one fitted on the
+synthetic grid, which takes a few seconds first). The batched run trains all 60 learners in one
 batch, as the training app does. The sequential variant trains the same
 learners one at a time; it is timed on the first ``SEQUENTIAL_LEARNERS``
 learners (full budget each) and extrapolated linearly to all 60 (each
@@ -18,6 +21,7 @@ from __future__ import annotations
 
 import json
 import time
+from pathlib import Path
 
 import torch
 
@@ -27,6 +31,7 @@ from pushpath.tasks.lqr import LinearQuadraticTask
 
 SEEDS = 30
 SEQUENTIAL_LEARNERS = 4
+SURROGATE = Path("results/surrogate")
 TRAIN = {"reinforce": train_reinforce, "nac": train_enac}
 
 
@@ -34,6 +39,20 @@ def timed(function, *args) -> float:
     start = time.perf_counter()
     function(*args)
     return time.perf_counter() - start
+
+
+def rbfn_task(cfg):
+    from pushpath.surrogate import RBFNPushTask, Surrogate, fit_surrogate
+    from pushpath.surrogate.synthetic import PK_REF, synthetic_frame
+
+    if (SURROGATE / "rbfn.pt").is_file():
+        surrogate, source = Surrogate.load(SURROGATE), str(SURROGATE)
+    else:
+        surrogate, source = (
+            fit_surrogate(synthetic_frame(noise=1.0), PK_REF, cfg.rbfn)[0],
+            "synthetic",
+        )
+    return RBFNPushTask.from_config(surrogate, cfg), source
 
 
 def bench_agent(agent: str, task, learners: Learners) -> dict:
@@ -57,32 +76,40 @@ def bench_agent(agent: str, task, learners: Learners) -> dict:
     }
 
 
-def main() -> None:
-    torch.set_num_threads(1)
-    rewards = [load_config([f"reward={name}"]).reward for name in ("visual", "visual_haptic")]
-    learners = Learners.grid(range(SEEDS), rewards)
-    task = LinearQuadraticTask.default(horizon=12)
-    warm = Learners.grid([0], rewards[:1])
+def bench_task(task, learners: Learners) -> dict:
+    warm = learners.subset([0])
     for agent, train in TRAIN.items():  # warm-up: first calls of the torch kernels
-        cfg = load_config([f"agent={agent}", "agent.max_episodes=30"]).agent
-        train(task, cfg, warm)
+        train(task, load_config([f"agent={agent}", "agent.max_episodes=30"]).agent, warm)
     results = {agent: bench_agent(agent, task, learners) for agent in TRAIN}
     total = sum(r["batched_s"] for r in results.values())
+    return {
+        **results,
+        "total_batched_s": round(total, 2),
+        "goal_total_under_60_s": total < 60.0,
+        "goal_ratio_at_least_30": all(r["ratio"] >= 30 for r in results.values()),
+    }
+
+
+def main() -> None:
+    torch.set_num_threads(1)
+    cfg = load_config()
+    rewards = [load_config([f"reward={name}"]).reward for name in ("visual", "visual_haptic")]
+    learners = Learners.grid(range(SEEDS), rewards)
+    lqr = LinearQuadraticTask.default(horizon=cfg.agent.horizon)
+    rbfn, source = rbfn_task(cfg)
     print(
         json.dumps(
             {
-                "task": "lqr (LinearQuadraticTask.default, S=3, A=2, H=12)",
                 "threads": torch.get_num_threads(),
                 "seeds": SEEDS,
                 "conditions": [r.name for r in rewards],
                 "sequential": (
                     f"timed on {SEQUENTIAL_LEARNERS} learners one at a time (full budget), "
-                    f"extrapolated to {len(learners)}"
+                    f"extrapolated linearly to {len(learners)}"
                 ),
-                **results,
-                "total_batched_s": round(total, 2),
-                "goal_total_under_60_s": total < 60.0,
-                "goal_ratio_at_least_30": all(r["ratio"] >= 30 for r in results.values()),
+                "lqr": {"task": "LinearQuadraticTask.default (S=3, A=2, H=12)"}
+                | bench_task(lqr, learners),
+                "rbfn": {"task": f"RBFNPushTask ({source} surrogate)"} | bench_task(rbfn, learners),
             }
         )
     )

@@ -188,11 +188,12 @@ class RBFGaussianPolicy(LinearFeaturePolicy):
         per_z = (self.centres / self.width**2).T  # (S, F)
         self._logit_weights = (scale.unsqueeze(1) * per_z).contiguous()
         self._logit_bias = shift @ per_z - (self.centres**2).sum(-1) / (2.0 * self.width**2)
+        self._ones = torch.ones(n_features, dtype=DTYPE)
 
     def features(self, states: torch.Tensor) -> torch.Tensor:
         logits = states @ self._logit_weights + self._logit_bias  # (L, E, F)
         weights = (logits - logits.amax(-1, keepdim=True)).exp()  # a softmax, without overflow
-        return weights / weights.sum(-1, keepdim=True)
+        return weights / (weights @ self._ones).unsqueeze(-1)  # "@ ones": a fast row sum
 
 
 class MLPGaussianPolicy(GaussianPolicy):

@@ -107,9 +107,10 @@ class LinearQuadraticTask:
 
     def step_rewards(self, states: torch.Tensor) -> torch.Tensor:
         """``[r_stepV, r_stepH]`` ``(..., 2)`` of states ``(..., S)``."""
+        ones = torch.ones(states.shape[-1], dtype=states.dtype)  # "@ ones": a fast row sum
         offset = states - self.visual_target
-        visual = -((offset @ self.visual_weight) * offset).sum(-1)
-        haptic = -((states @ self.haptic_weight) * states).sum(-1)
+        visual = -((offset @ self.visual_weight) * offset) @ ones
+        haptic = -((states @ self.haptic_weight) * states) @ ones
         return torch.stack([visual, haptic], dim=-1)
 
     def step(
