@@ -12,6 +12,7 @@ defaults:
   - reward: visual
   - agent: reinforce
   - metrics: default
+  - evolution: default
   - profile: full  # last: a profile resizes what the groups above set
 
 seed: 0

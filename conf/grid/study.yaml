@@ -10,3 +10,5 @@ theta_step_deg: 15.0
 alpha_min_deg: -60.0
 alpha_max_deg: 60.0
 alpha_step_deg: 15.0
+repeats: 1  # > 1 with sensors.haptic_noise_counts > 0 measures how sensor noise affects the fit
+n_workers: 0  # one pybullet process per core; the data do not depend on it

@@ -15,3 +15,11 @@ rbfn:
   ridges: [1.0e-4, 1.0e-2]
   folds: 3
   interpolator_smoothings: [0.0, 1.0e-2]
+evolution:
+  thetas_deg: [-30.0, 30.0]
+  alphas_deg: [0.0]
+  lengths_mm: [4.0, 10.0]
+  roll_alphas_deg: [-30.0, 0.0, 30.0]
+  objects: [box, foam]
+  tag_angles_deg: [5.0]
+  tag_random_poses: 0

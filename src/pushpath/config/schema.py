@@ -14,6 +14,8 @@ from typing import Any
 
 from omegaconf import MISSING
 
+from .evolution import GROUP_SCHEMAS as EVOLUTION_SCHEMAS
+from .evolution import EvolutionConfig
 from .fields import ConfigError, param
 from .scene import GROUP_SCHEMAS as SCENE_SCHEMAS
 from .scene import SceneConfig
@@ -38,6 +40,8 @@ class GridConfig:
     )
     alpha_max_deg: float = param("last alpha, deg", ge=-ANGLE_LIMIT_DEG, le=ANGLE_LIMIT_DEG)
     alpha_step_deg: float = param("alpha spacing, deg", gt=0.0, le=180.0)
+    repeats: int = param("times each push is repeated (same physics, new sensor noise)", ge=1)
+    n_workers: int = param("worker processes for the grid; 0 = one per CPU core", ge=0)
 
     def check(self, prefix: str) -> None:
         for axis in ("theta", "alpha"):
@@ -166,6 +170,7 @@ class PushPathConfig:
     reward: RewardConfig = MISSING
     agent: Any = MISSING  # ReinforceConfig | NACConfig, chosen by the agent group
     metrics: MetricsConfig = MISSING
+    evolution: EvolutionConfig = MISSING
     profile: ProfileConfig = MISSING
 
 
@@ -173,6 +178,7 @@ class PushPathConfig:
 GROUP_SCHEMAS: list[tuple[str, str, type]] = [
     *SCENE_SCHEMAS,
     *SENSOR_SCHEMAS,
+    *EVOLUTION_SCHEMAS,
     ("grid", "schema", GridConfig),
     ("rbfn", "schema", RBFNConfig),
     ("reward", "schema", RewardConfig),

@@ -25,6 +25,8 @@ class Step:
 
 STEPS: tuple[Step, ...] = (
     Step("00", "00_parameters.ipynb", config_sections=("agent", "reward", "grid", "profile")),
+    Step("01", "01_model_evolution.ipynb", config_sections=("scene", "sensors", "evolution")),
+    Step("02", "02_density_push.ipynb", config_sections=("scene", "sensors", "grid")),
 )
 
 

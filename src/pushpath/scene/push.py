@@ -172,7 +172,8 @@ class _SavedState:
         p.removeState(self.state, physicsClientId=self.scene.cid)
 
 
-def push(scene: PushScene, theta_deg: float, alpha_deg: float, length_mm: float) -> PushResult:
+def push(scene: PushScene, theta_deg: float, alpha_deg: float, length_mm: float,
+         repeat: int = 0) -> PushResult:
     """One straight push ``P = [theta, alpha, P_l]`` from the saved grasp.
 
     Args:
@@ -180,6 +181,8 @@ def push(scene: PushScene, theta_deg: float, alpha_deg: float, length_mm: float)
             ``physics.theta_range_deg``.
         alpha_deg: tilt, deg (+ down into the palm), within ``physics.alpha_range_deg``.
         length_mm: set-point travel P_l, mm, in ``[0, physics.max_length_mm]``.
+        repeat: index of a repeated push; the physics is the same, the seeded
+            sensor noise differs (the noise key includes it when > 0).
 
     Raises ValueError for out-of-range input; a push that breaks the grasp is
     returned with ``valid=False`` and a reason.
@@ -189,7 +192,7 @@ def push(scene: PushScene, theta_deg: float, alpha_deg: float, length_mm: float)
     run.move(direction(theta_deg, alpha_deg) * float(length_mm),
              direction_deg=(float(theta_deg), float(alpha_deg)))
     run.settle()
-    result = run.measure(step_mm=float(length_mm))
+    result = run.measure(step_mm=float(length_mm), noise_key=(float(repeat),) if repeat else ())
     # report the commanded parameters exactly (a zero-length push keeps its direction)
     return _with_params(result, float(theta_deg), float(alpha_deg), float(length_mm))
 

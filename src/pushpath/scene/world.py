@@ -205,11 +205,11 @@ class PushScene:
         sink = max([0.0] + [-c[8] * 1e3 for c in palm])
         return Contacts(obj_f, tip_f, pen, palm_f, sink)
 
-    def push(self, theta_deg: float, alpha_deg: float, length_mm: float):
+    def push(self, theta_deg: float, alpha_deg: float, length_mm: float, repeat: int = 0):
         """One straight push from the saved grasp (deg, deg, mm): see :func:`.push.push`."""
         from .push import push
 
-        return push(self, theta_deg, alpha_deg, length_mm)
+        return push(self, theta_deg, alpha_deg, length_mm, repeat)
 
     def push_path(self, directions_deg, step_mm: float):
         """A multi-segment push (list of (theta, alpha) deg, step mm): :func:`.push.push_path`."""

@@ -1,0 +1,111 @@
+"""Run the density push grid in worker processes, resumably.
+
+Each worker owns one pybullet client (a :class:`~pushpath.scene.PushScene`)
+and every push starts from the scene's saved grasp, so a push's result does
+not depend on which worker ran it or what ran before: the table is the same
+for any number of workers (tested). Finished pushes are appended to a partial
+file as they come in; an interrupted run started again with the same config
+keeps them and runs only the rest.
+"""
+
+from __future__ import annotations
+
+import json
+import multiprocessing
+import os
+from collections.abc import Iterator
+from pathlib import Path
+
+import pandas as pd
+from tqdm.auto import tqdm
+
+from ..config import REPO_ROOT
+from .dataset import dataset_config_hash, result_row
+from .grid import GridPush, grid_pushes
+
+_worker_scene = None
+
+
+def partial_path_for(cfg) -> Path:
+    """Where the finished pushes of an unfinished run are kept (``$PUSHPATH_CACHE`` or .cache/)."""
+    root = Path(os.environ.get("PUSHPATH_CACHE", REPO_ROOT / ".cache"))
+    return root / "density" / f"{dataset_config_hash(cfg)[:16]}.partial.jsonl"
+
+
+def _start_worker(scene_cfg, sensors_cfg) -> None:
+    global _worker_scene
+    from ..scene import PushScene
+
+    _worker_scene = PushScene(scene_cfg, sensors_cfg)
+
+
+def _run_push(push: GridPush) -> dict:
+    result = _worker_scene.push(push.theta_deg, push.alpha_deg, push.length_mm, push.repeat)
+    return result_row(push, result)
+
+
+def _read_partial(path: Path, n_pushes: int) -> dict[int, dict]:
+    """Rows already finished; a torn last line (interrupted mid-write) is dropped."""
+    done: dict[int, dict] = {}
+    if not path.is_file():
+        return done
+    for line in path.read_text().splitlines():
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        if 0 <= row.get("push_index", -1) < n_pushes:
+            done[row["push_index"]] = row
+    return done
+
+
+def _results(todo: list[GridPush], cfg, n_workers: int) -> Iterator[dict]:
+    if n_workers == 1:
+        _start_worker(cfg.scene, cfg.sensors)
+        try:
+            yield from map(_run_push, todo)
+        finally:
+            _worker_scene.close()
+        return
+    # fork: workers start at once and need no `if __name__ == "__main__"` guard in the caller;
+    # each builds its own pybullet client after the fork, so no simulator state is shared
+    method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+    context = multiprocessing.get_context(method)
+    with context.Pool(
+        n_workers, initializer=_start_worker, initargs=(cfg.scene, cfg.sensors)
+    ) as pool:
+        yield from pool.imap_unordered(_run_push, todo, chunksize=8)
+
+
+def run_grid(
+    cfg, n_workers: int | None = None, partial_path: Path | None = None, progress: bool = True
+) -> pd.DataFrame:
+    """The data-set table of the grid in ``cfg.grid`` on the scene in ``cfg.scene``.
+
+    ``n_workers`` defaults to ``cfg.grid.n_workers`` (0: one per core). Rows
+    come back in push order whatever the workers did.
+    """
+    pushes = grid_pushes(cfg.grid)
+    n_workers = n_workers if n_workers is not None else cfg.grid.n_workers
+    n_workers = max(1, min(n_workers or os.cpu_count() or 1, len(pushes)))
+    partial_path = Path(partial_path or partial_path_for(cfg))
+    partial_path.parent.mkdir(parents=True, exist_ok=True)
+    done = _read_partial(partial_path, len(pushes))
+    todo = [push for push in pushes if push.index not in done]
+    bar = tqdm(
+        total=len(pushes),
+        initial=len(done),
+        desc="density push grid",
+        unit="push",
+        disable=not progress,
+    )
+    with open(partial_path, "a") as partial:
+        for row in _results(todo, cfg, n_workers):
+            partial.write(json.dumps(row) + "\n")
+            partial.flush()
+            done[row["push_index"]] = row
+            bar.update()
+    bar.close()
+    frame = pd.DataFrame([done[i] for i in range(len(pushes))])
+    partial_path.unlink()
+    return frame
