@@ -11,9 +11,19 @@ defaults:
   - rbfn: default
   - reward: visual
   - agent: reinforce
+  - task: rbfn
+  - train: default
   - metrics: default
   - evolution: default
   - profile: full  # last: a profile resizes what the groups above set
 
 seed: 0
 n_seeds: 30  # DESIGN.md: many seeds, 30 by default
+
+# Training runs (pushpath train, multirun sweeps): one folder per agent and reward condition.
+hydra:
+  run:
+    dir: results/train/${agent.name}_${reward.name}
+  sweep:
+    dir: results/train/sweep
+    subdir: ${agent.name}_${reward.name}

@@ -42,6 +42,14 @@ def _config(args: argparse.Namespace) -> int:
     return 0
 
 
+def _train(args: argparse.Namespace) -> int:
+    from .agents import app
+
+    sys.argv = ["pushpath train", *args.overrides]  # Hydra parses its own command line
+    app.main()
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="pushpath", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -56,6 +64,15 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--ref", default="HEAD", help="git revision holding the reference results")
     check.set_defaults(func=_check)
 
+    train = sub.add_parser(
+        "train",
+        help="train n_seeds learners (Hydra app: overrides, -m sweeps, hydra/launcher=...)",
+        add_help=False,
+    )
+    train.add_argument("overrides", nargs=argparse.REMAINDER,
+                       help="Hydra overrides and flags, e.g. -m agent=reinforce,nac")
+    train.set_defaults(func=_train)
+
     config = sub.add_parser("config", help="print the composed, validated config")
     config.add_argument("overrides", nargs="*", help="Hydra overrides")
     config.set_defaults(func=_config)
@@ -63,6 +80,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] == ["train"]:  # everything after `train` is Hydra's, --help included
+        return _train(argparse.Namespace(overrides=argv[1:]))
     args = build_parser().parse_args(argv)
     return args.func(args)
 

@@ -14,7 +14,7 @@ from pushpath.agents.app import LOG_NAME, PARAMS_NAME, SUMMARY_NAME, make_task, 
 from pushpath.config import ConfigError, compose_config
 from pushpath.tasks.lqr import LinearQuadraticTask
 
-SMOKE = ["profile=smoke", "agent=nac", "reward=visual_haptic"]
+SMOKE = ["profile=smoke", "agent=nac", "reward=visual_haptic", "task=lqr"]
 
 
 @pytest.fixture(scope="module")
@@ -36,11 +36,19 @@ def test_app_writes_the_tidy_log_params_and_summary(smoke_run):
     assert summary["seeds"] == [0, 1] and summary["task"] == "LinearQuadraticTask"
 
 
-def test_make_task_is_the_lqr_until_another_task_is_configured():
-    cfg = SimpleNamespace(agent=SimpleNamespace(horizon=12))
-    assert isinstance(make_task(cfg), LinearQuadraticTask)
-    cfg.task = SimpleNamespace(name="rbfn")
-    with pytest.raises(ConfigError, match="task.name='rbfn'"):
+def test_make_task_builds_the_configured_task(tmp_path):
+    from pushpath.config import load_config
+    from pushpath.surrogate import RBFNPushTask, fit_surrogate
+    from pushpath.surrogate.synthetic import PK_REF, synthetic_frame
+
+    assert isinstance(make_task(load_config(["task=lqr"])), LinearQuadraticTask)
+    cfg = load_config(["profile=smoke", f"task.surrogate_dir={tmp_path}"])
+    with pytest.raises(FileNotFoundError, match="pushpath reproduce --only 03"):
+        make_task(cfg)
+    fit_surrogate(synthetic_frame(), PK_REF, cfg.rbfn)[0].save(tmp_path)
+    assert isinstance(make_task(cfg), RBFNPushTask)
+    cfg.task = SimpleNamespace(name="mujoco")
+    with pytest.raises(ConfigError, match="known tasks"):
         make_task(cfg)
 
 
@@ -59,6 +67,7 @@ def test_joblib_multirun_sweeps_agents_and_rewards(tmp_path, smoke_run):
         "agent=reinforce,nac",
         "reward=visual,visual_haptic",
         "profile=smoke",
+        "task=lqr",
         "hydra/launcher=joblib",
         "hydra.launcher.n_jobs=2",
         f"hydra.sweep.dir={tmp_path}",

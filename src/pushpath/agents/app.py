@@ -28,7 +28,7 @@ import pandas as pd
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
-from ..config import CONF_DIR, ConfigError, PushPathConfig, config_hash, to_validated
+from ..config import CONF_DIR, REPO_ROOT, ConfigError, PushPathConfig, config_hash, to_validated
 from ..config.store import register
 from ..io import write_csv_atomic, write_json_atomic
 from ..tasks import BatchedTask
@@ -40,19 +40,21 @@ from .reinforce import train_reinforce
 LOG_NAME = "learning_log.csv"
 PARAMS_NAME = "final_params.csv"
 SUMMARY_NAME = "run.json"
-DEFAULT_LQR_INITIAL_STD = 0.05  # used until the `task` group is wired into conf/config.yaml
 
 register()  # the structured schemas must be in Hydra's ConfigStore before @hydra.main composes
 
 
 def make_task(cfg: PushPathConfig) -> BatchedTask:
-    """The task the learners train on, from ``cfg.task`` (the LQR while it is not configured)."""
-    task_cfg = getattr(cfg, "task", None)
-    name = getattr(task_cfg, "name", "lqr")
-    if name == "lqr":
-        initial_std = getattr(task_cfg, "initial_std", DEFAULT_LQR_INITIAL_STD)
-        return LinearQuadraticTask.default(horizon=cfg.agent.horizon, initial_std=initial_std)
-    raise ConfigError(f"task.name={name!r}: the training app knows only 'lqr' so far")
+    """The task the learners train on, from ``cfg.task``: the RBFN simulator or the LQR."""
+    if cfg.task.name == "lqr":
+        return LinearQuadraticTask.default(horizon=cfg.agent.horizon,
+                                           initial_std=cfg.task.initial_std)
+    if cfg.task.name == "rbfn":
+        from ..surrogate import RBFNPushTask, Surrogate
+
+        folder = Path(cfg.task.surrogate_dir or REPO_ROOT / "results" / "surrogate")
+        return RBFNPushTask.from_config(Surrogate.load(folder), cfg)
+    raise ConfigError(f"task.name={cfg.task.name!r}: known tasks are 'rbfn' and 'lqr'")
 
 
 def train(
@@ -67,9 +69,8 @@ def train(
 
 
 def output_dir_of(cfg: PushPathConfig) -> Path:
-    configured = getattr(getattr(cfg, "train", None), "output_dir", "")
-    if configured:
-        return Path(configured)
+    if cfg.train.output_dir:
+        return Path(cfg.train.output_dir)
     if HydraConfig.initialized():
         return Path(HydraConfig.get().runtime.output_dir)
     raise ConfigError("no output folder: set train.output_dir or run under Hydra")
@@ -97,7 +98,7 @@ def run(cfg: DictConfig, output_dir: Path | None = None) -> Path:
     """Validate the composed config, train, write the log; returns the log's path."""
     validated = to_validated(cfg)
     folder = Path(output_dir) if output_dir is not None else output_dir_of(validated)
-    progress = getattr(getattr(validated, "train", None), "progress", sys.stderr.isatty())
+    progress = validated.train.progress and sys.stderr.isatty()
     task = make_task(validated)
     start = time.perf_counter()
     result = train(validated, task, progress=progress)

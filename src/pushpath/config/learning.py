@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 from .fields import param
 
-TASKS = ("lqr",)
+TASKS = ("rbfn", "lqr")
 
 
 @dataclass
@@ -23,6 +23,14 @@ class LQRTaskConfig:
 
 
 @dataclass
+class RBFNTaskConfig:
+    """The study's task: the RBFN simulator fitted in notebook 03 (pushpath.surrogate)."""
+
+    name: str = param("task the learners train on", choices=TASKS)
+    surrogate_dir: str = param("folder of rbfn.pt and rbfn_card.json; '' = results/surrogate")
+
+
+@dataclass
 class TrainConfig:
     """The training app (pushpath.agents.app): output and progress display."""
 
@@ -31,6 +39,7 @@ class TrainConfig:
 
 
 GROUP_SCHEMAS = [
+    ("task", "rbfn_schema", RBFNTaskConfig),
     ("task", "lqr_schema", LQRTaskConfig),
     ("train", "schema", TrainConfig),
 ]

@@ -17,6 +17,8 @@ from omegaconf import MISSING
 from .evolution import GROUP_SCHEMAS as EVOLUTION_SCHEMAS
 from .evolution import EvolutionConfig
 from .fields import ConfigError, param
+from .learning import GROUP_SCHEMAS as LEARNING_SCHEMAS
+from .learning import TrainConfig
 from .scene import GROUP_SCHEMAS as SCENE_SCHEMAS
 from .scene import SceneConfig
 from .sensors import GROUP_SCHEMAS as SENSOR_SCHEMAS
@@ -171,6 +173,8 @@ class PushPathConfig:
     agent: Any = MISSING  # ReinforceConfig | NACConfig, chosen by the agent group
     metrics: MetricsConfig = MISSING
     evolution: EvolutionConfig = MISSING
+    task: Any = MISSING  # RBFNTaskConfig | LQRTaskConfig, chosen by the task group
+    train: TrainConfig = MISSING
     profile: ProfileConfig = MISSING
 
 
@@ -179,6 +183,7 @@ GROUP_SCHEMAS: list[tuple[str, str, type]] = [
     *SCENE_SCHEMAS,
     *SENSOR_SCHEMAS,
     *EVOLUTION_SCHEMAS,
+    *LEARNING_SCHEMAS,
     ("grid", "schema", GridConfig),
     ("rbfn", "schema", RBFNConfig),
     ("reward", "schema", RewardConfig),
