@@ -15,6 +15,7 @@ defaults:
   - train: default
   - metrics: default
   - evolution: default
+  - ppo: default
   - profile: full  # last: a profile resizes what the groups above set
 
 seed: 0

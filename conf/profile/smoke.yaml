@@ -9,6 +9,13 @@ grid:
   alpha_step_deg: 60.0
 agent:
   max_episodes: 20
+metrics:
+  eval_episodes: 100
+  cem_population: 64
+  cem_iterations: 20
+ppo:
+  max_episodes: 20
+  rollout_episodes: 16
 rbfn:
   centre_counts: [16, 32]
   betas: [1.0, 2.0]

@@ -14,6 +14,8 @@ from typing import Any
 
 from omegaconf import MISSING
 
+from .comparison import GROUP_SCHEMAS as COMPARISON_SCHEMAS
+from .comparison import PPOConfig
 from .evolution import GROUP_SCHEMAS as EVOLUTION_SCHEMAS
 from .evolution import EvolutionConfig
 from .fields import ConfigError, param
@@ -150,6 +152,19 @@ class MetricsConfig:
         "learned when the moving average of the normalised return reaches this", gt=0.0, le=1.0
     )
     window: int = param("moving-average window, episodes", ge=1)
+    eval_episodes: int = param(
+        "Monte Carlo episodes of an expected return (R_init; the optimum under start noise)", ge=1
+    )
+    eval_seed: int = param("seed of the Monte Carlo evaluation noise", ge=0)
+    cem_population: int = param("CEM: sequences sampled per iteration", ge=2)
+    cem_elite_fraction: float = param("CEM: fraction of the population refitted to", gt=0.0,
+                                      le=1.0)
+    cem_iterations: int = param("CEM: iterations", ge=1)
+    cem_init_std: float = param(
+        "CEM: initial std of every angle, as a fraction of the half-width of the action box",
+        gt=0.0,
+    )
+    cem_seed: int = param("CEM: seed of its sampling generator", ge=0)
 
 
 @dataclass
@@ -175,6 +190,7 @@ class PushPathConfig:
     evolution: EvolutionConfig = MISSING
     task: Any = MISSING  # RBFNTaskConfig | LQRTaskConfig, chosen by the task group
     train: TrainConfig = MISSING
+    ppo: PPOConfig = MISSING
     profile: ProfileConfig = MISSING
 
 
@@ -184,6 +200,7 @@ GROUP_SCHEMAS: list[tuple[str, str, type]] = [
     *SENSOR_SCHEMAS,
     *EVOLUTION_SCHEMAS,
     *LEARNING_SCHEMAS,
+    *COMPARISON_SCHEMAS,
     ("grid", "schema", GridConfig),
     ("rbfn", "schema", RBFNConfig),
     ("reward", "schema", RewardConfig),

@@ -1,0 +1,25 @@
+"""The comparison's config: metrics (criterion, CEM) and PPO compose and validate."""
+
+from __future__ import annotations
+
+import pytest
+
+from pushpath.config import ConfigError, load_config
+
+
+def test_metrics_and_ppo_compose():
+    cfg = load_config([])
+    assert cfg.metrics.learned_threshold == 0.9 and cfg.metrics.window == 20
+    assert cfg.metrics.cem_population >= 2 and 0 < cfg.metrics.cem_elite_fraction <= 1
+    assert cfg.ppo.max_episodes == load_config(["agent=nac"]).agent.max_episodes
+    smoke = load_config(["profile=smoke"])
+    assert smoke.ppo.max_episodes == smoke.agent.max_episodes
+    assert smoke.metrics.cem_iterations < cfg.metrics.cem_iterations
+
+
+@pytest.mark.parametrize(
+    "override", ["metrics.cem_elite_fraction=0", "ppo.gamma=1.5", "ppo.rollout_episodes=0"]
+)
+def test_out_of_range_is_rejected(override):
+    with pytest.raises(ConfigError):
+        load_config([override])
