@@ -4,9 +4,9 @@ defaults:
 
 # Hyper-parameters are chosen by grouped k-fold cross-validation over these candidates
 # (decided here; the slides give none). Inputs are normalised to [-1, 1] per dimension.
-centre_counts: [16, 32, 64, 128]
-betas: [0.5, 1.0, 2.0, 4.0, 8.0]
-ridges: [1.0e-6, 1.0e-4, 1.0e-2, 1.0]
+centre_counts: [32, 64, 128, 256]
+betas: [0.5, 1.0, 2.0, 4.0]
+ridges: [1.0e-8, 1.0e-6, 1.0e-4, 1.0e-2]
 folds: 5
 fit_seed: 0
 finetune_epochs: 0  # the closed form is the default fit; > 0 adds gradient fine-tuning

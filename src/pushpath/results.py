@@ -22,6 +22,21 @@ class Results:
         """``results_dir`` or, when empty, the repo's ``results/``."""
         return cls(Path(results_dir) if str(results_dir) else REPO_ROOT / "results")
 
+    @property
+    def promoted_root(self) -> Path:
+        """Where earlier steps' outputs are: ``results/`` itself, also when writing to staging.
+
+        The pipeline runs a step with ``results_dir = <results>/.staging/<NN>-<pid>``; its
+        inputs (earlier steps' outputs) were promoted to ``<results>``.
+        """
+        if self.root.parent.name == ".staging":
+            return self.root.parent.parent
+        return self.root
+
+    def input(self, *parts: str) -> Path:
+        """Path of an earlier step's output, e.g. ``input("data")``."""
+        return self.promoted_root.joinpath(*parts)
+
     def table(self, frame: Any, name: str) -> Path:
         """Write a DataFrame to ``tables/<name>.csv``."""
         return write_csv_atomic(self.root / "tables" / f"{name}.csv", frame)

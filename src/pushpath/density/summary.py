@@ -28,20 +28,6 @@ def validity_table(frame: pd.DataFrame, study_valid: int) -> pd.DataFrame:
     )
 
 
-def feature_maps(frame: pd.DataFrame, column: str) -> dict[float, pd.DataFrame]:
-    """Per push length: ``column`` over (alpha rows, theta columns), mean over repeats.
-
-    Invalid pushes are NaN: they are kept in the data, not shown as measurements.
-    """
-    shown = frame.assign(value=frame[column].where(frame["valid"].astype(bool)))
-    return {
-        length: part.pivot_table(
-            index="alpha_deg", columns="theta_deg", values="value", aggfunc="mean", dropna=False
-        )
-        for length, part in shown.groupby("length_mm")
-    }
-
-
 def tracking_errors(frame: pd.DataFrame) -> pd.DataFrame:
     """AprilTag minus ground truth per push and axis, deg (detected pushes only)."""
     detected = frame[frame["visual_detected"].astype(bool)]

@@ -27,6 +27,8 @@ STEPS: tuple[Step, ...] = (
     Step("00", "00_parameters.ipynb", config_sections=("agent", "reward", "grid", "profile")),
     Step("01", "01_model_evolution.ipynb", config_sections=("scene", "sensors", "evolution")),
     Step("02", "02_density_push.ipynb", config_sections=("scene", "sensors", "grid")),
+    Step("03", "03_rbfn_regression.ipynb", config_sections=("rbfn", "reward", "agent", "grid"),
+         needs=("02",)),
 )
 
 

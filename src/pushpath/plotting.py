@@ -1,0 +1,61 @@
+"""Figures shared by the notebooks (matplotlib/seaborn); each returns its Figure."""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import pandas as pd
+import seaborn as sns
+
+
+def _limits(values: pd.Series, diverging: bool) -> tuple[float, float]:
+    low, high = float(values.min()), float(values.max())
+    if diverging:
+        bound = max(abs(low), abs(high)) or 1.0
+        return -bound, bound
+    return low, high
+
+
+def direction_maps(data: pd.DataFrame, value: str, panel: str, label: str, cmap: str,
+                   extrapolated: str | None = None) -> plt.Figure:
+    """One heat map of ``value`` over (theta_deg, alpha_deg) per distinct ``panel`` value.
+
+    A shared colour scale (from the non-extrapolated panels; centred on 0 for the
+    diverging ``vlag``); panels where column ``extrapolated`` is true are titled so.
+    """
+    panels = sorted(data[panel].unique())
+    columns = len(panels) if len(panels) <= 5 else 4
+    rows = -(-len(panels) // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(3.3 * columns, 2.9 * rows), squeeze=False,
+                             sharex=True, sharey=True, layout="constrained")
+    inside = data if extrapolated is None else data[~data[extrapolated].astype(bool)]
+    vmin, vmax = _limits(inside[value].dropna(), diverging=cmap == "vlag")
+    mesh = None
+    for index, (ax, key) in enumerate(zip(axes.flat, panels, strict=False)):
+        part = data[data[panel] == key]
+        image = part.pivot_table(index="alpha_deg", columns="theta_deg", values=value,
+                                 aggfunc="mean", dropna=False)
+        mesh = ax.pcolormesh(image.columns, image.index, image.values, cmap=cmap, vmin=vmin,
+                             vmax=vmax, shading="nearest")
+        beyond = extrapolated is not None and bool(part[extrapolated].iloc[0])
+        ax.set_title(f"{panel} = {key:g}" + (" (extrapolation)" if beyond else ""), fontsize=9,
+                     color="firebrick" if beyond else "black")
+        if index // columns == rows - 1 or index + columns >= len(panels):
+            ax.set_xlabel("theta (deg)")
+        if index % columns == 0:
+            ax.set_ylabel("alpha (deg)")
+    for ax in axes.flat[len(panels):]:
+        ax.axis("off")
+    fig.colorbar(mesh, ax=axes, label=label, shrink=0.9)
+    return fig
+
+
+def parity(held_out: pd.DataFrame) -> plt.Figure:
+    """Held-out predicted against measured, one panel per output, with the identity line."""
+    grid = sns.relplot(data=held_out, x="measured", y="predicted", col="output", col_wrap=3,
+                       height=2.6, s=8, facet_kws={"sharex": False, "sharey": False})
+    for ax, output in zip(grid.axes.flat, grid.col_names, strict=True):
+        part = held_out[held_out.output == output]
+        low = min(part.measured.min(), part.predicted.min())
+        high = max(part.measured.max(), part.predicted.max())
+        ax.plot([low, high], [low, high], color="grey", lw=0.8)
+    return grid.figure

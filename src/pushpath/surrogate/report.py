@@ -1,0 +1,96 @@
+"""What notebook 03 shows about the fit: baselines, surfaces, reward landscape, reward scales."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import torch
+
+from ..tasks.returns import return_weights
+from .baselines import gaussian_process, rbf_interpolator
+from .crossval import folds, out_of_fold, scores
+from .model import APPROXIMATORS, INPUTS, FitReport, Surrogate, anchor_rows, with_anchors
+from .simulator import RBFNPushTask
+
+
+def compare_regressors(frame: pd.DataFrame, pk_ref: np.ndarray, rbfn_cfg, report: FitReport,
+                       low: np.ndarray, high: np.ndarray) -> pd.DataFrame:
+    """Held-out RMSE and R^2 per output for the RBFN and two standard regressors, same folds.
+
+    The baselines train on the same anchored folds as the RBFN; scipy's RBFInterpolator
+    gets the best of ``rbfn_cfg.interpolator_smoothings`` (chosen on those folds, which
+    favours it). Columns: ``output, method, rmse, r2, rbfn_vs_best`` (RBFN RMSE / best other).
+    """
+    valid = frame[frame["valid"].astype(bool)].reset_index(drop=True)
+    anchors = anchor_rows(valid, pk_ref)
+    x = valid[list(INPUTS)].to_numpy(float)
+    x_anchor = anchors[list(INPUTS)].to_numpy(float)
+    splits = folds(x, rbfn_cfg.folds, rbfn_cfg.fit_seed)
+    rows = [report.scores.assign(method="rbfn")]
+    for columns in APPROXIMATORS.values():
+        y = valid[list(columns)].to_numpy(float)
+        y_anchor = anchors[list(columns)].to_numpy(float)
+        best = None
+        for smoothing in rbfn_cfg.interpolator_smoothings:
+            predict = with_anchors(rbf_interpolator(smoothing, low, high), x_anchor, y_anchor)
+            table = scores(y, out_of_fold(predict, x, y, splits), list(columns))
+            if best is None or table.rmse.mean() < best.rmse.mean():
+                best = table.assign(method=f"scipy RBFInterpolator (smoothing {smoothing:g})")
+        rows.append(best)
+        predict = with_anchors(gaussian_process(low, high, rbfn_cfg.fit_seed), x_anchor, y_anchor)
+        rows.append(scores(y, out_of_fold(predict, x, y, splits), list(columns))
+                    .assign(method="scikit-learn GP"))
+    table = pd.concat(rows, ignore_index=True)[["output", "method", "rmse", "r2"]]
+    rbfn = table[table.method == "rbfn"].set_index("output").rmse
+    others = table[table.method != "rbfn"].groupby("output").rmse.min()
+    table["rbfn_vs_best"] = table.output.map(rbfn / others)
+    return table
+
+
+def surface(surrogate: Surrogate, output: str, depth_mm: float, thetas, alphas) -> pd.DataFrame:
+    """One output over (theta, alpha) at push depth ``depth_mm``, unclipped (may extrapolate).
+
+    Columns ``theta_deg, alpha_deg, depth_mm, output, value, extrapolated``.
+    """
+    grid = torch.tensor([[t, a, depth_mm] for a in alphas for t in thetas], dtype=torch.float64)
+    name = "visual" if output in APPROXIMATORS["visual"] else output
+    column = APPROXIMATORS[name].index(output)
+    with torch.no_grad():
+        values = surrogate.models[name](grid)[:, column].numpy()
+    return pd.DataFrame({"theta_deg": grid[:, 0].numpy(), "alpha_deg": grid[:, 1].numpy(),
+                         "depth_mm": depth_mm, "output": output, "value": values,
+                         "extrapolated": depth_mm > float(surrogate.high[2])})
+
+
+def reward_landscape(task: RBFNPushTask, thetas, alphas, length_mm: float) -> pd.DataFrame:
+    """``r_stepV`` and ``r_stepH`` of straight-push states over directions at one length."""
+    states = torch.tensor([[t, a, length_mm] for a in alphas for t in thetas], dtype=torch.float64)
+    rewards = task.step_rewards(task.clip_state(states))
+    return pd.DataFrame({"theta_deg": states[:, 0].numpy(), "alpha_deg": states[:, 1].numpy(),
+                         "length_mm": length_mm, "r_stepV": rewards[:, 0].numpy(),
+                         "r_stepH": rewards[:, 1].numpy()})
+
+
+def random_policy_terms(task: RBFNPushTask, k_haptic: float, gamma: float, end_factor: float,
+                        episodes: int, seed: int) -> pd.DataFrame:
+    """The return's terms under uniformly random directions, one row per episode.
+
+    Columns: ``visual_steps`` (sum_k gamma^(H-k) r_stepV), ``haptic_steps``
+    (sum_k gamma^(H-k) k_H r_stepH), ``end`` (end_factor r_stepV(x_H)): is the study's
+    ``k_H = 1/100`` putting the haptic term on the scale of the visual one?
+    """
+    generator = torch.Generator().manual_seed(seed)
+    states = task.reset(torch.randn(episodes, 3, generator=generator, dtype=torch.float64))
+    rewards = []
+    for _ in range(task.horizon):
+        unit = torch.rand(episodes, 2, generator=generator, dtype=torch.float64)
+        actions = task.action_low + unit * (task.action_high - task.action_low)
+        states, step = task.step(states, actions)
+        rewards.append(step)
+    rewards = torch.stack(rewards, dim=1)  # (episodes, H, 2)
+    discount = return_weights(task.horizon, gamma)
+    return pd.DataFrame({
+        "visual_steps": (rewards[..., 0] * discount).sum(1).numpy(),
+        "haptic_steps": (k_haptic * rewards[..., 1] * discount).sum(1).numpy(),
+        "end": (end_factor * rewards[:, -1, 0]).numpy(),
+    })
