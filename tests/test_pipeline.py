@@ -120,3 +120,23 @@ def test_bad_override_fails_before_any_step(project):
 def test_unknown_step_is_named(project):
     with pytest.raises(KeyError, match="known steps: 00"):
         reproduce([], only="07", **project)
+
+
+def test_source_hash_follows_only_declared_sources(tmp_path):
+    from pushpath.pipeline.runner import source_hash
+
+    for name in ("__init__.py", "io.py", "results.py", "plotting.py", "study.py", "alpha.py",
+                 "beta.py"):
+        (tmp_path / name).write_text(f"# {name}\n")
+    (tmp_path / "config").mkdir()
+    (tmp_path / "config" / "x.py").write_text("x = 1\n")
+    step = Step("00", "00_table.ipynb", config_sections=("agent",), sources=("alpha.py",))
+    everything = Step("00", "00_table.ipynb", config_sections=("agent",))
+    before, before_all = source_hash(step, tmp_path), source_hash(everything, tmp_path)
+    (tmp_path / "beta.py").write_text("# changed\n")
+    assert source_hash(step, tmp_path) == before  # not a declared source
+    assert source_hash(everything, tmp_path) != before_all
+    (tmp_path / "config" / "x.py").write_text("x = 2\n")
+    assert source_hash(step, tmp_path) != before  # shared sources always count
+    with pytest.raises(PipelineError, match="lists source 'gamma.py'"):
+        source_hash(Step("00", "n", config_sections=(), sources=("gamma.py",)), tmp_path)

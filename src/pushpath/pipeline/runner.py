@@ -9,6 +9,7 @@ step leaves every earlier result intact.
 
 from __future__ import annotations
 
+import hashlib
 import os
 import shutil
 import sys
@@ -22,7 +23,7 @@ from .. import __version__
 from ..config import REPO_ROOT, compose_config, to_validated
 from ..io import file_sha256, tree_sha256, write_json_atomic
 from .manifest import Manifest, read_manifest
-from .steps import STEPS, Step, with_needs
+from .steps import SHARED_SOURCES, STEPS, Step, with_needs
 
 KERNEL_NAME = "pushpath"
 NOTEBOOKS_DIR = REPO_ROOT / "notebooks"
@@ -55,6 +56,20 @@ def _check_kernel() -> None:
         ) from None
 
 
+def source_hash(step: Step, root: Path = SOURCE_DIR) -> str:
+    """sha256 of the ``pushpath`` sources the step depends on (all of them if undeclared)."""
+    if step.sources is None:
+        return tree_sha256(root)
+    digest = hashlib.sha256()
+    for name in sorted({*SHARED_SOURCES, *step.sources}):
+        path = root / name
+        if not path.exists():
+            raise PipelineError(f"step {step.number} lists source {name!r}, not in {root}")
+        digest.update(name.encode())
+        digest.update((tree_sha256(path) if path.is_dir() else file_sha256(path)).encode())
+    return digest.hexdigest()
+
+
 def fingerprint(step: Step, cfg, notebooks_dir: Path, results_dir: Path) -> dict:
     """Everything a step's outputs depend on, as hashes."""
     from ..config import config_hash
@@ -68,7 +83,7 @@ def fingerprint(step: Step, cfg, notebooks_dir: Path, results_dir: Path) -> dict
     return {
         "notebook": file_sha256(notebooks_dir / step.notebook),
         "config": {key: config_hash(cfg[key]) for key in step.config_sections},
-        "source": tree_sha256(SOURCE_DIR),
+        "source": source_hash(step),
         "inputs": inputs,
     }
 

@@ -17,18 +17,27 @@ class Step:
     """Top-level config keys whose values the notebook reads (a change reruns it)."""
     needs: tuple[str, ...] = ()
     """Numbers of the steps whose outputs this one reads."""
+    sources: tuple[str, ...] | None = None
+    """Modules and subpackages of ``pushpath`` the notebook runs (with their dependencies);
+    a change to them reruns the step. None: the whole package. SHARED_SOURCES always count."""
 
     @property
     def name(self) -> str:
         return self.notebook.removesuffix(".ipynb")
 
 
+SHARED_SOURCES = ("__init__.py", "config", "io.py", "results.py", "plotting.py", "study.py")
+"""Parts of ``pushpath`` every step depends on."""
+
 STEPS: tuple[Step, ...] = (
-    Step("00", "00_parameters.ipynb", config_sections=("agent", "reward", "grid", "profile")),
-    Step("01", "01_model_evolution.ipynb", config_sections=("scene", "sensors", "evolution")),
-    Step("02", "02_density_push.ipynb", config_sections=("scene", "sensors", "grid")),
+    Step("00", "00_parameters.ipynb", config_sections=("agent", "reward", "grid", "profile"),
+         sources=("parameters.py",)),
+    Step("01", "01_model_evolution.ipynb", config_sections=("scene", "sensors", "evolution"),
+         sources=("scene",)),
+    Step("02", "02_density_push.ipynb", config_sections=("scene", "sensors", "grid"),
+         sources=("scene", "density")),
     Step("03", "03_rbfn_regression.ipynb", config_sections=("rbfn", "reward", "agent", "grid"),
-         needs=("02",)),
+         needs=("02",), sources=("density", "surrogate", "tasks")),
 )
 
 
