@@ -8,6 +8,7 @@ eval_episodes: 1000  # decided here: Monte Carlo error of R_init ~ std/32
 eval_seed: 0
 cem_population: 256  # decided here: batched on the task, ~10x the 24 dimensions
 cem_elite_fraction: 0.1  # decided here: 26 elites, a common CEM choice
-cem_iterations: 60  # decided here: converged on the LQR and synthetic surrogate (tests/metrics)
+cem_iterations: 200  # decided here: within 0.5% of the LQR optimum's range (tests/metrics); < 1 s
 cem_init_std: 0.5  # decided here: +-30 deg at the start on a +-60 deg box
+cem_smoothing: 0.3  # decided here: plain CEM (1.0) stalls on the badly conditioned return
 cem_seed: 0

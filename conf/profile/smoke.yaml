@@ -12,7 +12,7 @@ agent:
 metrics:
   eval_episodes: 100
   cem_population: 64
-  cem_iterations: 20
+  cem_iterations: 100
 ppo:
   max_episodes: 20
   rollout_episodes: 16

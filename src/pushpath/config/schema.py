@@ -164,6 +164,9 @@ class MetricsConfig:
         "CEM: initial std of every angle, as a fraction of the half-width of the action box",
         gt=0.0,
     )
+    cem_smoothing: float = param(
+        "CEM: step of the mean and std towards the elites' (1 = plain CEM)", gt=0.0, le=1.0
+    )
     cem_seed: int = param("CEM: seed of its sampling generator", ge=0)
 
 

@@ -1,0 +1,259 @@
+"""'Episodes before learned': the study's learning-speed criterion, stated and computed.
+
+For every learner (one agent, reward condition and seed) of a tidy learning
+log (:data:`pushpath.agents.LOG_COLUMNS`):
+
+    normalised_e = (R_e - R_init) / (R_opt - R_init)           per episode e
+    MA_e         = mean(normalised_{e-w+1} .. normalised_e)    trailing, full windows: e >= w
+    learned at   = the first e with MA_e >= threshold
+
+with ``w = metrics.window`` and ``threshold = metrics.learned_threshold``.
+
+- ``R_e``: the study's return of episode ``e`` (the log's ``return`` column; a
+  noisy sample: exploration noise and initial-state noise).
+- ``R_init``: the **Monte Carlo expected return of the learner's initial
+  policy** (its initial parameters, with its own sigma and the task's
+  initial-state noise), :func:`pushpath.agents.evaluate` over
+  ``metrics.eval_episodes`` episodes with ``metrics.eval_seed``. So
+  ``normalised`` is 0 on average at the start, whatever the learner's draw.
+- ``R_opt``: the offline optimum of the same simulator and reward condition
+  (:func:`pushpath.metrics.optimum.cem_optimum`), by default its noise-free
+  return from the nominal start (``which="nominal"``); ``"expected"`` uses its
+  Monte Carlo return under the initial-state noise.
+
+A learner that never meets the criterion within its budget (the number of
+episodes in its log) is **censored**: ``learned=False`` and
+``episodes_before_learned = budget``. It is kept, never dropped; the
+statistics (:mod:`.stats`) say how censored runs enter a comparison.
+
+A fixed-sigma Gaussian policy cannot reach the noise-free optimum on average:
+``r_ceiling`` in :func:`reference_returns` is the optimum sequence's expected
+return under the agent's action noise, and ``attainable`` its normalised value;
+when ``attainable < threshold`` the criterion cannot be met by that agent.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import pandas as pd
+
+from ..agents import TrainingResult, evaluate
+from ..tasks import BatchedTask
+from .optimum import Optimum, noisy_sequence_return
+
+KEYS = ["agent", "condition", "seed"]
+"""A learner's identity across logs (``learner`` is only its index inside one batch)."""
+
+RESULT_COLUMNS = {
+    "agent": "'reinforce', 'nac' or 'ppo'",
+    "condition": "reward condition",
+    "seed": "the learner's seed",
+    "episodes_before_learned": "first episode whose trailing moving average reaches the "
+    "threshold; the budget when never (censored)",
+    "learned": "False: censored at the budget",
+    "budget": "episodes in the learner's log",
+    "final_normalised": "mean normalised return over the last window episodes",
+    "initial_visual_outcome": "mean r_stepV(x_H) over the first window episodes",
+    "final_visual_outcome": "mean r_stepV(x_H) over the last window episodes",
+    "r_init": "R_init: Monte Carlo expected return of the initial policy",
+    "r_opt": "R_opt: the offline optimum's return (CEM)",
+}
+
+
+def reference_returns(
+    result: TrainingResult,
+    task: BatchedTask,
+    optima: Mapping[str, Optimum],
+    gamma: float,
+    metrics_cfg,
+    which: str = "nominal",
+) -> pd.DataFrame:
+    """R_init and R_opt of each learner of a training batch: one row per learner.
+
+    ``optima`` maps each reward condition to its :class:`Optimum` on ``task``;
+    ``gamma`` is the agent's (the study's return). Columns: agent, condition,
+    seed, r_init, r_opt, r_ceiling (the optimum sequence's expected return
+    under the agent's sigma), attainable (its normalised value).
+    """
+    learners = result.learners
+    r_init = evaluate(
+        task,
+        result.policy,
+        result.initial_params,
+        learners.reward_weights,
+        gamma,
+        learners.end_factor,
+        metrics_cfg.eval_episodes,
+        metrics_cfg.eval_seed,
+    )
+    rows = []
+    for i, (seed, condition) in enumerate(zip(learners.seeds, learners.conditions, strict=True)):
+        optimum = optima[condition]
+        k = learners.reward_weights[i]
+        ceiling = noisy_sequence_return(
+            task, optimum.actions, k, gamma, learners.end_factor, metrics_cfg.eval_episodes,
+            metrics_cfg.eval_seed, action_sigma=result.policy.sigma,
+        )
+        rows.append(
+            {
+                "agent": result.agent,
+                "condition": condition,
+                "seed": seed,
+                "r_init": float(r_init[i]),
+                "r_opt": optimum_return(optimum, which),
+                "r_ceiling": ceiling,
+            }
+        )
+    frame = pd.DataFrame(rows)
+    frame["attainable"] = (frame["r_ceiling"] - frame["r_init"]) / (
+        frame["r_opt"] - frame["r_init"]
+    )
+    return frame
+
+
+def optimum_return(optimum: Optimum, which: str = "nominal") -> float:
+    """R_opt of an optimum: ``"nominal"`` (noise-free) or ``"expected"`` (initial-state noise)."""
+    if which == "nominal":
+        return optimum.nominal_return
+    if which == "expected":
+        return optimum.expected_return
+    raise ValueError(f"which={which!r}: use 'nominal' or 'expected'")
+
+
+def normalised_returns(log: pd.DataFrame, references: pd.DataFrame) -> pd.DataFrame:
+    """The log with ``r_init``, ``r_opt`` and ``normalised`` columns (one row per episode).
+
+    ``references`` has one row per learner (KEYS, r_init, r_opt). Raises
+    ValueError for a learner without references or with ``R_opt <= R_init``.
+    """
+    refs = references[[*KEYS, "r_init", "r_opt"]]
+    merged = log.merge(refs, on=KEYS, how="left", validate="many_to_one")
+    missing = merged["r_init"].isna() | merged["r_opt"].isna()
+    if missing.any():
+        row = merged[missing].iloc[0]
+        raise ValueError(f"no R_init/R_opt for learner {dict(row[KEYS])}")
+    gap = merged["r_opt"] - merged["r_init"]
+    if (gap <= 0).any():
+        row = merged[gap <= 0].iloc[0]
+        raise ValueError(
+            f"R_opt={row['r_opt']:.4g} <= R_init={row['r_init']:.4g} for learner "
+            f"{dict(row[KEYS])}: the initial policy is already optimal, the criterion is undefined"
+        )
+    merged["normalised"] = (merged["return"] - merged["r_init"]) / gap
+    return merged
+
+
+def trailing_mean(values: np.ndarray, window: int) -> np.ndarray:
+    """Trailing moving average ``(N,)`` of ``values (N,)``: NaN until a full window (e < w)."""
+    out = np.full(len(values), np.nan)
+    if len(values) >= window:  # each window summed on its own: no cumsum round-off
+        out[window - 1 :] = np.lib.stride_tricks.sliding_window_view(values, window).mean(-1)
+    return out
+
+
+def first_learned(normalised: np.ndarray, threshold: float, window: int) -> int | None:
+    """1-based episode at which the trailing mean first reaches ``threshold``, or None."""
+    hits = np.flatnonzero(trailing_mean(normalised, window) >= threshold)
+    return int(hits[0]) + 1 if hits.size else None
+
+
+def episodes_before_learned(
+    log: pd.DataFrame,
+    references: pd.DataFrame,
+    threshold: float,
+    window: int,
+) -> pd.DataFrame:
+    """One row per learner (columns :data:`RESULT_COLUMNS`), censored runs flagged.
+
+    ``log``: the tidy learning log (any agents, conditions, seeds; episodes
+    1..budget per learner); ``references``: R_init and R_opt per learner
+    (:func:`reference_returns` or your own, columns KEYS, r_init, r_opt).
+    """
+    frame = normalised_returns(log, references).sort_values([*KEYS, "episode"])
+    rows = []
+    for key, runs in frame.groupby(KEYS, sort=True):
+        normalised = runs["normalised"].to_numpy()
+        visual = runs["visual_outcome"].to_numpy()
+        budget = len(runs)
+        episode = first_learned(normalised, threshold, window)
+        rows.append(
+            {
+                **dict(zip(KEYS, key, strict=True)),
+                "episodes_before_learned": budget if episode is None else episode,
+                "learned": episode is not None,
+                "budget": budget,
+                "final_normalised": float(normalised[-window:].mean()),
+                "initial_visual_outcome": float(visual[:window].mean()),
+                "final_visual_outcome": float(visual[-window:].mean()),
+                "r_init": float(runs["r_init"].iloc[0]),
+                "r_opt": float(runs["r_opt"].iloc[0]),
+            }
+        )
+    return pd.DataFrame(rows, columns=list(RESULT_COLUMNS))
+
+
+def learning_curves(
+    log: pd.DataFrame, references: pd.DataFrame, window: int
+) -> pd.DataFrame:
+    """Per agent, condition and episode: median and quartiles over seeds of the learning signals.
+
+    Columns: agent, condition, episode, n_seeds, and ``<signal>_median/_q25/_q75`` for
+    signal in ``normalised``, ``normalised_ma`` (trailing mean, window ``window``),
+    ``visual_outcome`` (r_stepV(x_H)) and ``visual_outcome_ma``.
+    """
+    frame = normalised_returns(log, references).sort_values([*KEYS, "episode"])
+    grouped = frame.groupby(KEYS, sort=False)
+    frame["normalised_ma"] = grouped["normalised"].transform(
+        lambda v: trailing_mean(v.to_numpy(), window)
+    )
+    frame["visual_outcome_ma"] = grouped["visual_outcome"].transform(
+        lambda v: trailing_mean(v.to_numpy(), window)
+    )
+    signals = ["normalised", "normalised_ma", "visual_outcome", "visual_outcome_ma"]
+    by_episode = frame.groupby(["agent", "condition", "episode"], sort=True)
+    out = by_episode["seed"].nunique().rename("n_seeds").to_frame()
+    for signal in signals:
+        column = by_episode[signal]
+        out[f"{signal}_median"] = column.median()
+        out[f"{signal}_q25"] = column.quantile(0.25)
+        out[f"{signal}_q75"] = column.quantile(0.75)
+    return out.reset_index()
+
+
+def visual_outcome_summary(log: pd.DataFrame, window: int) -> pd.DataFrame:
+    """The visual task outcome r_stepV(x_H) per learner: first and last ``window`` episodes.
+
+    Comparable across reward conditions (the return is not: visual-haptic adds
+    a haptic term). Columns: agent, condition, seed, initial, final, change.
+    """
+    frame = log.sort_values([*KEYS, "episode"])
+    grouped = frame.groupby(KEYS, sort=True)["visual_outcome"]
+    out = pd.DataFrame(
+        {
+            "initial": grouped.apply(lambda v: float(v.iloc[:window].mean())),
+            "final": grouped.apply(lambda v: float(v.iloc[-window:].mean())),
+        }
+    )
+    out["change"] = out["final"] - out["initial"]
+    return out.reset_index()
+
+
+def optimum_table(optima: Mapping[str, Optimum]) -> pd.DataFrame:
+    """One row per reward condition: the optimum's returns, visual outcome, final state."""
+    rows = []
+    for condition, optimum in optima.items():
+        final = optimum.states[-1]
+        rows.append(
+            {
+                "condition": condition,
+                "nominal_return": optimum.nominal_return,
+                "expected_return": optimum.expected_return,
+                "visual_outcome": optimum.visual_outcome,
+                **{f"final_state_{i}": float(v) for i, v in enumerate(final)},
+                "iterations": len(optimum.history),
+            }
+        )
+    return pd.DataFrame(rows)
+

@@ -1,0 +1,124 @@
+"""'Episodes before learned': hand-made logs with known answers, censoring, R_init."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pandas as pd
+import pytest
+import torch
+
+from pushpath.agents import Learners, evaluate, train_enac
+from pushpath.metrics import (
+    RESULT_COLUMNS,
+    cem_optimum,
+    episodes_before_learned,
+    first_learned,
+    learning_curves,
+    reference_returns,
+    trailing_mean,
+    visual_outcome_summary,
+)
+
+
+def make_log(runs: dict[tuple[str, str, int], list[float]]) -> pd.DataFrame:
+    rows = []
+    for learner, ((agent, condition, seed), returns) in enumerate(runs.items()):
+        for episode, value in enumerate(returns, start=1):
+            rows.append(dict(agent=agent, condition=condition, seed=seed, learner=learner,
+                             episode=episode, update=episode, visual_outcome=value / 20.0,
+                             **{"return": value}))
+    return pd.DataFrame(rows)
+
+
+def references(keys, r_init=0.0, r_opt=10.0) -> pd.DataFrame:
+    return pd.DataFrame([dict(agent=a, condition=c, seed=s, r_init=r_init, r_opt=r_opt)
+                         for a, c, s in keys])
+
+
+def test_trailing_mean_uses_full_windows_only():
+    values = np.array([1.0, 2.0, 3.0, 4.0])
+    np.testing.assert_allclose(trailing_mean(values, 3), [np.nan, np.nan, 2.0, 3.0])
+    assert np.isnan(trailing_mean(values, 5)).all()
+
+
+def test_first_learned_by_hand():
+    # normalised 0, .5, .9, 1, 1 -> trailing means (w=2): -, .25, .7, .95, 1 -> episode 4
+    assert first_learned(np.array([0.0, 0.5, 0.9, 1.0, 1.0]), 0.9, 2) == 4
+    assert first_learned(np.array([0.0, 0.5, 0.9, 1.0, 1.0]), 0.9, 1) == 3
+    assert first_learned(np.array([0.0, 0.5, 0.5]), 0.9, 2) is None
+
+
+def test_episodes_before_learned_with_a_censored_run():
+    runs = {
+        ("nac", "visual", 0): [0, 5, 9, 10, 10, 10],  # normalised = R / 10: learned at 4 (w=2)
+        ("nac", "visual", 1): [0, 2, 3, 4, 5, 6],  # never: censored at the budget, 6
+        ("reinforce", "visual", 0): [10, 10, 0, 0, 0, 0],  # learned at 2, then forgotten
+    }
+    log = make_log(runs)
+    result = episodes_before_learned(log, references(runs), threshold=0.9, window=2)
+    assert list(result.columns) == list(RESULT_COLUMNS)
+    assert len(result) == 3  # the censored run is kept
+    by = result.set_index(["agent", "seed"])
+    assert by.loc[("nac", 0), "episodes_before_learned"] == 4 and by.loc[("nac", 0), "learned"]
+    assert by.loc[("nac", 1), "episodes_before_learned"] == 6
+    assert not by.loc[("nac", 1), "learned"] and by.loc[("nac", 1), "budget"] == 6
+    assert by.loc[("reinforce", 0), "episodes_before_learned"] == 2
+    assert by.loc[("nac", 1), "final_normalised"] == pytest.approx(0.55)
+    assert by.loc[("nac", 0), "final_visual_outcome"] == pytest.approx(0.5)
+    assert by.loc[("nac", 0), "initial_visual_outcome"] == pytest.approx(0.125)
+
+
+def test_normalisation_uses_each_learners_references():
+    runs = {("nac", "visual", 0): [5, 5, 5], ("nac", "visual_haptic", 0): [5, 5, 5]}
+    refs = pd.DataFrame([dict(agent="nac", condition="visual", seed=0, r_init=0.0, r_opt=5.0),
+                         dict(agent="nac", condition="visual_haptic", seed=0, r_init=0.0,
+                              r_opt=10.0)])
+    result = episodes_before_learned(make_log(runs), refs, 0.9, 1).set_index("condition")
+    assert result.loc["visual", "learned"] and not result.loc["visual_haptic", "learned"]
+    assert result.loc["visual_haptic", "final_normalised"] == pytest.approx(0.5)
+
+
+def test_missing_or_degenerate_references_raise():
+    runs = {("nac", "visual", 0): [1, 2, 3]}
+    with pytest.raises(ValueError, match="no R_init"):
+        episodes_before_learned(make_log(runs), references([("nac", "visual", 9)]), 0.9, 1)
+    with pytest.raises(ValueError, match="already optimal"):
+        episodes_before_learned(make_log(runs), references(runs, 1.0, 1.0), 0.9, 1)
+
+
+def test_learning_curves_and_visual_summary():
+    runs = {("nac", "visual", s): [0, 5, 10, 10] for s in range(3)}
+    log = make_log(runs)
+    curves = learning_curves(log, references(runs), window=2)
+    assert len(curves) == 4 and (curves["n_seeds"] == 3).all()
+    np.testing.assert_allclose(curves["normalised_median"], [0, 0.5, 1, 1])
+    np.testing.assert_allclose(curves["normalised_ma_median"], [np.nan, 0.25, 0.75, 1])
+    summary = visual_outcome_summary(log, window=2)
+    np.testing.assert_allclose(summary["change"], [0.5 - 0.125] * 3)
+
+
+def test_reference_returns_on_a_trained_batch(cfg, lqr, rewards):
+    """R_init is the Monte Carlo return of the initial policy; the ceiling is below R_opt."""
+    agent = dataclasses.replace(load_nac(), max_episodes=50)
+    learners = Learners.grid([1, 2], rewards)
+    result = train_enac(lqr, agent, learners)
+    metrics = dataclasses.replace(cfg.metrics, eval_episodes=200, cem_iterations=50)
+    optima = {r.name: cem_optimum(lqr, r.k, agent.gamma, r.end_factor, metrics) for r in rewards}
+    refs = reference_returns(result, lqr, optima, agent.gamma, metrics)
+    expected = evaluate(lqr, result.policy, result.initial_params, learners.reward_weights,
+                        agent.gamma, learners.end_factor, 200, metrics.eval_seed)
+    np.testing.assert_allclose(refs["r_init"], expected.numpy())
+    assert list(refs["condition"]) == list(learners.conditions)
+    assert (refs["r_opt"] > refs["r_init"]).all()
+    assert (refs["r_ceiling"] < refs["r_opt"]).all() and (refs["attainable"] < 1).all()
+    table = episodes_before_learned(result.log, refs, 0.9, 10)
+    assert len(table) == 4 and (table["budget"] == 50).all()
+    assert torch.isfinite(torch.tensor(table["final_normalised"].to_numpy())).all()
+
+
+def load_nac():
+    from pushpath.config import load_config
+
+    return load_config(["agent=nac"]).agent
