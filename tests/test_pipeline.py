@@ -140,3 +140,20 @@ def test_source_hash_follows_only_declared_sources(tmp_path):
     assert source_hash(step, tmp_path) != before  # shared sources always count
     with pytest.raises(PipelineError, match="lists source 'gamma.py'"):
         source_hash(Step("00", "n", config_sections=(), sources=("gamma.py",)), tmp_path)
+
+
+def test_scalar_keys_and_step_overrides_are_fingerprinted(project):
+    from pushpath.config import compose_config, config_hash
+
+    _notebook(project["notebooks_dir"] / "02_nac.ipynb", "x = 1")
+    steps = (Step("02", "02_nac.ipynb", config_sections=("agent", "n_seeds"),
+                  config_overrides=("agent=nac",)),)
+    run = dict(project, steps=steps)
+    assert _statuses(reproduce([], **run)) == ["ran"]
+    assert _statuses(reproduce([], **run)) == ["skipped"]
+    manifest = read_manifest(project["results_dir"], "02")
+    # the agent hashed is the one the notebook composes (nac), not the default (reinforce)
+    assert manifest.fingerprint["config"]["agent"] == config_hash(
+        compose_config(["agent=nac"])["agent"])
+    assert _statuses(reproduce(["n_seeds=3"], **run)) == ["ran"]  # a top-level scalar
+    assert _statuses(reproduce(["n_seeds=3"], **run)) == ["skipped"]

@@ -70,9 +70,20 @@ def source_hash(step: Step, root: Path = SOURCE_DIR) -> str:
     return digest.hexdigest()
 
 
-def fingerprint(step: Step, cfg, notebooks_dir: Path, results_dir: Path) -> dict:
-    """Everything a step's outputs depend on, as hashes."""
+def _config_hash(cfg, key: str) -> str:
+    """Hash of the top-level ``key``: a section as is, a scalar (``n_seeds``) as ``{key: v}``."""
     from ..config import config_hash
+
+    value = cfg[key]
+    return config_hash(value if OmegaConf.is_config(value) else OmegaConf.create({key: value}))
+
+
+def fingerprint(step: Step, cfg, notebooks_dir: Path, results_dir: Path) -> dict:
+    """Everything a step's outputs depend on, as hashes.
+
+    ``cfg`` is the config the step's notebook composes (the user's overrides after
+    ``step.config_overrides``).
+    """
 
     inputs = {}
     for need in step.needs:
@@ -82,7 +93,7 @@ def fingerprint(step: Step, cfg, notebooks_dir: Path, results_dir: Path) -> dict
         inputs.update(manifest.data_outputs())
     return {
         "notebook": file_sha256(notebooks_dir / step.notebook),
-        "config": {key: config_hash(cfg[key]) for key in step.config_sections},
+        "config": {key: _config_hash(cfg, key) for key in step.config_sections},
         "source": source_hash(step),
         "inputs": inputs,
     }
@@ -155,7 +166,9 @@ def reproduce(
     outcomes = []
     for index, step in enumerate(plan, start=1):
         head = f"[{index}/{len(plan)}] {step.name}"
-        prints = fingerprint(step, cfg, notebooks_dir, results_dir)
+        step_cfg = compose_config([*step.config_overrides, *overrides]) if (
+            step.config_overrides) else cfg
+        prints = fingerprint(step, step_cfg, notebooks_dir, results_dir)
         if not force and _is_current(step, prints, results_dir):
             log(f"{head}: skipped (unchanged since its last run)")
             outcomes.append(StepOutcome(step, "skipped", 0.0))

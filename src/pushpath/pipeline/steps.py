@@ -14,9 +14,13 @@ class Step:
     notebook: str
     """File name under notebooks/."""
     config_sections: tuple[str, ...]
-    """Top-level config keys whose values the notebook reads (a change reruns it)."""
+    """Top-level config keys whose values the notebook reads (a change reruns it): sections
+    (``agent``) or scalars (``n_seeds``)."""
     needs: tuple[str, ...] = ()
     """Numbers of the steps whose outputs this one reads."""
+    config_overrides: tuple[str, ...] = ()
+    """Overrides the notebook composes before the user's (e.g. ``agent=nac``); the
+    fingerprint reads ``config_sections`` from that composition."""
     sources: tuple[str, ...] | None = None
     """Modules and subpackages of ``pushpath`` the notebook runs (with their dependencies);
     a change to them reruns the step. None: the whole package. SHARED_SOURCES always count."""
@@ -38,6 +42,13 @@ STEPS: tuple[Step, ...] = (
          sources=("scene", "density")),
     Step("03", "03_rbfn_regression.ipynb", config_sections=("rbfn", "reward", "agent", "grid"),
          needs=("02",), sources=("density", "surrogate", "tasks")),
+    Step("04", "04_reinforce.ipynb",
+         config_sections=("agent", "reward", "task", "rbfn", "profile", "seed", "n_seeds"),
+         needs=("03",), config_overrides=("agent=reinforce",), sources=("agents", "surrogate",
+                                                                        "tasks")),
+    Step("05", "05_nac.ipynb",
+         config_sections=("agent", "reward", "task", "rbfn", "profile", "seed", "n_seeds"),
+         needs=("03",), config_overrides=("agent=nac",), sources=("agents", "surrogate", "tasks")),
 )
 
 
