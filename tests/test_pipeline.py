@@ -147,7 +147,7 @@ def test_scalar_keys_and_step_overrides_are_fingerprinted(project):
 
     _notebook(project["notebooks_dir"] / "02_nac.ipynb", "x = 1")
     steps = (Step("02", "02_nac.ipynb", config_sections=("agent", "n_seeds"),
-                  config_overrides=("agent=nac",)),)
+                  agent="nac"),)
     run = dict(project, steps=steps)
     assert _statuses(reproduce([], **run)) == ["ran"]
     assert _statuses(reproduce([], **run)) == ["skipped"]

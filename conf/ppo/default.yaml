@@ -4,6 +4,7 @@ defaults:
   - _self_
 
 max_episodes: 1000  # decided here: eNAC's budget, the smaller one (comparisons censor at it)
+n_seeds: 5  # decided here: ~10 s per learner on one core; 5 x 2 conditions on 2 workers ~ 1 min
 rollout_episodes: 160  # decided here: n_steps = 160 * 12 = 1920 ~ SB3's 2048, whole episodes, 30 x 64
 batch_size: 64  # SB3 default
 n_epochs: 10  # SB3 default

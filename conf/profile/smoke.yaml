@@ -14,6 +14,7 @@ metrics:
   cem_population: 64
   cem_iterations: 100
 ppo:
+  n_seeds: 1
   max_episodes: 20
   rollout_episodes: 16
 rbfn:

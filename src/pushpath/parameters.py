@@ -4,30 +4,14 @@ from __future__ import annotations
 
 import pandas as pd
 
-from .config import load_config
+from .config import load_config, overrides_for_agent
 from .study import AGENT_TABLES, GRID, REWARD_WEIGHTS
 
 
-def _is_agent_override(override: str) -> bool:
-    key = override.lstrip("+~").split("=", 1)[0]
-    return key == "agent" or key.startswith("agent.")
-
-
 def compose_agents(overrides: list[str]) -> dict[str, object]:
-    """The composed agent config for each of the study's agents.
-
-    The agent the overrides select gets every override; the other agent gets
-    them without the ``agent...`` ones, which target the selected agent only.
-    """
-    selected = load_config(overrides).agent.name
-    agents = {}
-    for name in AGENT_TABLES:
-        if name == selected:
-            agents[name] = load_config(overrides).agent
-        else:
-            rest = [o for o in overrides if not _is_agent_override(o)]
-            agents[name] = load_config([*rest, f"agent={name}"]).agent
-    return agents
+    """The composed agent config for each of the study's agents (see overrides_for_agent)."""
+    return {name: load_config(overrides_for_agent(overrides, name)).agent
+            for name in AGENT_TABLES}
 
 
 def parameter_table(overrides: list[str]) -> pd.DataFrame:

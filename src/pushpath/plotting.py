@@ -59,3 +59,44 @@ def parity(held_out: pd.DataFrame) -> plt.Figure:
         high = max(part.measured.max(), part.predicted.max())
         ax.plot([low, high], [low, high], color="grey", lw=0.8)
     return grid.figure
+
+
+def episodes_before_learned(learned: pd.DataFrame, study_range: tuple[float, float],
+                            order: list[str]) -> plt.Figure:
+    """Episodes before learned per condition: box, seeds as points, censored runs as crosses.
+
+    ``learned``: one row per learner (``label``, ``episodes_before_learned``, ``learned``);
+    the study's reported range is drawn as a band.
+    """
+    fig, ax = plt.subplots(figsize=(8.5, 4.2), layout="constrained")
+    ax.axhspan(*study_range, color="goldenrod", alpha=0.18, lw=0,
+               label=f"study: roughly {study_range[0]:g}-{study_range[1]:g} (slides, approximate)")
+    sns.boxplot(data=learned, x="label", y="episodes_before_learned", order=order, ax=ax,
+                color="white", showfliers=False, width=0.5)
+    done = learned[learned.learned]
+    censored = learned[~learned.learned]
+    sns.stripplot(data=done, x="label", y="episodes_before_learned", order=order, ax=ax,
+                  color="steelblue", size=4, jitter=0.2, label="learned")
+    sns.stripplot(data=censored, x="label", y="episodes_before_learned", order=order, ax=ax,
+                  color="firebrick", marker="X", size=6, jitter=0.2,
+                  label="never learned (censored at the budget)")
+    handles, labels = ax.get_legend_handles_labels()
+    unique = dict(zip(labels, handles, strict=True))
+    ax.legend(unique.values(), unique.keys(), fontsize=8, loc="center left",
+              bbox_to_anchor=(0.0, 0.62))
+    ax.set_xlabel("")
+    ax.set_ylabel("episodes before learned")
+    return fig
+
+
+def learning_curves(curves: pd.DataFrame, signal: str, ylabel: str) -> plt.Figure:
+    """Median and inter-quartile band over seeds of ``signal`` per episode, one line per label."""
+    fig, ax = plt.subplots(figsize=(8.5, 4.2), layout="constrained")
+    for label, part in curves.groupby("label", sort=False):
+        line, = ax.plot(part.episode, part[f"{signal}_median"], lw=1.2, label=label)
+        ax.fill_between(part.episode, part[f"{signal}_q25"], part[f"{signal}_q75"],
+                        color=line.get_color(), alpha=0.15, lw=0)
+    ax.set_xlabel("episode")
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=8)
+    return fig

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gzip
 import io
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,9 +42,16 @@ class Results:
         """Write a DataFrame to ``tables/<name>.csv``."""
         return write_csv_atomic(self.root / "tables" / f"{name}.csv", frame)
 
-    def data(self, frame: Any, name: str) -> Path:
-        """Write the data behind a figure to ``data/<name>.csv``."""
-        return write_csv_atomic(self.root / "data" / f"{name}.csv", frame)
+    def data(self, frame: Any, name: str, compress: bool = False) -> Path:
+        """Write the data behind a figure to ``data/<name>.csv`` (``.csv.gz`` if ``compress``).
+
+        The gzip stream carries no file name or time, so the same table gives the same bytes.
+        """
+        if not compress:
+            return write_csv_atomic(self.root / "data" / f"{name}.csv", frame)
+        text = frame.to_csv(index=False).encode()
+        packed = gzip.compress(text, compresslevel=9, mtime=0)
+        return write_bytes_atomic(self.root / "data" / f"{name}.csv.gz", packed)
 
     def metrics(self, values: dict, name: str) -> Path:
         """Write numbers the results check compares to ``metrics/<name>.json``."""

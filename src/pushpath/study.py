@@ -58,3 +58,8 @@ GRID = {
     "valid_pushes": 380,
 }
 """The density push experiment: P_l = 2..10 mm, theta, alpha = -60..60 deg by 15 deg; 380 kept."""
+
+EPISODES_BEFORE_LEARNED_RANGE = (250.0, 400.0)
+"""The study's "Episode Number before Learned" bars lie roughly in this range. The figure
+itself is not in the text we have (only its two conclusions: NAC a little faster than
+REINFORCE; visual-haptic faster than visual-only), so no per-condition value is claimed."""

@@ -1,7 +1,15 @@
 """Structured configs: schema, validation, and loading from ``conf/``."""
 
 from .fields import ConfigError, doc_of, param, validate
-from .loader import CONF_DIR, REPO_ROOT, compose_config, config_hash, load_config, to_validated
+from .loader import (
+    CONF_DIR,
+    REPO_ROOT,
+    compose_config,
+    config_hash,
+    load_config,
+    overrides_for_agent,
+    to_validated,
+)
 from .schema import (
     GridConfig,
     MetricsConfig,
@@ -29,6 +37,7 @@ __all__ = [
     "config_hash",
     "doc_of",
     "load_config",
+    "overrides_for_agent",
     "param",
     "to_validated",
     "validate",

@@ -19,6 +19,8 @@ class PPOConfig:
 
     max_episodes: int = param("episode budget (H timesteps each), as the agents' max_episodes",
                               ge=1)
+    n_seeds: int = param("PPO learners per condition (fewer than the agents': PPO is ~100x slower)",
+                         ge=1)
     rollout_episodes: int = param("episodes per rollout: n_steps = rollout_episodes * H", ge=1)
     batch_size: int = param("minibatch size, timesteps", ge=2)
     n_epochs: int = param("optimisation epochs per rollout", ge=1)

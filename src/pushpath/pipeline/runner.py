@@ -20,7 +20,7 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 from .. import __version__
-from ..config import REPO_ROOT, compose_config, to_validated
+from ..config import REPO_ROOT, compose_config, overrides_for_agent, to_validated
 from ..io import file_sha256, tree_sha256, write_json_atomic
 from .manifest import Manifest, read_manifest
 from .steps import SHARED_SOURCES, STEPS, Step, with_needs
@@ -81,8 +81,8 @@ def _config_hash(cfg, key: str) -> str:
 def fingerprint(step: Step, cfg, notebooks_dir: Path, results_dir: Path) -> dict:
     """Everything a step's outputs depend on, as hashes.
 
-    ``cfg`` is the config the step's notebook composes (the user's overrides after
-    ``step.config_overrides``).
+    ``cfg`` is the config the step's notebook composes (for an agent's step,
+    ``overrides_for_agent(overrides, step.agent)``).
     """
 
     inputs = {}
@@ -166,8 +166,8 @@ def reproduce(
     outcomes = []
     for index, step in enumerate(plan, start=1):
         head = f"[{index}/{len(plan)}] {step.name}"
-        step_cfg = compose_config([*step.config_overrides, *overrides]) if (
-            step.config_overrides) else cfg
+        step_cfg = compose_config(overrides_for_agent(overrides, step.agent)) if (
+            step.agent) else cfg
         prints = fingerprint(step, step_cfg, notebooks_dir, results_dir)
         if not force and _is_current(step, prints, results_dir):
             log(f"{head}: skipped (unchanged since its last run)")

@@ -18,9 +18,9 @@ class Step:
     (``agent``) or scalars (``n_seeds``)."""
     needs: tuple[str, ...] = ()
     """Numbers of the steps whose outputs this one reads."""
-    config_overrides: tuple[str, ...] = ()
-    """Overrides the notebook composes before the user's (e.g. ``agent=nac``); the
-    fingerprint reads ``config_sections`` from that composition."""
+    agent: str | None = None
+    """The agent the notebook trains (``reinforce``/``nac``): it composes
+    ``overrides_for_agent(overrides, agent)`` and so does the fingerprint."""
     sources: tuple[str, ...] | None = None
     """Modules and subpackages of ``pushpath`` the notebook runs (with their dependencies);
     a change to them reruns the step. None: the whole package. SHARED_SOURCES always count."""
@@ -44,11 +44,17 @@ STEPS: tuple[Step, ...] = (
          needs=("02",), sources=("density", "surrogate", "tasks")),
     Step("04", "04_reinforce.ipynb",
          config_sections=("agent", "reward", "task", "rbfn", "profile", "seed", "n_seeds"),
-         needs=("03",), config_overrides=("agent=reinforce",), sources=("agents", "surrogate",
+         needs=("03",), agent="reinforce", sources=("agents", "surrogate",
                                                                         "tasks")),
     Step("05", "05_nac.ipynb",
          config_sections=("agent", "reward", "task", "rbfn", "profile", "seed", "n_seeds"),
-         needs=("03",), config_overrides=("agent=nac",), sources=("agents", "surrogate", "tasks")),
+         needs=("03",), agent="nac", sources=("agents", "surrogate", "tasks")),
+    Step("06", "06_comparison.ipynb",
+         config_sections=("scene", "sensors", "rbfn", "reward", "agent", "metrics", "ppo",
+                          "profile"),
+         needs=("02", "03"),
+         sources=("comparison.py", "transfer.py", "agents", "metrics", "baselines", "surrogate",
+                  "tasks", "scene", "density")),
 )
 
 
