@@ -5,8 +5,9 @@ from __future__ import annotations
 import pandas as pd
 import pytest
 
-from pushpath.comparison import learned_table, run_comparison, run_ppo
-from pushpath.config import load_config
+from pushpath.comparison import condition_configs, run_comparison, run_ppo
+from pushpath.config import ConfigError, load_config
+from pushpath.metrics.learned import episodes_before_learned
 from pushpath.surrogate import fit_surrogate
 from pushpath.surrogate.synthetic import PK_REF, synthetic_frame
 
@@ -36,7 +37,7 @@ def test_every_agent_and_condition_is_trained_and_referenced(comparison):
 
 
 def test_learned_table_has_one_row_per_learner(comparison):
-    table = learned_table(comparison, threshold=0.9, window=5)
+    table = episodes_before_learned(comparison.log, comparison.references, 0.9, 5)
     assert len(table) == len(comparison.references)
     censored = table[~table.learned]
     assert (censored.episodes_before_learned == censored.budget).all()
@@ -55,3 +56,15 @@ def test_ppo_jobs_give_the_same_numbers_in_any_number_of_processes(surrogate, co
     pd.testing.assert_frame_equal(refs_one, refs_two)
     assert set(one.condition) == {"visual", "visual_haptic"} and set(one.agent) == {"ppo"}
     assert refs_one.r_opt.notna().all()
+
+
+def test_reward_field_overrides_reach_both_conditions():
+    rewards = condition_configs(["reward=visual_haptic", "reward.end_factor=5"])
+    assert {r.name: r.end_factor for r in rewards.values()} == {"visual": 5.0,
+                                                                "visual_haptic": 5.0}
+    assert rewards["visual_haptic"].k == [1.0, 0.01]
+
+
+def test_agents_with_different_returns_are_refused(surrogate):
+    with pytest.raises(ConfigError, match="agent.gamma differs"):
+        run_comparison([*SMOKE, "agent=nac", "agent.gamma=0.9"], surrogate)

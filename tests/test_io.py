@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import hashlib
+
 import pandas as pd
 import pytest
 
@@ -29,4 +31,5 @@ def test_hashes_follow_content(tmp_path):
     assert tree_sha256(tmp_path) == first
     write_text_atomic(tmp_path / "a" / "x.py", "x = 2\n")
     assert tree_sha256(tmp_path) != first
-    assert file_sha256(tmp_path / "a" / "x.py") == file_sha256(tmp_path / "a" / "x.py")
+    path = tmp_path / "a" / "x.py"
+    assert file_sha256(path) == hashlib.sha256(path.read_bytes()).hexdigest()

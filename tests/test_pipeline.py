@@ -157,3 +157,16 @@ def test_scalar_keys_and_step_overrides_are_fingerprinted(project):
         compose_config(["agent=nac"])["agent"])
     assert _statuses(reproduce(["n_seeds=3"], **run)) == ["ran"]  # a top-level scalar
     assert _statuses(reproduce(["n_seeds=3"], **run)) == ["skipped"]
+
+
+def test_outputs_a_step_no_longer_writes_are_removed(project):
+    (project["notebooks_dir"] / "00_table.ipynb").unlink()
+    _notebook(project["notebooks_dir"] / "00_table.ipynb",
+              WRITE_TABLE + '\n(out / "old.csv").write_text("x\\n1\\n")')
+    reproduce([], only="00", **project)
+    old = project["results_dir"] / "tables" / "old.csv"
+    assert old.is_file()
+    _notebook(project["notebooks_dir"] / "00_table.ipynb", WRITE_TABLE)
+    reproduce([], only="00", **project)
+    assert not old.exists()
+    assert (project["results_dir"] / "tables" / "sigma.csv").is_file()

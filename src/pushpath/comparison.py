@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import pandas as pd
 
 from .agents import Learners, TrainingResult, train_enac, train_reinforce
-from .config import load_config, overrides_for_agent
-from .metrics.learned import episodes_before_learned, reference_returns
+from .config import ConfigError, load_config, overrides_for_agent
+from .metrics.learned import reference_returns
 from .metrics.optimum import Optimum, cem_optimum, single_thread
 from .surrogate import RBFNPushTask, Surrogate
 
@@ -39,9 +39,13 @@ class Comparison:
 
 
 def condition_configs(overrides: list[str]) -> dict[str, object]:
-    """The reward config of each condition under the user's overrides."""
-    rest = [o for o in overrides if not o.lstrip("+~").startswith("reward")]
-    return {name: load_config([*rest, f"reward={name}"]).reward for name in CONDITIONS}
+    """The reward config of each condition under the user's overrides.
+
+    A ``reward=<name>`` choice is replaced by each condition in turn; ``reward.<field>``
+    overrides (e.g. ``reward.end_factor=5``) apply to both conditions.
+    """
+    rest = [o for o in overrides if o.lstrip("+~").split("=", 1)[0] != "reward"]
+    return {name: load_config([f"reward={name}", *rest]).reward for name in CONDITIONS}
 
 
 def agent_config(overrides: list[str], agent: str):
@@ -58,6 +62,12 @@ def run_comparison(overrides: list[str], surrogate: Surrogate, progress: bool = 
 
 def _run_comparison(overrides: list[str], surrogate: Surrogate, progress: bool) -> Comparison:
     rewards = condition_configs(overrides)
+    agents = {agent: agent_config(overrides, agent).agent for agent in AGENTS}
+    for key in ("gamma", "horizon"):
+        values = {agent: getattr(cfg, key) for agent, cfg in agents.items()}
+        if len(set(values.values())) > 1:
+            raise ConfigError(f"the comparison normalises both agents against one optimum of one "
+                              f"return, but agent.{key} differs: {values}; set them equal")
     results, tasks, references, logs = {}, {}, [], []
     optima: dict[str, Optimum] = {}
     for agent in AGENTS:
@@ -109,8 +119,3 @@ def run_ppo(overrides: list[str], surrogate: Surrogate, optima: dict[str, Optimu
     references["r_opt"] = references.condition.map(
         {name: optimum.nominal_return for name, optimum in optima.items()})
     return log, references
-
-
-def learned_table(comparison: Comparison, threshold: float, window: int) -> pd.DataFrame:
-    """Episodes before learned per learner at one threshold and window."""
-    return episodes_before_learned(comparison.log, comparison.references, threshold, window)

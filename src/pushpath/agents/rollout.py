@@ -110,13 +110,18 @@ def evaluate(
     episodes: int,
     seed: int = 0,
 ) -> torch.Tensor:
-    """Monte Carlo mean return ``(L,)`` of the stochastic policies ``params (L, P)``."""
+    """Monte Carlo mean return ``(L,)`` of the stochastic policies ``params (L, P)``.
+
+    Every learner sees the same ``episodes`` noise draws (common random numbers), so a
+    learner's value does not depend on which or how many learners are evaluated with it.
+    """
     generator = torch.Generator().manual_seed(seed)
     n = params.shape[0]
-    initial = torch.randn(n, episodes, task.state_dim, generator=generator, dtype=DTYPE)
-    actions = torch.randn(
-        n, episodes, task.horizon, task.action_dim, generator=generator, dtype=DTYPE
-    )
+    initial = torch.randn(episodes, task.state_dim, generator=generator, dtype=DTYPE)
+    actions = torch.randn(episodes, task.horizon, task.action_dim, generator=generator,
+                          dtype=DTYPE)
+    initial = initial.expand(n, *initial.shape)
+    actions = actions.expand(n, *actions.shape)
     result = rollout(task, policy, params, initial, actions, reward_weights, gamma, end_factor)
     return result.returns.mean(dim=1)
 

@@ -10,6 +10,7 @@ keeps them and runs only the rest.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import multiprocessing
 import os
@@ -20,6 +21,7 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from ..config import REPO_ROOT
+from ..io import tree_sha256
 from .dataset import dataset_config_hash, result_row
 from .grid import GridPush, grid_pushes
 
@@ -27,9 +29,13 @@ _worker_scene = None
 
 
 def partial_path_for(cfg) -> Path:
-    """Where the finished pushes of an unfinished run are kept (``$PUSHPATH_CACHE`` or .cache/)."""
+    """Where an unfinished run keeps its pushes (``$PUSHPATH_CACHE`` or .cache/), per config
+    and per scene/density code, so rows made by other code never mix in."""
     root = Path(os.environ.get("PUSHPATH_CACHE", REPO_ROOT / ".cache"))
-    return root / "density" / f"{dataset_config_hash(cfg)[:16]}.partial.jsonl"
+    package = Path(__file__).resolve().parents[1]
+    code = tree_sha256(package / "scene") + tree_sha256(package / "density")
+    key = hashlib.sha256((dataset_config_hash(cfg) + code).encode()).hexdigest()[:16]
+    return root / "density" / f"{key}.partial.jsonl"
 
 
 def _start_worker(scene_cfg, sensors_cfg) -> None:

@@ -161,11 +161,11 @@ def compare(
         "median_a": median_a,
         "ci_low_a": low_a,
         "ci_high_a": high_a,
-        "median_censored_a": bool(la.mean() < 0.5),
+        "median_censored_a": bool(la.mean() <= 0.5),  # half or fewer: a lower bound
         "median_b": median_b,
         "ci_low_b": low_b,
         "ci_high_b": high_b,
-        "median_censored_b": bool(lb.mean() < 0.5),
+        "median_censored_b": bool(lb.mean() <= 0.5),
         "median_difference": diff,
         "difference_ci_low": diff_low,
         "difference_ci_high": diff_high,

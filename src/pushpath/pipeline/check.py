@@ -19,7 +19,7 @@ import pandas as pd
 
 from ..config import REPO_ROOT
 
-CHECKED = ("tables/*.csv", "data/*.csv", "metrics/*.json")
+CHECKED = ("tables/*.csv", "data/*.csv", "data/*.csv.gz", "metrics/*.json")
 """Which result files carry numbers to check (relative to results/)."""
 
 
@@ -165,6 +165,8 @@ def check_results(
         if relative.endswith(".json"):
             drifts += compare_json(relative, json.loads(blob), json.loads(fresh_path.read_text()))
         else:
-            committed = pd.read_csv(io.BytesIO(blob))
-            drifts += compare_tables(relative, committed, pd.read_csv(fresh_path))
+            compression = "gzip" if relative.endswith(".gz") else None
+            committed = pd.read_csv(io.BytesIO(blob), compression=compression)
+            fresh = pd.read_csv(fresh_path, compression=compression)
+            drifts += compare_tables(relative, committed, fresh)
     return drifts

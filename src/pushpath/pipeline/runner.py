@@ -179,7 +179,10 @@ def reproduce(
         start = time.perf_counter()
         _execute(step, overrides, notebooks_dir, staging)
         wall_s = time.perf_counter() - start
+        previous = read_manifest(results_dir, step.number)
         outputs = _promote(staging, results_dir)
+        for relative in set(previous.outputs if previous else ()) - set(outputs):
+            (results_dir / relative).unlink(missing_ok=True)  # no longer written by the step
         shutil.rmtree(staging, ignore_errors=True)
         manifest = Manifest(
             step=step.number,

@@ -98,17 +98,20 @@ def search_rbfn(
     ridges,
     seed: int,
     n_scored: int | None = None,
+    finetune_epochs: int = 0,
 ) -> Search:
     """Grid search of (n_centres, beta, ridge) by held-out RMSE, on the given folds.
 
-    Only the first ``n_scored`` rows (default: all) are ever held out and scored.
+    Only the first ``n_scored`` rows (default: all) are ever held out and scored. Each
+    candidate is fitted as the final model will be (``finetune_epochs`` included).
     """
     n_scored = len(x) if n_scored is None else n_scored
     y = y.reshape(len(x), -1)
     rows = []
     for n_centres, beta, ridge in itertools.product(centre_counts, betas, ridges):
         hyper = RBFNHyper(int(n_centres), float(beta), float(ridge))
-        predicted = out_of_fold(rbfn_predictor(hyper, low, high, seed), x, y, splits)[:n_scored]
+        predict = rbfn_predictor(hyper, low, high, seed, finetune_epochs)
+        predicted = out_of_fold(predict, x, y, splits)[:n_scored]
         rmse = np.sqrt(((predicted - y[:n_scored]) ** 2).mean(0)).mean()
         rows.append(
             dict(n_centres=hyper.n_centres, beta=hyper.beta, ridge=hyper.ridge, cv_rmse=float(rmse))

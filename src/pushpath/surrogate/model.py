@@ -226,4 +226,5 @@ def search_rbfn_anchored(x, y, x_anchor, y_anchor, splits, low, high, rbfn_cfg) 
         rbfn_cfg.ridges,
         rbfn_cfg.fit_seed,
         n_scored=n,
+        finetune_epochs=rbfn_cfg.finetune_epochs,
     )
