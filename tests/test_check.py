@@ -38,6 +38,10 @@ def test_json_drift_and_missing_keys():
     assert {d.where for d in drifts} == {"median.nac", "n"}
 
 
+def test_wall_times_are_not_compared():
+    assert compare_json("metrics/m.json", {"train_seconds": 1.6}, {"train_seconds": 9.0}) == []
+
+
 def test_check_against_a_commit(tmp_path):
     def git(*args):
         subprocess.run(["git", *args], cwd=tmp_path, check=True, capture_output=True)

@@ -36,6 +36,7 @@ class Tolerance:
 
 TOLERANCES: tuple[Tolerance, ...] = (
     Tolerance("tables/parameters.csv", "*", 0.0, 0.0, "config values: exact"),
+    Tolerance("metrics/*.json", "*seconds*", math.inf, math.inf, "wall time: not a result"),
     Tolerance("*", "*", 1e-9, 1e-12, "deterministic pipeline: float round-off only"),
 )
 
