@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import pandas as pd
 
 from .agents import Learners, TrainingResult, train_enac, train_reinforce
-from .config import ConfigError, load_config, overrides_for_agent
+from .config import ConfigError, load_config, overrides_for_agent, overrides_for_reward
 from .metrics.learned import reference_returns
 from .metrics.optimum import Optimum, cem_optimum, single_thread
 from .surrogate import RBFNPushTask, Surrogate
@@ -39,13 +39,9 @@ class Comparison:
 
 
 def condition_configs(overrides: list[str]) -> dict[str, object]:
-    """The reward config of each condition under the user's overrides.
-
-    A ``reward=<name>`` choice is replaced by each condition in turn; ``reward.<field>``
-    overrides (e.g. ``reward.end_factor=5``) apply to both conditions.
-    """
-    rest = [o for o in overrides if o.lstrip("+~").split("=", 1)[0] != "reward"]
-    return {name: load_config([f"reward={name}", *rest]).reward for name in CONDITIONS}
+    """The reward config of each condition under the user's overrides (overrides_for_reward)."""
+    return {name: load_config(overrides_for_reward(overrides, name)).reward
+            for name in CONDITIONS}
 
 
 def agent_config(overrides: list[str], agent: str):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-from .config import load_config, overrides_for_agent
+from .config import load_config, overrides_for_agent, overrides_for_reward
 from .study import AGENT_TABLES, GRID, REWARD_WEIGHTS
 
 
@@ -33,9 +33,8 @@ def parameter_table(overrides: list[str]) -> pd.DataFrame:
                     composed=composed,
                 )
             )
-    rest = [o for o in overrides if not o.lstrip("+~").startswith("reward")]
     for reward, weights in REWARD_WEIGHTS.items():
-        cfg = load_config([*rest, f"reward={reward}"])
+        cfg = load_config(overrides_for_reward(overrides, reward))
         for index, weight in enumerate(weights):
             rows.append(
                 dict(

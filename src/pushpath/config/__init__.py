@@ -8,6 +8,7 @@ from .loader import (
     config_hash,
     load_config,
     overrides_for_agent,
+    overrides_for_reward,
     to_validated,
 )
 from .schema import (
@@ -38,6 +39,7 @@ __all__ = [
     "doc_of",
     "load_config",
     "overrides_for_agent",
+    "overrides_for_reward",
     "param",
     "to_validated",
     "validate",

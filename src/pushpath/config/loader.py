@@ -105,6 +105,16 @@ def config_hash(section: Any) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
+def overrides_for_reward(overrides: list[str] | tuple[str, ...], reward: str) -> list[str]:
+    """The overrides to compose for one reward condition (``visual``, ``visual_haptic``).
+
+    A ``reward=<name>`` choice is replaced by ``reward``; ``reward.<field>`` overrides
+    (e.g. ``reward.end_factor=5``) apply to every condition.
+    """
+    rest = [o for o in overrides if o.lstrip("+~").split("=", 1)[0] != "reward"]
+    return [f"reward={reward}", *rest]
+
+
 def _targets_agent(override: str) -> bool:
     key = override.lstrip("+~").split("=", 1)[0]
     return key == "agent" or key.startswith("agent.")
