@@ -31,6 +31,7 @@ reproduce: $(STAMP)
 # pytest exits 5 when it collected no test: make fails on any non-zero exit, so that fails too.
 test: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks notebooks
+	$(BIN)/ruff format --check src tests benchmarks notebooks
 	$(BIN)/python -m pytest
 
 check: $(STAMP)
@@ -38,7 +39,7 @@ check: $(STAMP)
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks notebooks
-	$(BIN)/ruff format --check src tests benchmarks
+	$(BIN)/ruff format --check src tests benchmarks notebooks
 
 # Re-pin every package (with hashes) from requirements.in; needs a working .venv for pip-tools.
 lock: $(STAMP)

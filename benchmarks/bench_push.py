@@ -51,18 +51,22 @@ def main() -> None:
     scene.close()
 
     print(f"{len(results)} pushes in {push_s:.2f} s, {steps.mean():.0f} steps each on average")
-    print(json.dumps({
-        "pushes_per_s": round(len(results) / push_s, 1),
-        "apriltag_ms_per_frame": round(tag_ms, 1),
-        "n_pushes": len(results),
-        "n_valid": int(sum(r.valid for r in results)),
-        "yaw_min_deg": round(float(yaw.min()), 2),
-        "yaw_max_deg": round(float(yaw.max()), 2),
-        "mean_steps_per_push": round(float(steps.mean()), 1),
-        "timestep_s": cfg.scene.physics.timestep_s,
-        "build_s": round(build_s, 3),
-        "tag_detected": f"{detected}/{frames}",
-    }))
+    print(
+        json.dumps(
+            {
+                "pushes_per_s": round(len(results) / push_s, 1),
+                "apriltag_ms_per_frame": round(tag_ms, 1),
+                "n_pushes": len(results),
+                "n_valid": int(sum(r.valid for r in results)),
+                "yaw_min_deg": round(float(yaw.min()), 2),
+                "yaw_max_deg": round(float(yaw.max()), 2),
+                "mean_steps_per_push": round(float(steps.mean()), 1),
+                "timestep_s": cfg.scene.physics.timestep_s,
+                "build_s": round(build_s, 3),
+                "tag_detected": f"{detected}/{frames}",
+            }
+        )
+    )
 
 
 if __name__ == "__main__":

@@ -62,16 +62,20 @@ def main() -> None:
     single = batched_steps_per_s(task, 1, 200)
     env = SurrogatePushEnv.from_config(surrogate, cfg)
     env_rate = env_steps_per_s(env, 200)
-    print(json.dumps({
-        "surrogate": source,
-        "centres": {name: int(m.centres.shape[0]) for name, m in surrogate.models.items()},
-        "batch": BATCH,
-        "steps_per_s": round(batched),
-        "batch1_steps_per_s": round(single),
-        "batched_over_batch1": round(batched / single, 1),
-        "env_steps_per_s": round(env_rate),
-        "threads": torch.get_num_threads(),
-    }))
+    print(
+        json.dumps(
+            {
+                "surrogate": source,
+                "centres": {name: int(m.centres.shape[0]) for name, m in surrogate.models.items()},
+                "batch": BATCH,
+                "steps_per_s": round(batched),
+                "batch1_steps_per_s": round(single),
+                "batched_over_batch1": round(batched / single, 1),
+                "env_steps_per_s": round(env_rate),
+                "threads": torch.get_num_threads(),
+            }
+        )
+    )
 
 
 if __name__ == "__main__":

@@ -27,8 +27,9 @@ def comparison(surrogate):
 def test_every_agent_and_condition_is_trained_and_referenced(comparison):
     cfg = load_config(SMOKE)
     keys = comparison.log.groupby(["agent", "condition"]).seed.nunique()
-    assert keys.to_dict() == {(a, c): cfg.n_seeds for a in ("nac", "reinforce")
-                              for c in ("visual", "visual_haptic")}
+    assert keys.to_dict() == {
+        (a, c): cfg.n_seeds for a in ("nac", "reinforce") for c in ("visual", "visual_haptic")
+    }
     assert len(comparison.log) == 4 * cfg.n_seeds * cfg.agent.max_episodes
     refs = comparison.references
     assert len(refs) == 4 * cfg.n_seeds
@@ -60,8 +61,7 @@ def test_ppo_jobs_give_the_same_numbers_in_any_number_of_processes(surrogate, co
 
 def test_reward_field_overrides_reach_both_conditions():
     rewards = condition_configs(["reward=visual_haptic", "reward.end_factor=5"])
-    assert {r.name: r.end_factor for r in rewards.values()} == {"visual": 5.0,
-                                                                "visual_haptic": 5.0}
+    assert {r.name: r.end_factor for r in rewards.values()} == {"visual": 5.0, "visual_haptic": 5.0}
     assert rewards["visual_haptic"].k == [1.0, 0.01]
 
 

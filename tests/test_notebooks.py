@@ -38,7 +38,7 @@ def test_notebook_is_stored_clean_and_parameterised(path):
         assert isinstance(node, ast.AnnAssign), "the parameters cell only assigns parameters"
         assigned[node.target.id] = ast.literal_eval(node.value)
     assert assigned.get("overrides") == [], "parameters cell holds `overrides: list = []`"
-    assert set(assigned) <= {"overrides", "results_dir"}
+    assert set(assigned) <= {"overrides", "results_dir", "inputs_dir"}
     assert nb.metadata["kernelspec"]["name"] == "pushpath"
 
 

@@ -21,7 +21,7 @@ out.mkdir(parents=True, exist_ok=True)
 
 READ_TABLE_THEN_FAIL = """
 from pathlib import Path
-sigma = float((Path(results_dir).parent.parent / "tables" / "sigma.csv").read_text().split()[1])
+sigma = float((Path(inputs_dir) / "tables" / "sigma.csv").read_text().split()[1])
 raise RuntimeError(f"deliberate failure after reading sigma={sigma}")
 """
 
@@ -33,7 +33,9 @@ def _notebook(path, body):
         "display_name": "pushpath",
         "language": "python",
     }
-    params = nbformat.v4.new_code_cell('overrides: list = []\nresults_dir: str = ""')
+    params = nbformat.v4.new_code_cell(
+        'overrides: list = []\nresults_dir: str = ""\ninputs_dir: str = ""'
+    )
     params.metadata["tags"] = ["parameters"]
     nb.cells = [params, nbformat.v4.new_code_cell(body)]
     nbformat.write(nb, path)
@@ -125,8 +127,15 @@ def test_unknown_step_is_named(project):
 def test_source_hash_follows_only_declared_sources(tmp_path):
     from pushpath.pipeline.runner import source_hash
 
-    for name in ("__init__.py", "io.py", "results.py", "plotting.py", "study.py", "alpha.py",
-                 "beta.py"):
+    for name in (
+        "__init__.py",
+        "files.py",
+        "results.py",
+        "plotting.py",
+        "study.py",
+        "alpha.py",
+        "beta.py",
+    ):
         (tmp_path / name).write_text(f"# {name}\n")
     (tmp_path / "config").mkdir()
     (tmp_path / "config" / "x.py").write_text("x = 1\n")
@@ -146,23 +155,25 @@ def test_scalar_keys_and_step_overrides_are_fingerprinted(project):
     from pushpath.config import compose_config, config_hash
 
     _notebook(project["notebooks_dir"] / "02_nac.ipynb", "x = 1")
-    steps = (Step("02", "02_nac.ipynb", config_sections=("agent", "n_seeds"),
-                  agent="nac"),)
+    steps = (Step("02", "02_nac.ipynb", config_sections=("agent", "n_seeds"), agent="nac"),)
     run = dict(project, steps=steps)
     assert _statuses(reproduce([], **run)) == ["ran"]
     assert _statuses(reproduce([], **run)) == ["skipped"]
     manifest = read_manifest(project["results_dir"], "02")
     # the agent hashed is the one the notebook composes (nac), not the default (reinforce)
     assert manifest.fingerprint["config"]["agent"] == config_hash(
-        compose_config(["agent=nac"])["agent"])
+        compose_config(["agent=nac"])["agent"]
+    )
     assert _statuses(reproduce(["n_seeds=3"], **run)) == ["ran"]  # a top-level scalar
     assert _statuses(reproduce(["n_seeds=3"], **run)) == ["skipped"]
 
 
 def test_outputs_a_step_no_longer_writes_are_removed(project):
     (project["notebooks_dir"] / "00_table.ipynb").unlink()
-    _notebook(project["notebooks_dir"] / "00_table.ipynb",
-              WRITE_TABLE + '\n(out / "old.csv").write_text("x\\n1\\n")')
+    _notebook(
+        project["notebooks_dir"] / "00_table.ipynb",
+        WRITE_TABLE + '\n(out / "old.csv").write_text("x\\n1\\n")',
+    )
     reproduce([], only="00", **project)
     old = project["results_dir"] / "tables" / "old.csv"
     assert old.is_file()

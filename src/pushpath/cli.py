@@ -69,8 +69,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="train n_seeds learners (Hydra app: overrides, -m sweeps, hydra/launcher=...)",
         add_help=False,
     )
-    train.add_argument("overrides", nargs=argparse.REMAINDER,
-                       help="Hydra overrides and flags, e.g. -m agent=reinforce,nac")
+    train.add_argument(
+        "overrides",
+        nargs=argparse.REMAINDER,
+        help="Hydra overrides and flags, e.g. -m agent=reinforce,nac",
+    )
     train.set_defaults(func=_train)
 
     config = sub.add_parser("config", help="print the composed, validated config")

@@ -40,8 +40,7 @@ class Comparison:
 
 def condition_configs(overrides: list[str]) -> dict[str, object]:
     """The reward config of each condition under the user's overrides (overrides_for_reward)."""
-    return {name: load_config(overrides_for_reward(overrides, name)).reward
-            for name in CONDITIONS}
+    return {name: load_config(overrides_for_reward(overrides, name)).reward for name in CONDITIONS}
 
 
 def agent_config(overrides: list[str], agent: str):
@@ -49,8 +48,9 @@ def agent_config(overrides: list[str], agent: str):
     return load_config(overrides_for_agent(overrides, agent))
 
 
-def run_comparison(overrides: list[str], surrogate: Surrogate, progress: bool = False
-                   ) -> Comparison:
+def run_comparison(
+    overrides: list[str], surrogate: Surrogate, progress: bool = False
+) -> Comparison:
     """Train both agents under both conditions, find the optima, compute R_init and R_opt."""
     with single_thread():  # small tensors: a second thread only adds contention
         return _run_comparison(overrides, surrogate, progress)
@@ -62,8 +62,10 @@ def _run_comparison(overrides: list[str], surrogate: Surrogate, progress: bool) 
     for key in ("gamma", "horizon"):
         values = {agent: getattr(cfg, key) for agent, cfg in agents.items()}
         if len(set(values.values())) > 1:
-            raise ConfigError(f"the comparison normalises both agents against one optimum of one "
-                              f"return, but agent.{key} differs: {values}; set them equal")
+            raise ConfigError(
+                f"the comparison normalises both agents against one optimum of one "
+                f"return, but agent.{key} differs: {values}; set them equal"
+            )
     results, tasks, references, logs = {}, {}, [], []
     optima: dict[str, Optimum] = {}
     for agent in AGENTS:
@@ -72,17 +74,22 @@ def _run_comparison(overrides: list[str], surrogate: Surrogate, progress: bool) 
         tasks[agent] = task
         if not optima:
             for name, reward in rewards.items():
-                optima[name] = cem_optimum(task, reward.k, cfg.agent.gamma, reward.end_factor,
-                                           cfg.metrics)
-        learners = Learners.grid([cfg.seed + i for i in range(cfg.n_seeds)],
-                                 list(rewards.values()))
+                optima[name] = cem_optimum(
+                    task, reward.k, cfg.agent.gamma, reward.end_factor, cfg.metrics
+                )
+        learners = Learners.grid([cfg.seed + i for i in range(cfg.n_seeds)], list(rewards.values()))
         trainer = train_reinforce if agent == "reinforce" else train_enac
         result = trainer(task, cfg.agent, learners, progress=progress)
         results[agent] = result
         logs.append(result.log)
         references.append(reference_returns(result, task, optima, cfg.agent.gamma, cfg.metrics))
-    return Comparison(results, optima, pd.concat(logs, ignore_index=True),
-                      pd.concat(references, ignore_index=True), tasks)
+    return Comparison(
+        results,
+        optima,
+        pd.concat(logs, ignore_index=True),
+        pd.concat(references, ignore_index=True),
+        tasks,
+    )
 
 
 def _ppo_job(overrides: list[str], surrogate: Surrogate, condition: str, seed: int):
@@ -91,12 +98,20 @@ def _ppo_job(overrides: list[str], surrogate: Surrogate, condition: str, seed: i
     cfg = agent_config(overrides, "nac")  # the study's gamma (0.8) and H (12), as the agents'
     task = RBFNPushTask.from_config(surrogate, cfg)
     reward = condition_configs(overrides)[condition]
-    return train_ppo(task, reward, cfg.agent.gamma, cfg.ppo, [seed], cfg.metrics.eval_episodes,
-                     cfg.metrics.eval_seed)
+    return train_ppo(
+        task,
+        reward,
+        cfg.agent.gamma,
+        cfg.ppo,
+        [seed],
+        cfg.metrics.eval_episodes,
+        cfg.metrics.eval_seed,
+    )
 
 
-def run_ppo(overrides: list[str], surrogate: Surrogate, optima: dict[str, Optimum],
-            n_jobs: int = 0) -> tuple[pd.DataFrame, pd.DataFrame]:
+def run_ppo(
+    overrides: list[str], surrogate: Surrogate, optima: dict[str, Optimum], n_jobs: int = 0
+) -> tuple[pd.DataFrame, pd.DataFrame]:
     """PPO learners (``ppo.n_seeds`` per condition), one process per job (joblib).
 
     Returns the tidy log and the references (R_init of each initial PPO policy, R_opt
@@ -113,5 +128,6 @@ def run_ppo(overrides: list[str], surrogate: Surrogate, optima: dict[str, Optimu
     log = pd.concat([run.log for run in runs], ignore_index=True)
     references = pd.concat([run.initial_returns for run in runs], ignore_index=True)
     references["r_opt"] = references.condition.map(
-        {name: optimum.nominal_return for name, optimum in optima.items()})
+        {name: optimum.nominal_return for name, optimum in optima.items()}
+    )
     return log, references

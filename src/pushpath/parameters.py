@@ -10,8 +10,7 @@ from .study import AGENT_TABLES, GRID, REWARD_WEIGHTS
 
 def compose_agents(overrides: list[str]) -> dict[str, object]:
     """The composed agent config for each of the study's agents (see overrides_for_agent)."""
-    return {name: load_config(overrides_for_agent(overrides, name)).agent
-            for name in AGENT_TABLES}
+    return {name: load_config(overrides_for_agent(overrides, name)).agent for name in AGENT_TABLES}
 
 
 def parameter_table(overrides: list[str]) -> pd.DataFrame:

@@ -15,8 +15,14 @@ def _limits(values: pd.Series, diverging: bool) -> tuple[float, float]:
     return low, high
 
 
-def direction_maps(data: pd.DataFrame, value: str, panel: str, label: str, cmap: str,
-                   extrapolated: str | None = None) -> plt.Figure:
+def direction_maps(
+    data: pd.DataFrame,
+    value: str,
+    panel: str,
+    label: str,
+    cmap: str,
+    extrapolated: str | None = None,
+) -> plt.Figure:
     """One heat map of ``value`` over (theta_deg, alpha_deg) per distinct ``panel`` value.
 
     A shared colour scale (from the non-extrapolated panels; centred on 0 for the
@@ -25,25 +31,43 @@ def direction_maps(data: pd.DataFrame, value: str, panel: str, label: str, cmap:
     panels = sorted(data[panel].unique())
     columns = len(panels) if len(panels) <= 5 else 4
     rows = -(-len(panels) // columns)
-    fig, axes = plt.subplots(rows, columns, figsize=(3.3 * columns, 2.9 * rows), squeeze=False,
-                             sharex=True, sharey=True, layout="constrained")
+    fig, axes = plt.subplots(
+        rows,
+        columns,
+        figsize=(3.3 * columns, 2.9 * rows),
+        squeeze=False,
+        sharex=True,
+        sharey=True,
+        layout="constrained",
+    )
     inside = data if extrapolated is None else data[~data[extrapolated].astype(bool)]
     vmin, vmax = _limits(inside[value].dropna(), diverging=cmap == "vlag")
     mesh = None
     for index, (ax, key) in enumerate(zip(axes.flat, panels, strict=False)):
         part = data[data[panel] == key]
-        image = part.pivot_table(index="alpha_deg", columns="theta_deg", values=value,
-                                 aggfunc="mean", dropna=False)
-        mesh = ax.pcolormesh(image.columns, image.index, image.values, cmap=cmap, vmin=vmin,
-                             vmax=vmax, shading="nearest")
+        image = part.pivot_table(
+            index="alpha_deg", columns="theta_deg", values=value, aggfunc="mean", dropna=False
+        )
+        mesh = ax.pcolormesh(
+            image.columns,
+            image.index,
+            image.values,
+            cmap=cmap,
+            vmin=vmin,
+            vmax=vmax,
+            shading="nearest",
+        )
         beyond = extrapolated is not None and bool(part[extrapolated].iloc[0])
-        ax.set_title(f"{panel} = {key:g}" + (" (extrapolation)" if beyond else ""), fontsize=9,
-                     color="firebrick" if beyond else "black")
+        ax.set_title(
+            f"{panel} = {key:g}" + (" (extrapolation)" if beyond else ""),
+            fontsize=9,
+            color="firebrick" if beyond else "black",
+        )
         if index // columns == rows - 1 or index + columns >= len(panels):
             ax.set_xlabel("theta (deg)")
         if index % columns == 0:
             ax.set_ylabel("alpha (deg)")
-    for ax in axes.flat[len(panels):]:
+    for ax in axes.flat[len(panels) :]:
         ax.axis("off")
     fig.colorbar(mesh, ax=axes, label=label, shrink=0.9)
     return fig
@@ -51,8 +75,16 @@ def direction_maps(data: pd.DataFrame, value: str, panel: str, label: str, cmap:
 
 def parity(held_out: pd.DataFrame) -> plt.Figure:
     """Held-out predicted against measured, one panel per output, with the identity line."""
-    grid = sns.relplot(data=held_out, x="measured", y="predicted", col="output", col_wrap=3,
-                       height=2.6, s=8, facet_kws={"sharex": False, "sharey": False})
+    grid = sns.relplot(
+        data=held_out,
+        x="measured",
+        y="predicted",
+        col="output",
+        col_wrap=3,
+        height=2.6,
+        s=8,
+        facet_kws={"sharex": False, "sharey": False},
+    )
     for ax, output in zip(grid.axes.flat, grid.col_names, strict=True):
         part = held_out[held_out.output == output]
         low = min(part.measured.min(), part.predicted.min())
@@ -61,29 +93,62 @@ def parity(held_out: pd.DataFrame) -> plt.Figure:
     return grid.figure
 
 
-def episodes_before_learned(learned: pd.DataFrame, study_range: tuple[float, float],
-                            order: list[str]) -> plt.Figure:
+def episodes_before_learned(
+    learned: pd.DataFrame, study_range: tuple[float, float], order: list[str]
+) -> plt.Figure:
     """Episodes before learned per condition: box, seeds as points, censored runs as crosses.
 
     ``learned``: one row per learner (``label``, ``episodes_before_learned``, ``learned``);
     the study's reported range is drawn as a band.
     """
     fig, ax = plt.subplots(figsize=(8.5, 4.2), layout="constrained")
-    ax.axhspan(*study_range, color="goldenrod", alpha=0.18, lw=0,
-               label=f"study: roughly {study_range[0]:g}-{study_range[1]:g} (slides, approximate)")
-    sns.boxplot(data=learned, x="label", y="episodes_before_learned", order=order, ax=ax,
-                color="white", showfliers=False, width=0.5)
+    ax.axhspan(
+        *study_range,
+        color="goldenrod",
+        alpha=0.18,
+        lw=0,
+        label=f"study: roughly {study_range[0]:g}-{study_range[1]:g} (slides, approximate)",
+    )
+    sns.boxplot(
+        data=learned,
+        x="label",
+        y="episodes_before_learned",
+        order=order,
+        ax=ax,
+        color="white",
+        showfliers=False,
+        width=0.5,
+    )
     done = learned[learned.learned]
     censored = learned[~learned.learned]
-    sns.stripplot(data=done, x="label", y="episodes_before_learned", order=order, ax=ax,
-                  color="steelblue", size=4, jitter=0.2, label="learned")
-    sns.stripplot(data=censored, x="label", y="episodes_before_learned", order=order, ax=ax,
-                  color="firebrick", marker="X", size=6, jitter=0.2,
-                  label="never learned (censored at the budget)")
+    sns.stripplot(
+        data=done,
+        x="label",
+        y="episodes_before_learned",
+        order=order,
+        ax=ax,
+        color="steelblue",
+        size=4,
+        jitter=0.2,
+        label="learned",
+    )
+    sns.stripplot(
+        data=censored,
+        x="label",
+        y="episodes_before_learned",
+        order=order,
+        ax=ax,
+        color="firebrick",
+        marker="X",
+        size=6,
+        jitter=0.2,
+        label="never learned (censored at the budget)",
+    )
     handles, labels = ax.get_legend_handles_labels()
     unique = dict(zip(labels, handles, strict=True))
-    ax.legend(unique.values(), unique.keys(), fontsize=8, loc="center left",
-              bbox_to_anchor=(0.0, 0.62))
+    ax.legend(
+        unique.values(), unique.keys(), fontsize=8, loc="center left", bbox_to_anchor=(0.0, 0.62)
+    )
     ax.set_xlabel("")
     ax.set_ylabel("episodes before learned")
     return fig
@@ -93,9 +158,15 @@ def learning_curves(curves: pd.DataFrame, signal: str, ylabel: str) -> plt.Figur
     """Median and inter-quartile band over seeds of ``signal`` per episode, one line per label."""
     fig, ax = plt.subplots(figsize=(8.5, 4.2), layout="constrained")
     for label, part in curves.groupby("label", sort=False):
-        line, = ax.plot(part.episode, part[f"{signal}_median"], lw=1.2, label=label)
-        ax.fill_between(part.episode, part[f"{signal}_q25"], part[f"{signal}_q75"],
-                        color=line.get_color(), alpha=0.15, lw=0)
+        (line,) = ax.plot(part.episode, part[f"{signal}_median"], lw=1.2, label=label)
+        ax.fill_between(
+            part.episode,
+            part[f"{signal}_q25"],
+            part[f"{signal}_q75"],
+            color=line.get_color(),
+            alpha=0.15,
+            lw=0,
+        )
     ax.set_xlabel("episode")
     ax.set_ylabel(ylabel)
     ax.legend(fontsize=8)

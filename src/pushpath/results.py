@@ -9,34 +9,30 @@ from pathlib import Path
 from typing import Any
 
 from .config import REPO_ROOT
-from .io import write_bytes_atomic, write_csv_atomic, write_json_atomic
+from .files import write_bytes_atomic, write_csv_atomic, write_json_atomic
 
 
 @dataclass(frozen=True)
 class Results:
-    """A results folder; the pipeline points notebooks at a staging copy of it."""
+    """Where a notebook writes (``root``) and where it reads earlier steps' outputs (``inputs``).
+
+    The pipeline runs a step with ``root`` = a staging folder and ``inputs`` = the results
+    folder the earlier steps were promoted to; both are passed explicitly.
+    """
 
     root: Path
+    inputs: Path
 
     @classmethod
-    def at(cls, results_dir: str | Path = "") -> Results:
-        """``results_dir`` or, when empty, the repo's ``results/``."""
-        return cls(Path(results_dir) if str(results_dir) else REPO_ROOT / "results")
-
-    @property
-    def promoted_root(self) -> Path:
-        """Where earlier steps' outputs are: ``results/`` itself, also when writing to staging.
-
-        The pipeline runs a step with ``results_dir = <results>/.staging/<NN>-<pid>``; its
-        inputs (earlier steps' outputs) were promoted to ``<results>``.
-        """
-        if self.root.parent.name == ".staging":
-            return self.root.parent.parent
-        return self.root
+    def at(cls, results_dir: str | Path = "", inputs_dir: str | Path = "") -> Results:
+        """Write to ``results_dir``, read from ``inputs_dir`` (empty: the repo's ``results/``)."""
+        committed = REPO_ROOT / "results"
+        root = Path(results_dir) if str(results_dir) else committed
+        return cls(root, Path(inputs_dir) if str(inputs_dir) else committed)
 
     def input(self, *parts: str) -> Path:
         """Path of an earlier step's output, e.g. ``input("data")``."""
-        return self.promoted_root.joinpath(*parts)
+        return self.inputs.joinpath(*parts)
 
     def table(self, frame: Any, name: str) -> Path:
         """Write a DataFrame to ``tables/<name>.csv``."""

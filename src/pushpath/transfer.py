@@ -68,8 +68,9 @@ def best_straight_push(frame: pd.DataFrame, desired_rotation: Sequence[float]) -
     ].mean()
     means["r_stepV"] = means[list(VISUAL)].to_numpy() @ desired
     best = means.loc[means["r_stepV"].idxmax()]
-    return {key: float(best[key]) for key in ("theta_deg", "alpha_deg", "length_mm",
-                                               *VISUAL, "r_stepV")}
+    return {
+        key: float(best[key]) for key in ("theta_deg", "alpha_deg", "length_mm", *VISUAL, "r_stepV")
+    }
 
 
 def transfer_table(

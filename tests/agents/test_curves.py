@@ -35,8 +35,16 @@ def synthetic_log(values: dict[tuple[str, int], list[float]]) -> pd.DataFrame:
     rows = []
     for learner, ((condition, seed), returns) in enumerate(values.items()):
         for episode, value in enumerate(returns, start=1):
-            rows.append({"condition": condition, "seed": seed, "learner": learner,
-                         "episode": episode, "return": value, "visual_outcome": value / 10})
+            rows.append(
+                {
+                    "condition": condition,
+                    "seed": seed,
+                    "learner": learner,
+                    "episode": episode,
+                    "return": value,
+                    "visual_outcome": value / 10,
+                }
+            )
     return pd.DataFrame(rows)
 
 
@@ -57,13 +65,18 @@ def test_moving_average_stays_within_each_learner():
 
 
 def test_learning_curves_mean_and_band_over_seeds():
-    log = synthetic_log({
-        ("visual", 0): [1.0, 3.0], ("visual", 1): [3.0, 5.0], ("visual", 2): [5.0, 10.0],
-        ("visual_haptic", 0): [0.0, 0.0],
-    })
+    log = synthetic_log(
+        {
+            ("visual", 0): [1.0, 3.0],
+            ("visual", 1): [3.0, 5.0],
+            ("visual", 2): [5.0, 10.0],
+            ("visual_haptic", 0): [0.0, 0.0],
+        }
+    )
     curves = learning_curves(log, window=1)
-    row = curves[(curves.condition == "visual") & (curves.metric == "return")
-                 & (curves.episode == 2)].iloc[0]
+    row = curves[
+        (curves.condition == "visual") & (curves.metric == "return") & (curves.episode == 2)
+    ].iloc[0]
     mean, low, high = t_interval(np.array([3.0, 5.0, 10.0]))
     assert (row["mean"], row.low, row.high, row.n_seeds) == pytest.approx((mean, low, high, 3))
     alone = curves[(curves.condition == "visual_haptic") & (curves.metric == "visual_outcome")]
@@ -135,13 +148,25 @@ def test_paths_and_diagnostics(task, learners):
 
 def test_figures_draw(task, learners):
     log = synthetic_log({("v", 0): [0.0, 1.0, 2.0], ("v", 1): [1.0, 1.0, 3.0]})
-    fig = plot_curves(learning_curves(log, window=2), {"return": "return",
-                                                        "visual_outcome": "visual"})
+    fig = plot_curves(
+        learning_curves(log, window=2), {"return": "return", "visual_outcome": "visual"}
+    )
     assert len(fig.axes) == 2
-    landscape = pd.DataFrame({"theta_deg": [0.0, 10.0, 0.0, 10.0],
-                              "alpha_deg": [0.0, 0.0, 10.0, 10.0],
-                              "r_stepV": [0.0, 1.0, -1.0, 0.5]})
-    paths = pd.DataFrame({"condition": "v", "learner": 0, "step": [0, 1],
-                          "theta_deg": [0.0, 5.0], "alpha_deg": [0.0, 5.0]})
+    landscape = pd.DataFrame(
+        {
+            "theta_deg": [0.0, 10.0, 0.0, 10.0],
+            "alpha_deg": [0.0, 0.0, 10.0, 10.0],
+            "r_stepV": [0.0, 1.0, -1.0, 0.5],
+        }
+    )
+    paths = pd.DataFrame(
+        {
+            "condition": "v",
+            "learner": 0,
+            "step": [0, 1],
+            "theta_deg": [0.0, 5.0],
+            "alpha_deg": [0.0, 5.0],
+        }
+    )
     fig = plot_paths(landscape, paths)
     assert len(fig.axes) == 2  # one panel and its colour bar

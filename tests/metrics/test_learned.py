@@ -26,15 +26,25 @@ def make_log(runs: dict[tuple[str, str, int], list[float]]) -> pd.DataFrame:
     rows = []
     for learner, ((agent, condition, seed), returns) in enumerate(runs.items()):
         for episode, value in enumerate(returns, start=1):
-            rows.append(dict(agent=agent, condition=condition, seed=seed, learner=learner,
-                             episode=episode, update=episode, visual_outcome=value / 20.0,
-                             **{"return": value}))
+            rows.append(
+                dict(
+                    agent=agent,
+                    condition=condition,
+                    seed=seed,
+                    learner=learner,
+                    episode=episode,
+                    update=episode,
+                    visual_outcome=value / 20.0,
+                    **{"return": value},
+                )
+            )
     return pd.DataFrame(rows)
 
 
 def references(keys, r_init=0.0, r_opt=10.0) -> pd.DataFrame:
-    return pd.DataFrame([dict(agent=a, condition=c, seed=s, r_init=r_init, r_opt=r_opt)
-                         for a, c, s in keys])
+    return pd.DataFrame(
+        [dict(agent=a, condition=c, seed=s, r_init=r_init, r_opt=r_opt) for a, c, s in keys]
+    )
 
 
 def test_trailing_mean_uses_full_windows_only():
@@ -72,9 +82,12 @@ def test_episodes_before_learned_with_a_censored_run():
 
 def test_normalisation_uses_each_learners_references():
     runs = {("nac", "visual", 0): [5, 5, 5], ("nac", "visual_haptic", 0): [5, 5, 5]}
-    refs = pd.DataFrame([dict(agent="nac", condition="visual", seed=0, r_init=0.0, r_opt=5.0),
-                         dict(agent="nac", condition="visual_haptic", seed=0, r_init=0.0,
-                              r_opt=10.0)])
+    refs = pd.DataFrame(
+        [
+            dict(agent="nac", condition="visual", seed=0, r_init=0.0, r_opt=5.0),
+            dict(agent="nac", condition="visual_haptic", seed=0, r_init=0.0, r_opt=10.0),
+        ]
+    )
     result = episodes_before_learned(make_log(runs), refs, 0.9, 1).set_index("condition")
     assert result.loc["visual", "learned"] and not result.loc["visual_haptic", "learned"]
     assert result.loc["visual_haptic", "final_normalised"] == pytest.approx(0.5)
@@ -107,8 +120,16 @@ def test_reference_returns_on_a_trained_batch(cfg, lqr, rewards):
     metrics = dataclasses.replace(cfg.metrics, eval_episodes=200, cem_iterations=50)
     optima = {r.name: cem_optimum(lqr, r.k, agent.gamma, r.end_factor, metrics) for r in rewards}
     refs = reference_returns(result, lqr, optima, agent.gamma, metrics)
-    expected = evaluate(lqr, result.policy, result.initial_params, learners.reward_weights,
-                        agent.gamma, learners.end_factor, 200, metrics.eval_seed)
+    expected = evaluate(
+        lqr,
+        result.policy,
+        result.initial_params,
+        learners.reward_weights,
+        agent.gamma,
+        learners.end_factor,
+        200,
+        metrics.eval_seed,
+    )
     np.testing.assert_allclose(refs["r_init"], expected.numpy())
     assert list(refs["condition"]) == list(learners.conditions)
     assert (refs["r_opt"] > refs["r_init"]).all()

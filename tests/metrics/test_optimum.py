@@ -21,8 +21,9 @@ def test_cem_reaches_the_known_lqr_optimum(lqr, lqr_optimum, cfg, condition):
     exact = lqr_optimum(lqr, k)
     assert exact.abs().max() < lqr.action_high[0]  # inside the box: the closed form holds
     best, _, _ = sequence_returns(lqr, exact[None], torch.tensor(k), GAMMA, END)
-    zero, _, _ = sequence_returns(lqr, torch.zeros(1, lqr.horizon, 2, dtype=torch.float64),
-                                  torch.tensor(k), GAMMA, END)
+    zero, _, _ = sequence_returns(
+        lqr, torch.zeros(1, lqr.horizon, 2, dtype=torch.float64), torch.tensor(k), GAMMA, END
+    )
     optimum = cem_optimum(lqr, k, GAMMA, END, cfg.metrics)
 
     gap = (float(best) - optimum.nominal_return) / (float(best) - float(zero))
@@ -60,8 +61,9 @@ def test_cem_beats_or_equals_the_best_straight_push_on_the_synthetic_surrogate(
 ):
     k = K[condition]
     angles = torch.deg2rad(torch.arange(-60.0, 61.0, 15.0, dtype=torch.float64))
-    grid = torch.tensor(list(itertools.product(angles.tolist(), angles.tolist())),
-                        dtype=torch.float64)
+    grid = torch.tensor(
+        list(itertools.product(angles.tolist(), angles.tolist())), dtype=torch.float64
+    )
     straight = straight_push_returns(rbfn_task, grid, k, GAMMA, END)
     optimum = cem_optimum(rbfn_task, k, GAMMA, END, cfg.metrics)
     best_straight = float(straight.max())

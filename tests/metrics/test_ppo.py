@@ -19,8 +19,9 @@ def smoke():
 @pytest.fixture(scope="module")
 def run(rbfn_task, smoke):
     def train(seeds):
-        return train_ppo(rbfn_task, smoke.reward, smoke.agent.gamma, smoke.ppo, seeds,
-                         eval_episodes=100)
+        return train_ppo(
+            rbfn_task, smoke.reward, smoke.agent.gamma, smoke.ppo, seeds, eval_episodes=100
+        )
 
     return train
 
@@ -29,8 +30,10 @@ def test_ppo_smoke_run_is_deterministic_and_tidy(run, smoke):
     first, again, other = run([0, 1]), run([0, 1]), run([2])
     log = first.log
     budget = smoke.ppo.max_episodes
-    expected = [c for c in LOG_COLUMNS if c != "mean_action_<i>"] + ["mean_action_0",
-                                                                    "mean_action_1"]
+    expected = [c for c in LOG_COLUMNS if c != "mean_action_<i>"] + [
+        "mean_action_0",
+        "mean_action_1",
+    ]
     assert list(log.columns) == expected
     assert log.equals(again.log) and first.initial_returns.equals(again.initial_returns)
     assert not np.array_equal(log.loc[log["seed"] == 0, "return"], other.log["return"])

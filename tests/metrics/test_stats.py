@@ -45,8 +45,9 @@ def test_median_ci_is_seeded_and_matches_scipy():
     median, low, high = median_ci(values, seed=5)
     assert median == 15.5 and low < median < high
     assert median_ci(values, seed=5) == (median, low, high)
-    direct = stats.bootstrap((values,), np.median, method="percentile", n_resamples=9999,
-                             rng=np.random.default_rng(5)).confidence_interval
+    direct = stats.bootstrap(
+        (values,), np.median, method="percentile", n_resamples=9999, rng=np.random.default_rng(5)
+    ).confidence_interval
     assert (low, high) == (direct.low, direct.high)
     assert median_ci(np.full(5, 1000.0)) == (1000.0, 1000.0, 1000.0)
     difference, dlow, dhigh = median_difference_ci(values, values + 100.0)
@@ -56,15 +57,18 @@ def test_median_ci_is_seeded_and_matches_scipy():
 def test_log_rank_matches_scipy_and_handles_no_events():
     a, la = np.array([10.0, 20, 30, 40]), np.array([True, True, True, False])
     b, lb = np.array([35.0, 40, 40, 40]), np.array([True, False, False, False])
-    expected = stats.logrank(stats.CensoredData(uncensored=a[la], right=a[~la]),
-                             stats.CensoredData(uncensored=b[lb], right=b[~lb])).pvalue
+    expected = stats.logrank(
+        stats.CensoredData(uncensored=a[la], right=a[~la]),
+        stats.CensoredData(uncensored=b[lb], right=b[~lb]),
+    ).pvalue
     assert log_rank(a, la, b, lb) == pytest.approx(expected)
     assert np.isnan(log_rank(a, np.zeros(4, bool), b, np.zeros(4, bool)))
 
 
 def test_censor_at_a_common_horizon():
-    results = pd.DataFrame(dict(episodes_before_learned=[500, 1500, 2000],
-                                learned=[True, True, False], budget=2000))
+    results = pd.DataFrame(
+        dict(episodes_before_learned=[500, 1500, 2000], learned=[True, True, False], budget=2000)
+    )
     out = censor_at(results, 1000)
     assert list(out["episodes_before_learned"]) == [500, 1000, 1000]
     assert list(out["learned"]) == [True, False, False]
@@ -74,21 +78,40 @@ def results_frame(groups: dict[tuple[str, str], list[int]], budget: int) -> pd.D
     rows = []
     for (agent, condition), episodes in groups.items():
         for seed, e in enumerate(episodes):
-            rows.append(dict(agent=agent, condition=condition, seed=seed,
-                             episodes_before_learned=min(e, budget), learned=e < budget,
-                             budget=budget))
+            rows.append(
+                dict(
+                    agent=agent,
+                    condition=condition,
+                    seed=seed,
+                    episodes_before_learned=min(e, budget),
+                    learned=e < budget,
+                    budget=budget,
+                )
+            )
     return pd.DataFrame(rows)
 
 
 def test_comparison_table_and_verdicts():
     fast = list(range(100, 250, 10))  # 15 seeds
     slow = list(range(400, 550, 10))
-    results = results_frame({("nac", "visual"): fast, ("nac", "visual_haptic"): fast,
-                             ("reinforce", "visual"): slow, ("reinforce", "visual_haptic"): slow},
-                            budget=1000)
+    results = results_frame(
+        {
+            ("nac", "visual"): fast,
+            ("nac", "visual_haptic"): fast,
+            ("reinforce", "visual"): slow,
+            ("reinforce", "visual_haptic"): slow,
+        },
+        budget=1000,
+    )
     table = comparison_table(results, n_resamples=999)
-    assert list(table["stratum"]) == ["condition=visual", "condition=visual_haptic", "all",
-                                      "agent=nac", "agent=reinforce", "all"]
+    assert list(table["stratum"]) == [
+        "condition=visual",
+        "condition=visual_haptic",
+        "all",
+        "agent=nac",
+        "agent=reinforce",
+        "all",
+    ]
     nac = table[(table["claim"] == "NAC faster than REINFORCE") & (table["stratum"] == "all")]
     row = nac.iloc[0]
     assert row["median_a"] == 170 and row["median_b"] == 470 and row["rank_biserial"] == 1.0
@@ -96,16 +119,23 @@ def test_comparison_table_and_verdicts():
     verdicts = claim_verdicts(table)
     assert verdicts["NAC faster than REINFORCE"].startswith("supported")
     assert verdicts["visual-haptic faster than visual-only"].startswith(
-        "not supported: no significant difference")
+        "not supported: no significant difference"
+    )
 
 
 def test_opposite_and_inconclusive_verdicts():
-    opposite = results_frame({("nac", "visual"): list(range(400, 550, 10)),
-                              ("reinforce", "visual"): list(range(100, 250, 10))}, budget=1000)
+    opposite = results_frame(
+        {
+            ("nac", "visual"): list(range(400, 550, 10)),
+            ("reinforce", "visual"): list(range(100, 250, 10)),
+        },
+        budget=1000,
+    )
     row = comparison_table(opposite, n_resamples=999).iloc[0]
     assert row["verdict"].startswith("not supported: the opposite is significant")
-    never = results_frame({("nac", "visual"): [1000] * 5, ("reinforce", "visual"): [2000] * 5},
-                          budget=1000)
+    never = results_frame(
+        {("nac", "visual"): [1000] * 5, ("reinforce", "visual"): [2000] * 5}, budget=1000
+    )
     never.loc[never["agent"] == "reinforce", "budget"] = 2000
     never["episodes_before_learned"] = never["budget"]
     row = comparison_table(never, n_resamples=999).iloc[0]

@@ -27,17 +27,20 @@ def scene(cfg):
 def test_executed_paths_end_at_the_simulators_cumulative_displacement(scene, rbfn_task):
     generator = torch.Generator().manual_seed(0)
     for _ in range(3):
-        angles = (torch.rand(rbfn_task.horizon, 2, generator=generator, dtype=torch.float64)
-                  * 2 - 1) * torch.deg2rad(torch.tensor(45.0))  # inside the box: no clip
-        _, states, _ = sequence_returns(rbfn_task, angles[None], torch.tensor([1.0, 0.0]),
-                                        0.8, 10.0)
+        angles = (
+            torch.rand(rbfn_task.horizon, 2, generator=generator, dtype=torch.float64) * 2 - 1
+        ) * torch.deg2rad(torch.tensor(45.0))  # inside the box: no clip
+        _, states, _ = sequence_returns(
+            rbfn_task, angles[None], torch.tensor([1.0, 0.0]), 0.8, 10.0
+        )
         directions = torch.rad2deg(angles).numpy()
         pushed = scene.push_path([tuple(d) for d in directions], rbfn_task.step_mm)
         sim_final = states[0, -1].numpy()
         executed = (pushed.theta_deg, pushed.alpha_deg, pushed.length_mm)
         np.testing.assert_allclose(executed, sim_final, atol=1e-9)
-        np.testing.assert_allclose(cumulative_push(directions, rbfn_task.step_mm), sim_final,
-                                   atol=1e-9)
+        np.testing.assert_allclose(
+            cumulative_push(directions, rbfn_task.step_mm), sim_final, atol=1e-9
+        )
         assert pushed.valid, pushed.reason
 
 

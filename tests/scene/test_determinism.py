@@ -28,15 +28,21 @@ print("DIGEST", h.hexdigest())
 
 def _digest_in_subprocess(overrides: list[str], warmup: str = "") -> str:
     code = SNIPPET.format(overrides=overrides, warmup=warmup)
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True, timeout=120).stdout
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120
+    ).stdout
     return next(line.split()[1] for line in out.splitlines() if line.startswith("DIGEST"))
 
 
 def _digest(result) -> str:
     h = hashlib.sha256()
-    for v in (result.true_rotvec_deg, result.displacement_mm, result.haptic_pdc,
-              result.object_force_n, result.mount_force_n):
+    for v in (
+        result.true_rotvec_deg,
+        result.displacement_mm,
+        result.haptic_pdc,
+        result.object_force_n,
+        result.mount_force_n,
+    ):
         h.update(np.ascontiguousarray(v).tobytes())
     return h.hexdigest()
 

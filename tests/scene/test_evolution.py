@@ -82,12 +82,14 @@ def test_summary_counts_grasp_losses_from_valid(supports_table):
 
 
 def test_recommend_picks_largest_yaw_without_losses():
-    summary = pd.DataFrame({
-        "support": ["fixed", "fixed_spring", "two_fixed", "hybrid"],
-        "grasp_losses": [0, 0, 2, 0],
-        "has_s2": [False, True, True, True],
-        "mean_abs_yaw_per_mm": [0.5, 0.2, 0.9, 0.1],
-    })
+    summary = pd.DataFrame(
+        {
+            "support": ["fixed", "fixed_spring", "two_fixed", "hybrid"],
+            "grasp_losses": [0, 0, 2, 0],
+            "has_s2": [False, True, True, True],
+            "mean_abs_yaw_per_mm": [0.5, 0.2, 0.9, 0.1],
+        }
+    )
     assert ev.recommend(summary) == "fixed_spring"
     assert ev.recommend(summary, need_all_pressures=False) == "fixed"
     assert ev.recommend(summary.assign(grasp_losses=1)) is None
@@ -109,8 +111,9 @@ def test_bad_push_in_the_set_fails_before_any_push():
 
 
 def test_variant_config_replaces_the_choice():
-    cfg = ev.variant_config(["scene/support=two_fixed", "scene.physics.settle_s=0.5"],
-                            support="hybrid", obj="foam")
+    cfg = ev.variant_config(
+        ["scene/support=two_fixed", "scene.physics.settle_s=0.5"], support="hybrid", obj="foam"
+    )
     assert cfg.scene.support.name == "hybrid" and cfg.scene.object.name == "foam"
     assert cfg.scene.physics.settle_s == 0.5
 
@@ -134,8 +137,10 @@ def test_hybrid_trace_moves_the_setpoint_against_the_object():
 def test_tag_errors_small_and_poses_from_config():
     cfg = load_config(["profile=smoke"])
     poses = ev.tag_poses(cfg.evolution)
-    assert poses.shape == (3 * len(cfg.evolution.tag_angles_deg) + cfg.evolution.tag_random_poses,
-                           3)
+    assert poses.shape == (
+        3 * len(cfg.evolution.tag_angles_deg) + cfg.evolution.tag_random_poses,
+        3,
+    )
     table = ev.tag_error_table(["profile=smoke"], ["box"], poses)
     assert len(table) == len(poses) and table.detected.all()
     assert table.error_deg.max() < 1.0
@@ -158,13 +163,16 @@ def test_evolution_config_group():
     assert len(ev.roll_pushes(full)) == len(full.roll_alphas_deg) * len(full.lengths_mm)
 
 
-@pytest.mark.parametrize(("override", "named"), [
-    ("evolution.supports=[fixed,fixed]", "repeated"),
-    ("evolution.supports=[spring]", "evolution.supports"),
-    ("evolution.lengths_mm=[-2]", "evolution.lengths_mm"),
-    ("evolution.trace_push=[0,0]", "evolution.trace_push"),
-    ("evolution.hybrid_reference=hybrid", "another model"),
-])
+@pytest.mark.parametrize(
+    ("override", "named"),
+    [
+        ("evolution.supports=[fixed,fixed]", "repeated"),
+        ("evolution.supports=[spring]", "evolution.supports"),
+        ("evolution.lengths_mm=[-2]", "evolution.lengths_mm"),
+        ("evolution.trace_push=[0,0]", "evolution.trace_push"),
+        ("evolution.hybrid_reference=hybrid", "another model"),
+    ],
+)
 def test_bad_evolution_config_fails_at_load(override, named):
     with pytest.raises(ConfigError, match=named.replace("[", r"\[")):
         load_config([override])

@@ -39,7 +39,8 @@ def test_contact_forces_follow_the_mount_springs(make_scene, support):
         contact_n = float(contacts.object_force_n[i])
         assert contact_n == pytest.approx(spring_n, rel=0.05, abs=0.02), (
             f"{support}/{name}: contact {contact_n:.3f} N vs spring {spring_n:.3f} N "
-            f"(k={mount.k} N/m, deflection {deflection_mm:.3f} mm)")
+            f"(k={mount.k} N/m, deflection {deflection_mm:.3f} mm)"
+        )
     assert float(np.max(contacts.penetration_mm)) < 0.5
 
 

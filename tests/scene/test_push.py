@@ -83,12 +83,15 @@ def test_broken_grasp_is_flagged_not_raised(make_scene):
     assert not r.valid and "displacement" in r.reason
 
 
-@pytest.mark.parametrize("theta,alpha,length,match", [
-    (61.0, 0.0, 5.0, r"theta_deg=61.0 is outside the configured range \[-60.0, 60.0\]"),
-    (0.0, -75.0, 5.0, r"alpha_deg=-75.0 is outside the configured range \[-60.0, 60.0\]"),
-    (0.0, 0.0, -1.0, r"length_mm=-1.0 is outside the allowed range \[0, 20.0\]"),
-    (0.0, 0.0, float("nan"), r"length_mm=nan must be a finite number"),
-])
+@pytest.mark.parametrize(
+    "theta,alpha,length,match",
+    [
+        (61.0, 0.0, 5.0, r"theta_deg=61.0 is outside the configured range \[-60.0, 60.0\]"),
+        (0.0, -75.0, 5.0, r"alpha_deg=-75.0 is outside the configured range \[-60.0, 60.0\]"),
+        (0.0, 0.0, -1.0, r"length_mm=-1.0 is outside the allowed range \[0, 20.0\]"),
+        (0.0, 0.0, float("nan"), r"length_mm=nan must be a finite number"),
+    ],
+)
 def test_bad_push_input_names_the_allowed_range(make_scene, theta, alpha, length, match):
     with pytest.raises(ValueError, match=match):
         make_scene().push(theta, alpha, length)
@@ -102,11 +105,14 @@ def test_bad_path_input(make_scene):
         scene.push_path([(0.0, 0.0)] * 11, 2.0)
 
 
-@pytest.mark.parametrize("override,allowed", [
-    ("scene/object=cube", "box"),
-    ("scene/support=magnet", "fixed_spring"),
-    ("sensors.visual_source=lidar", "apriltag"),
-])
+@pytest.mark.parametrize(
+    "override,allowed",
+    [
+        ("scene/object=cube", "box"),
+        ("scene/support=magnet", "fixed_spring"),
+        ("sensors.visual_source=lidar", "apriltag"),
+    ],
+)
 def test_unknown_names_in_config_list_the_allowed_values(override, allowed):
     with pytest.raises(ConfigError, match=allowed):
         load_config([override])
@@ -117,19 +123,23 @@ def test_unknown_names_in_dataclasses_list_the_allowed_values():
     bad = dataclasses.replace(cfg.scene, object=dataclasses.replace(cfg.scene.object, name="cube"))
     with pytest.raises(ValueError, match="allowed box, bottle, remote, coffee_pack, foam"):
         PushScene(bad, cfg.sensors)
-    bad = dataclasses.replace(cfg.scene,
-                              support=dataclasses.replace(cfg.scene.support, name="magnet"))
+    bad = dataclasses.replace(
+        cfg.scene, support=dataclasses.replace(cfg.scene.support, name="magnet")
+    )
     with pytest.raises(ValueError, match="allowed fixed, fixed_spring, two_fixed, hybrid"):
         PushScene(bad, cfg.sensors)
 
 
-@pytest.mark.parametrize("override,match", [
-    ("scene.physics.timestep_s=0.02", "timestep_s"),
-    ("scene.support.s1_stiffness_n_per_m=20000", "dt\\*sqrt"),
-    ("scene.object.grasp_height_mm=40", "grasp_height_mm"),
-    ("scene.support.s2_face=-x", "pusher sits on the -x face"),
-    ("scene.physics.theta_range_deg=[10,-10]", "min must not exceed max"),
-])
+@pytest.mark.parametrize(
+    "override,match",
+    [
+        ("scene.physics.timestep_s=0.02", "timestep_s"),
+        ("scene.support.s1_stiffness_n_per_m=20000", "dt\\*sqrt"),
+        ("scene.object.grasp_height_mm=40", "grasp_height_mm"),
+        ("scene.support.s2_face=-x", "pusher sits on the -x face"),
+        ("scene.physics.theta_range_deg=[10,-10]", "min must not exceed max"),
+    ],
+)
 def test_bad_scene_values_fail_at_load(override, match):
     with pytest.raises(ConfigError, match=match):
         load_config([override])

@@ -10,17 +10,22 @@ import pytest
 from pushpath.config import load_config
 from pushpath.scene import PushScene, apriltag_errors
 
-KNOWN_POSES_DEG = np.vstack([
-    np.diag([5.0, 5.0, 5.0]), np.diag([-5.0, -5.0, -5.0]),
-    np.random.default_rng(0).uniform(-10.0, 10.0, size=(14, 3)),
-])
+KNOWN_POSES_DEG = np.vstack(
+    [
+        np.diag([5.0, 5.0, 5.0]),
+        np.diag([-5.0, -5.0, -5.0]),
+        np.random.default_rng(0).uniform(-10.0, 10.0, size=(14, 3)),
+    ]
+)
 
 
 def _summary(errors: np.ndarray) -> str:
     ok = errors[np.isfinite(errors)]
-    return (f"tag rotation error over {len(errors)} poses: mean {ok.mean():.3f}, "
-            f"median {np.median(ok):.3f}, p95 {np.percentile(ok, 95):.3f}, max {ok.max():.3f} "
-            f"deg; missed {int(np.isnan(errors).sum())}")
+    return (
+        f"tag rotation error over {len(errors)} poses: mean {ok.mean():.3f}, "
+        f"median {np.median(ok):.3f}, p95 {np.percentile(ok, 95):.3f}, max {ok.max():.3f} "
+        f"deg; missed {int(np.isnan(errors).sum())}"
+    )
 
 
 @pytest.mark.parametrize("obj", ["box", "bottle"])

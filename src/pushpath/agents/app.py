@@ -30,7 +30,7 @@ from omegaconf import DictConfig
 
 from ..config import CONF_DIR, REPO_ROOT, ConfigError, PushPathConfig, config_hash, to_validated
 from ..config.store import register
-from ..io import write_csv_atomic, write_json_atomic
+from ..files import write_csv_atomic, write_json_atomic
 from ..tasks import BatchedTask
 from ..tasks.lqr import LinearQuadraticTask
 from .enac import train_enac
@@ -47,8 +47,9 @@ register()  # the structured schemas must be in Hydra's ConfigStore before @hydr
 def make_task(cfg: PushPathConfig) -> BatchedTask:
     """The task the learners train on, from ``cfg.task``: the RBFN simulator or the LQR."""
     if cfg.task.name == "lqr":
-        return LinearQuadraticTask.default(horizon=cfg.agent.horizon,
-                                           initial_std=cfg.task.initial_std)
+        return LinearQuadraticTask.default(
+            horizon=cfg.agent.horizon, initial_std=cfg.task.initial_std
+        )
     if cfg.task.name == "rbfn":
         from ..surrogate import RBFNPushTask, Surrogate
 

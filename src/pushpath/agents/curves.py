@@ -92,8 +92,16 @@ def learning_curves(
         n = table["count"].to_numpy()
         t = np.where(n > 1, stats.t.ppf(q, np.maximum(n - 1, 1)), np.nan)
         half = t * table["std"].to_numpy() / np.sqrt(n)
-        frames.append(table.assign(metric=value, n_seeds=n, low=table["mean"] - half,
-                                   high=table["mean"] + half, window=window, level=level))
+        frames.append(
+            table.assign(
+                metric=value,
+                n_seeds=n,
+                low=table["mean"] - half,
+                high=table["mean"] + half,
+                window=window,
+                level=level,
+            )
+        )
     curves = pd.concat(frames, ignore_index=True)
     return curves[[*by, "metric", "episode", "n_seeds", "mean", "low", "high", "window", "level"]]
 
@@ -127,15 +135,25 @@ def summarise(
     rows = []
     for key, part in per_learner.groupby([*by, "metric"], sort=False):
         mean, low, high = t_interval(part["last"].to_numpy(), level)
-        rows.append({**dict(zip([*by, "metric"], key, strict=True)), "n_seeds": len(part),
-                     "first_mean": float(part["first"].mean()), "last_mean": mean,
-                     "last_low": low, "last_high": high,
-                     "fraction_improved": float((part["change"] > 0).mean())})
+        rows.append(
+            {
+                **dict(zip([*by, "metric"], key, strict=True)),
+                "n_seeds": len(part),
+                "first_mean": float(part["first"].mean()),
+                "last_mean": mean,
+                "last_low": low,
+                "last_high": high,
+                "fraction_improved": float((part["change"] > 0).mean()),
+            }
+        )
     return pd.DataFrame(rows)
 
 
-_DIVERGED = re.compile(r"^learner (\d+) \(seed (-?\d+), condition '([^']*)'\) diverged at "
-                       r"episode (\d+): (.*)$", re.S)
+_DIVERGED = re.compile(
+    r"^learner (\d+) \(seed (-?\d+), condition '([^']*)'\) diverged at "
+    r"episode (\d+): (.*)$",
+    re.S,
+)
 _SINGULAR = re.compile(r"episodes (\d+)-(\d+): (.*)$", re.S)
 
 
@@ -173,9 +191,15 @@ def train_reporting_divergence(
             result = train(task, cfg, subset, **extra)
         except (DivergenceError, SingularFisherError) as error:
             index, episode, reason = _which(error)
-            diverged.append({"seed": subset.seeds[index], "condition": subset.conditions[index],
-                             "episode": episode, "reason": reason.strip(),
-                             "error": type(error).__name__})
+            diverged.append(
+                {
+                    "seed": subset.seeds[index],
+                    "condition": subset.conditions[index],
+                    "episode": episode,
+                    "reason": reason.strip(),
+                    "error": type(error).__name__,
+                }
+            )
             del keep[index]
             continue
         return result, pd.DataFrame(diverged, columns=_DIVERGED_COLUMNS)
@@ -201,18 +225,20 @@ def path_frame(task, result: TrainingResult, which: str = "final") -> pd.DataFra
     rewards = torch.cat([nan, rewards], dim=1)
     learners = result.learners
     index = np.repeat(np.arange(n), steps)
-    return pd.DataFrame({
-        "condition": [learners.conditions[i] for i in index],
-        "seed": [learners.seeds[i] for i in index],
-        "learner": index,
-        "parameters": which,
-        "step": np.tile(np.arange(steps), n),
-        "theta_deg": states[..., 0].reshape(-1).numpy(),
-        "alpha_deg": states[..., 1].reshape(-1).numpy(),
-        "length_mm": states[..., 2].reshape(-1).numpy(),
-        "r_stepV": rewards[..., 0].reshape(-1).numpy(),
-        "r_stepH": rewards[..., 1].reshape(-1).numpy(),
-    })
+    return pd.DataFrame(
+        {
+            "condition": [learners.conditions[i] for i in index],
+            "seed": [learners.seeds[i] for i in index],
+            "learner": index,
+            "parameters": which,
+            "step": np.tile(np.arange(steps), n),
+            "theta_deg": states[..., 0].reshape(-1).numpy(),
+            "alpha_deg": states[..., 1].reshape(-1).numpy(),
+            "length_mm": states[..., 2].reshape(-1).numpy(),
+            "r_stepV": rewards[..., 0].reshape(-1).numpy(),
+            "r_stepH": rewards[..., 1].reshape(-1).numpy(),
+        }
+    )
 
 
 def policy_diagnostics(task, result: TrainingResult) -> pd.DataFrame:
@@ -239,17 +265,19 @@ def policy_diagnostics(task, result: TrainingResult) -> pd.DataFrame:
         hidden = torch.tanh(z @ w1.transpose(1, 2) + b1.unsqueeze(1))
         saturated = (hidden.abs() > SATURATED).to(params.dtype).mean(dim=(1, 2))
     learners = result.learners
-    return pd.DataFrame({
-        "condition": list(learners.conditions),
-        "seed": list(learners.seeds),
-        "learner": np.arange(len(learners)),
-        "initial_param_norm": torch.linalg.vector_norm(result.initial_params, dim=1).numpy(),
-        "final_param_norm": torch.linalg.vector_norm(params, dim=1).numpy(),
-        "mean_outside_box": outside.any(-1).to(params.dtype).mean(-1).numpy(),
-        "mean_beyond_2sigma": beyond.any(-1).to(params.dtype).mean(-1).numpy(),
-        "saturated_units": saturated.numpy(),
-        "max_abs_mean_deg": torch.rad2deg(means.abs().amax(dim=(1, 2))).numpy(),
-    })
+    return pd.DataFrame(
+        {
+            "condition": list(learners.conditions),
+            "seed": list(learners.seeds),
+            "learner": np.arange(len(learners)),
+            "initial_param_norm": torch.linalg.vector_norm(result.initial_params, dim=1).numpy(),
+            "final_param_norm": torch.linalg.vector_norm(params, dim=1).numpy(),
+            "mean_outside_box": outside.any(-1).to(params.dtype).mean(-1).numpy(),
+            "mean_beyond_2sigma": beyond.any(-1).to(params.dtype).mean(-1).numpy(),
+            "saturated_units": saturated.numpy(),
+            "max_abs_mean_deg": torch.rad2deg(means.abs().amax(dim=(1, 2))).numpy(),
+        }
+    )
 
 
 def plot_curves(
@@ -264,8 +292,14 @@ def plot_curves(
     rows = [None] if row is None else list(dict.fromkeys(curves[row]))
     hues = list(dict.fromkeys(curves[hue]))
     colours = dict(zip(hues, plt.get_cmap("tab10").colors, strict=False))
-    fig, axes = plt.subplots(len(rows), len(labels), figsize=(5.2 * len(labels), 3.2 * len(rows)),
-                             squeeze=False, sharex=True, layout="constrained")
+    fig, axes = plt.subplots(
+        len(rows),
+        len(labels),
+        figsize=(5.2 * len(labels), 3.2 * len(rows)),
+        squeeze=False,
+        sharex=True,
+        layout="constrained",
+    )
     for r, row_value in enumerate(rows):
         part_row = curves if row is None else curves[curves[row] == row_value]
         for c, (metric, label) in enumerate(labels.items()):
@@ -276,8 +310,7 @@ def plot_curves(
                     continue
                 colour = colours[hue_value]
                 ax.plot(part.episode, part["mean"], color=colour, lw=1.2, label=str(hue_value))
-                ax.fill_between(part.episode, part.low, part.high, color=colour, alpha=0.25,
-                                lw=0)
+                ax.fill_between(part.episode, part.low, part.high, color=colour, alpha=0.25, lw=0)
             ax.axhline(0.0, color="grey", lw=0.6, ls=":")
             ax.set_ylabel(label)
             if row is not None:
@@ -308,21 +341,44 @@ def plot_paths(
     low, high = float(np.nanmin(image.values)), float(np.nanmax(image.values))
     # centred on 0 with a slope per sign, so that a small positive region stays visible
     norm = colors.TwoSlopeNorm(0.0, min(low, -1e-9), max(high, 1e-9))
-    fig, axes = plt.subplots(1, len(panels), figsize=(4.6 * len(panels), 4.0), squeeze=False,
-                             sharex=True, sharey=True, layout="constrained")
+    fig, axes = plt.subplots(
+        1,
+        len(panels),
+        figsize=(4.6 * len(panels), 4.0),
+        squeeze=False,
+        sharex=True,
+        sharey=True,
+        layout="constrained",
+    )
     cmap, mesh = sns.color_palette("vlag", as_cmap=True), None
     for ax, key in zip(axes.flat, panels, strict=True):
-        mesh = ax.pcolormesh(image.columns, image.index, image.values, cmap=cmap, norm=norm,
-                             shading="nearest")
+        mesh = ax.pcolormesh(
+            image.columns, image.index, image.values, cmap=cmap, norm=norm, shading="nearest"
+        )
         part = paths[paths[panel] == key]
         for _, one in part.groupby("learner"):
             one = one.sort_values("step")
             ax.plot(one.theta_deg, one.alpha_deg, color="black", lw=0.6, alpha=0.5)
-            ax.plot(one.theta_deg.iloc[-1], one.alpha_deg.iloc[-1], "o", ms=3.5,
-                    mfc="gold", mec="black", mew=0.5)
+            ax.plot(
+                one.theta_deg.iloc[-1],
+                one.alpha_deg.iloc[-1],
+                "o",
+                ms=3.5,
+                mfc="gold",
+                mec="black",
+                mew=0.5,
+            )
         best = landscape.loc[landscape[value].idxmax()]
-        ax.plot(best.theta_deg, best.alpha_deg, marker="*", ms=11, mfc="white", mec="black",
-                ls="none", label="best straight push")
+        ax.plot(
+            best.theta_deg,
+            best.alpha_deg,
+            marker="*",
+            ms=11,
+            mfc="white",
+            mec="black",
+            ls="none",
+            label="best straight push",
+        )
         ends = part[part.step == part.step.max()]
         ax.set_title(f"{panel} = {key} ({ends.learner.nunique()} learners)", fontsize=9)
         ax.set_xlabel("theta (deg)")

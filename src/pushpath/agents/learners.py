@@ -15,7 +15,7 @@ from pathlib import Path
 import pandas as pd
 import torch
 
-from ..io import write_csv_atomic
+from ..files import write_csv_atomic
 from ..tasks import return_weights
 from .policies import DTYPE, GaussianPolicy
 

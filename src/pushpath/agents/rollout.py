@@ -118,8 +118,7 @@ def evaluate(
     generator = torch.Generator().manual_seed(seed)
     n = params.shape[0]
     initial = torch.randn(episodes, task.state_dim, generator=generator, dtype=DTYPE)
-    actions = torch.randn(episodes, task.horizon, task.action_dim, generator=generator,
-                          dtype=DTYPE)
+    actions = torch.randn(episodes, task.horizon, task.action_dim, generator=generator, dtype=DTYPE)
     initial = initial.expand(n, *initial.shape)
     actions = actions.expand(n, *actions.shape)
     result = rollout(task, policy, params, initial, actions, reward_weights, gamma, end_factor)

@@ -55,11 +55,16 @@ class PPOResult:
 class EpisodeRecorder(BaseCallback):
     """Records every finished episode of a single-env PPO run; stops at ``max_episodes``."""
 
-    def __init__(self, task: RBFNPushTask, k: torch.Tensor, gamma: float, max_episodes: int,
-                 n_steps: int):
+    def __init__(
+        self, task: RBFNPushTask, k: torch.Tensor, gamma: float, max_episodes: int, n_steps: int
+    ):
         super().__init__()
-        self.task, self.k_haptic, self.max_episodes, self.n_steps = task, float(k[1]), \
-            max_episodes, n_steps
+        self.task, self.k_haptic, self.max_episodes, self.n_steps = (
+            task,
+            float(k[1]),
+            max_episodes,
+            n_steps,
+        )
         self.discount = return_weights(task.horizon, gamma).numpy()
         self.nominal_start = np.zeros((1, task.state_dim))
         self.rows: list[dict] = []
@@ -75,8 +80,9 @@ class EpisodeRecorder(BaseCallback):
         policy = self.model.policy
         unit, _ = self.model.predict(self.nominal_start, deterministic=True)
         low, high = self.task.action_low.numpy(), self.task.action_high.numpy()
-        norm = torch.linalg.vector_norm(torch.cat([p.detach().flatten()
-                                                   for p in policy.parameters()]))
+        norm = torch.linalg.vector_norm(
+            torch.cat([p.detach().flatten() for p in policy.parameters()])
+        )
         self.rows.append(
             {
                 "update": (self.num_timesteps - 1) // self.n_steps + 1,
@@ -86,9 +92,12 @@ class EpisodeRecorder(BaseCallback):
                 "haptic_term": self._haptic + 0.0,
                 "baseline": np.nan,
                 "param_norm": float(norm),
-                **{f"mean_action_{i}": float(low[i] + (unit[0, i] + 1.0) * 0.5
-                                             * (high[i] - low[i]))
-                   for i in range(len(low))},
+                **{
+                    f"mean_action_{i}": float(
+                        low[i] + (unit[0, i] + 1.0) * 0.5 * (high[i] - low[i])
+                    )
+                    for i in range(len(low))
+                },
             }
         )
         self._reward, self._haptic, self._t = 0.0, 0.0, 0
@@ -159,8 +168,9 @@ def train_ppo(
         for learner, seed in enumerate(seeds):
             env = SurrogatePushEnv(task, k, gamma, reward.end_factor)
             model = make_ppo(env, ppo_cfg, int(seed))
-            r_init = policy_expected_return(model, task, k, gamma, reward.end_factor,
-                                            eval_episodes, eval_seed)
+            r_init = policy_expected_return(
+                model, task, k, gamma, reward.end_factor, eval_episodes, eval_seed
+            )
             recorder = EpisodeRecorder(task, k, gamma, ppo_cfg.max_episodes, model.n_steps)
             model.learn(total_timesteps=ppo_cfg.max_episodes * task.horizon, callback=recorder)
             frame = pd.DataFrame(recorder.rows)
@@ -170,8 +180,9 @@ def train_ppo(
             frame.insert(0, "condition", reward.name)
             frame.insert(0, "agent", "ppo")
             logs.append(frame)
-            references.append({"agent": "ppo", "condition": reward.name, "seed": int(seed),
-                               "r_init": r_init})
+            references.append(
+                {"agent": "ppo", "condition": reward.name, "seed": int(seed), "r_init": r_init}
+            )
             models.append(model)
     log = pd.concat(logs, ignore_index=True)
     columns = [c for c in LOG_COLUMNS if c != "mean_action_<i>"]

@@ -17,16 +17,19 @@ from .fields import param
 class PPOConfig:
     """PPO on ``pushpath/SurrogatePush-v0``: budget in episodes, SB3 hyper-parameters."""
 
-    max_episodes: int = param("episode budget (H timesteps each), as the agents' max_episodes",
-                              ge=1)
-    n_seeds: int = param("PPO learners per condition (fewer than the agents': PPO is ~100x slower)",
-                         ge=1)
+    max_episodes: int = param(
+        "episode budget (H timesteps each), as the agents' max_episodes", ge=1
+    )
+    n_seeds: int = param(
+        "PPO learners per condition (fewer than the agents': PPO is ~100x slower)", ge=1
+    )
     rollout_episodes: int = param("episodes per rollout: n_steps = rollout_episodes * H", ge=1)
     batch_size: int = param("minibatch size, timesteps", ge=2)
     n_epochs: int = param("optimisation epochs per rollout", ge=1)
     learning_rate: float = param("Adam learning rate", gt=0.0)
-    gamma: float = param("PPO's own discount of the env's rewards (not the study's gamma)",
-                         gt=0.0, le=1.0)
+    gamma: float = param(
+        "PPO's own discount of the env's rewards (not the study's gamma)", gt=0.0, le=1.0
+    )
     gae_lambda: float = param("GAE lambda", ge=0.0, le=1.0)
     clip_range: float = param("PPO clip range epsilon", gt=0.0)
     ent_coef: float = param("entropy bonus coefficient", ge=0.0)

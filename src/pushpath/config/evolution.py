@@ -28,12 +28,16 @@ class EvolutionConfig:
         "support models compared on the same push set", choices=SUPPORT_MODELS, min_len=1
     )
     thetas_deg: list[float] = param(
-        "push directions theta of the push set, deg", ge=-ANGLE_LIMIT_DEG, le=ANGLE_LIMIT_DEG,
+        "push directions theta of the push set, deg",
+        ge=-ANGLE_LIMIT_DEG,
+        le=ANGLE_LIMIT_DEG,
         min_len=1,
     )
     alphas_deg: list[float] = param(
         "push tilts alpha of the push set (+ = down into the palm), deg",
-        ge=-ANGLE_LIMIT_DEG, le=ANGLE_LIMIT_DEG, min_len=1,
+        ge=-ANGLE_LIMIT_DEG,
+        le=ANGLE_LIMIT_DEG,
+        min_len=1,
     )
     lengths_mm: list[float] = param(
         "push lengths P_l of the push set, mm", gt=0.0, le=50.0, min_len=1
@@ -46,23 +50,29 @@ class EvolutionConfig:
     )
     roll_alphas_deg: list[float] = param(
         "alphas of the push-and-roll sweep (pushed at every length of lengths_mm), deg",
-        ge=-ANGLE_LIMIT_DEG, le=ANGLE_LIMIT_DEG, min_len=1,
+        ge=-ANGLE_LIMIT_DEG,
+        le=ANGLE_LIMIT_DEG,
+        min_len=1,
     )
     hybrid_reference: str = param(
         "support model the enhanced hybrid model is compared against", choices=SUPPORT_MODELS
     )
     trace_push: list[float] = param(
         "[theta deg, alpha deg, P_l mm] of the push traced step by step (hybrid figure)",
-        ge=-ANGLE_LIMIT_DEG, le=ANGLE_LIMIT_DEG, length=3,
+        ge=-ANGLE_LIMIT_DEG,
+        le=ANGLE_LIMIT_DEG,
+        length=3,
     )
     objects: list[str] = param("objects of the across-objects run", choices=OBJECTS, min_len=1)
     object_supports: list[str] = param(
         "support models run on every object (the enhanced model and its reference)",
-        choices=SUPPORT_MODELS, min_len=1,
+        choices=SUPPORT_MODELS,
+        min_len=1,
     )
     tag_angles_deg: list[float] = param(
         "AprilTag check: single-axis rotations (about roll, pitch, yaw) of these angles, deg",
-        ge=-45.0, le=45.0,
+        ge=-45.0,
+        le=45.0,
     )
     tag_random_poses: int = param(
         "AprilTag check: number of extra random poses per object", ge=0, le=1000
@@ -73,8 +83,15 @@ class EvolutionConfig:
     tag_seed: int = param("seed of the random AprilTag poses", ge=0)
 
     def check(self, prefix: str) -> None:
-        for key in ("supports", "thetas_deg", "alphas_deg", "lengths_mm", "roll_alphas_deg",
-                    "objects", "object_supports"):
+        for key in (
+            "supports",
+            "thetas_deg",
+            "alphas_deg",
+            "lengths_mm",
+            "roll_alphas_deg",
+            "objects",
+            "object_supports",
+        ):
             values = getattr(self, key)
             if len(set(values)) != len(values):
                 raise ConfigError(f"{prefix}{key}={values} has repeated values")

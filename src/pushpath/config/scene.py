@@ -57,9 +57,7 @@ class ObjectConfig:
         "(soft objects compress, so their bound is larger)",
         gt=0.0,
     )
-    tag_size_mm: float = param(
-        "side of the AprilTag's black square on the top face, mm", gt=0.0
-    )
+    tag_size_mm: float = param("side of the AprilTag's black square on the top face, mm", gt=0.0)
 
     def check(self, prefix: str) -> None:
         x, y, z = self.size_mm
@@ -162,15 +160,15 @@ class PhysicsConfig:
     finger_length_mm: float = param(
         "capsule fingertip cylinder length (axis along the approach), mm", ge=0.0, le=60.0
     )
-    finger_mass_g: float = param("fingertip mass, g (links need mass for true contact forces)",
-                                 gt=0.0)
+    finger_mass_g: float = param(
+        "fingertip mass, g (links need mass for true contact forces)", gt=0.0
+    )
     slider_mass_g: float = param("mass of each of the two mount slider links, g", gt=0.0)
     finger_friction: float = param("fingertip skin friction coefficient", ge=0.0)
     pusher_stiffness_n_per_m: float = param(
         "pusher (index finger) mount stiffness per axis, N/m", gt=0.0, le=20000.0
     )
-    pusher_damping_ratio: float = param("pusher mount damping ratio (1 = critical)", ge=0.0,
-                                        le=2.0)
+    pusher_damping_ratio: float = param("pusher mount damping ratio (1 = critical)", ge=0.0, le=2.0)
     pusher_preload_mm: float = param(
         "pusher set-point sits this far inside the -x face at the start, mm", ge=0.0, le=10.0
     )
@@ -193,8 +191,9 @@ class PhysicsConfig:
     max_displacement_mm: float = param(
         "validity bound: object centre displacement after a push, mm", gt=0.0
     )
-    max_rotation_deg: float = param("validity bound: object rotation angle after a push, deg",
-                                    gt=0.0)
+    max_rotation_deg: float = param(
+        "validity bound: object rotation angle after a push, deg", gt=0.0
+    )
     max_speed_m_s: float = param("blow-up bound: object speed after a push, m/s", gt=0.0)
     min_support_force_n: float = param(
         "a support whose summed normal force is below this has lost contact, N", ge=0.0
@@ -205,9 +204,10 @@ class PhysicsConfig:
             low, high = getattr(self, key)
             if low > high:
                 raise ConfigError(f"{prefix}{key}={[low, high]}: min must not exceed max")
-        omega_dt = self.timestep_s * (
-            max(self.pusher_stiffness_n_per_m, 1.0) / (self.finger_mass_g * 1e-3)
-        ) ** 0.5
+        omega_dt = (
+            self.timestep_s
+            * (max(self.pusher_stiffness_n_per_m, 1.0) / (self.finger_mass_g * 1e-3)) ** 0.5
+        )
         if omega_dt > 1.0:
             raise ConfigError(
                 f"{prefix}timestep_s={self.timestep_s}: the explicit pusher spring needs "

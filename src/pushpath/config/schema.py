@@ -65,13 +65,15 @@ class RBFNConfig:
     """Radial basis function network simulator, phi(x) = exp(-beta ||x - mu||^2)."""
 
     centre_counts: list[int] = param("candidate numbers of centres (k-means)", ge=1, min_len=1)
-    betas: list[float] = param("candidate widths beta, on inputs normalised to [-1, 1]", gt=0.0,
-                               min_len=1)
+    betas: list[float] = param(
+        "candidate widths beta, on inputs normalised to [-1, 1]", gt=0.0, min_len=1
+    )
     ridges: list[float] = param("candidate ridge penalties on the weights", ge=0.0, min_len=1)
     folds: int = param("cross-validation folds, grouped by push", ge=2)
     fit_seed: int = param("seed of k-means and of the fold split", ge=0)
-    finetune_epochs: int = param("full-batch Adam epochs on all parameters after the closed form",
-                                 ge=0)
+    finetune_epochs: int = param(
+        "full-batch Adam epochs on all parameters after the closed form", ge=0
+    )
     interpolator_smoothings: list[float] = param(
         "smoothing values tried for the scipy RBFInterpolator baseline", ge=0.0, min_len=1
     )
@@ -157,8 +159,7 @@ class MetricsConfig:
     )
     eval_seed: int = param("seed of the Monte Carlo evaluation noise", ge=0)
     cem_population: int = param("CEM: sequences sampled per iteration", ge=2)
-    cem_elite_fraction: float = param("CEM: fraction of the population refitted to", gt=0.0,
-                                      le=1.0)
+    cem_elite_fraction: float = param("CEM: fraction of the population refitted to", gt=0.0, le=1.0)
     cem_iterations: int = param("CEM: iterations", ge=1)
     cem_init_std: float = param(
         "CEM: initial std of every angle, as a fraction of the half-width of the action box",

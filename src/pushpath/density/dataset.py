@@ -24,7 +24,7 @@ import pandas as pd
 from omegaconf import OmegaConf
 
 from .. import __version__
-from ..io import write_json_atomic, write_text_atomic
+from ..files import write_json_atomic, write_text_atomic
 
 CSV_NAME = "density_push.csv"
 META_NAME = "density_push.meta.json"

@@ -21,7 +21,7 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from ..config import REPO_ROOT
-from ..io import tree_sha256
+from ..files import tree_sha256
 from .dataset import dataset_config_hash, result_row
 from .grid import GridPush, grid_pushes
 

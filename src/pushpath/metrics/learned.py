@@ -93,8 +93,14 @@ def reference_returns(
         optimum = optima[condition]
         k = learners.reward_weights[i]
         ceiling = noisy_sequence_return(
-            task, optimum.actions, k, gamma, learners.end_factor, metrics_cfg.eval_episodes,
-            metrics_cfg.eval_seed, action_sigma=result.policy.sigma,
+            task,
+            optimum.actions,
+            k,
+            gamma,
+            learners.end_factor,
+            metrics_cfg.eval_episodes,
+            metrics_cfg.eval_seed,
+            action_sigma=result.policy.sigma,
         )
         rows.append(
             {
@@ -194,9 +200,7 @@ def episodes_before_learned(
     return pd.DataFrame(rows, columns=list(RESULT_COLUMNS))
 
 
-def learning_curves(
-    log: pd.DataFrame, references: pd.DataFrame, window: int
-) -> pd.DataFrame:
+def learning_curves(log: pd.DataFrame, references: pd.DataFrame, window: int) -> pd.DataFrame:
     """Per agent, condition and episode: median and quartiles over seeds of the learning signals.
 
     Columns: agent, condition, episode, n_seeds, and ``<signal>_median/_q25/_q75`` for
@@ -256,4 +260,3 @@ def optimum_table(optima: Mapping[str, Optimum]) -> pd.DataFrame:
             }
         )
     return pd.DataFrame(rows)
-

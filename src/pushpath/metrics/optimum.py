@@ -210,6 +210,7 @@ def straight_push_returns(
     horizon is the density grid's push ``[theta, alpha, P_max]`` reached in H steps.
     """
     actions = directions.to(DTYPE).unsqueeze(1).expand(-1, task.horizon, -1)
-    returns, _, _ = sequence_returns(task, actions, torch.as_tensor(reward_weights), gamma,
-                                     end_factor)
+    returns, _, _ = sequence_returns(
+        task, actions, torch.as_tensor(reward_weights), gamma, end_factor
+    )
     return returns

@@ -77,8 +77,12 @@ def median_ci(
     if len(values) < 2 or np.all(values == values[0]):
         return median, median, median
     result = stats.bootstrap(
-        (values,), np.median, confidence_level=confidence, n_resamples=n_resamples,
-        method="percentile", rng=np.random.default_rng(seed),
+        (values,),
+        np.median,
+        confidence_level=confidence,
+        n_resamples=n_resamples,
+        method="percentile",
+        rng=np.random.default_rng(seed),
     )
     return median, float(result.confidence_interval.low), float(result.confidence_interval.high)
 
@@ -96,8 +100,13 @@ def median_difference_ci(
         return np.median(x, axis=axis) - np.median(y, axis=axis)
 
     result = stats.bootstrap(
-        (a, b), statistic, confidence_level=confidence, n_resamples=n_resamples,
-        method="percentile", vectorized=True, rng=np.random.default_rng(seed),
+        (a, b),
+        statistic,
+        confidence_level=confidence,
+        n_resamples=n_resamples,
+        method="percentile",
+        vectorized=True,
+        rng=np.random.default_rng(seed),
     )
     return difference, float(result.confidence_interval.low), float(result.confidence_interval.high)
 
@@ -119,9 +128,7 @@ def mann_whitney(a: np.ndarray, b: np.ndarray) -> dict[str, float]:
     }
 
 
-def log_rank(
-    a: np.ndarray, learned_a: np.ndarray, b: np.ndarray, learned_b: np.ndarray
-) -> float:
+def log_rank(a: np.ndarray, learned_a: np.ndarray, b: np.ndarray, learned_b: np.ndarray) -> float:
     """Two-sided log-rank p of episodes-to-learned, right-censored where not learned (NaN: no
     event in either group)."""
     learned_a, learned_b = np.asarray(learned_a, bool), np.asarray(learned_b, bool)
@@ -145,8 +152,9 @@ def compare(
     """
     horizon = int(min(a["budget"].min(), b["budget"].min()))
     a, b = censor_at(a, horizon), censor_at(b, horizon)
-    ea, eb = a["episodes_before_learned"].to_numpy(float), b["episodes_before_learned"].to_numpy(
-        float
+    ea, eb = (
+        a["episodes_before_learned"].to_numpy(float),
+        b["episodes_before_learned"].to_numpy(float),
     )
     la, lb = a["learned"].to_numpy(bool), b["learned"].to_numpy(bool)
     median_a, low_a, high_a = median_ci(ea, n_resamples=n_resamples, seed=seed)
@@ -189,8 +197,10 @@ def comparison_table(
     """
     rows = []
     for claim in claims:
-        strata = [(f"{claim.stratum_by}={value}", results[claim.stratum_by] == value)
-                  for value in sorted(results[claim.stratum_by].unique())]
+        strata = [
+            (f"{claim.stratum_by}={value}", results[claim.stratum_by] == value)
+            for value in sorted(results[claim.stratum_by].unique())
+        ]
         strata.append(("all", pd.Series(True, index=results.index)))
         for stratum, mask in strata:
             part = results[mask]

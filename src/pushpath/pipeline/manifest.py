@@ -6,7 +6,7 @@ import json
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from ..io import file_sha256
+from ..files import file_sha256
 
 MANIFEST_DIR = "manifests"
 

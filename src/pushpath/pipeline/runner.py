@@ -21,7 +21,7 @@ from omegaconf import OmegaConf
 
 from .. import __version__
 from ..config import REPO_ROOT, compose_config, overrides_for_agent, to_validated
-from ..io import file_sha256, tree_sha256, write_json_atomic
+from ..files import file_sha256, tree_sha256, write_json_atomic
 from .manifest import Manifest, read_manifest
 from .steps import SHARED_SOURCES, STEPS, Step, with_needs
 
@@ -108,7 +108,9 @@ def _is_current(step: Step, prints: dict, results_dir: Path) -> bool:
     )
 
 
-def _execute(step: Step, overrides: list[str], notebooks_dir: Path, staging: Path) -> None:
+def _execute(
+    step: Step, overrides: list[str], notebooks_dir: Path, staging: Path, results_dir: Path
+) -> None:
     import papermill
     from papermill.exceptions import PapermillExecutionError
 
@@ -118,7 +120,11 @@ def _execute(step: Step, overrides: list[str], notebooks_dir: Path, staging: Pat
         papermill.execute_notebook(
             str(notebooks_dir / step.notebook),
             str(executed),
-            parameters={"overrides": list(overrides), "results_dir": str(staging)},
+            parameters={
+                "overrides": list(overrides),
+                "results_dir": str(staging),
+                "inputs_dir": str(results_dir),
+            },
             kernel_name=KERNEL_NAME,
             cwd=str(notebooks_dir),
             progress_bar=sys.stderr.isatty(),
@@ -166,8 +172,9 @@ def reproduce(
     outcomes = []
     for index, step in enumerate(plan, start=1):
         head = f"[{index}/{len(plan)}] {step.name}"
-        step_cfg = compose_config(overrides_for_agent(overrides, step.agent)) if (
-            step.agent) else cfg
+        step_cfg = (
+            compose_config(overrides_for_agent(overrides, step.agent)) if (step.agent) else cfg
+        )
         prints = fingerprint(step, step_cfg, notebooks_dir, results_dir)
         if not force and _is_current(step, prints, results_dir):
             log(f"{head}: skipped (unchanged since its last run)")
@@ -177,7 +184,7 @@ def reproduce(
         staging = results_dir / ".staging" / f"{step.number}-{os.getpid()}"
         shutil.rmtree(staging, ignore_errors=True)
         start = time.perf_counter()
-        _execute(step, overrides, notebooks_dir, staging)
+        _execute(step, overrides, notebooks_dir, staging, results_dir)
         wall_s = time.perf_counter() - start
         previous = read_manifest(results_dir, step.number)
         outputs = _promote(staging, results_dir)

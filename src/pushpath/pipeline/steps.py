@@ -30,32 +30,79 @@ class Step:
         return self.notebook.removesuffix(".ipynb")
 
 
-SHARED_SOURCES = ("__init__.py", "config", "io.py", "results.py", "plotting.py", "study.py")
+SHARED_SOURCES = ("__init__.py", "config", "files.py", "results.py", "plotting.py", "study.py")
 """Parts of ``pushpath`` every step depends on."""
 
 STEPS: tuple[Step, ...] = (
-    Step("00", "00_parameters.ipynb", config_sections=("agent", "reward", "grid", "profile"),
-         sources=("parameters.py",)),
-    Step("01", "01_model_evolution.ipynb", config_sections=("scene", "sensors", "evolution"),
-         sources=("scene",)),
-    Step("02", "02_density_push.ipynb", config_sections=("scene", "sensors", "grid"),
-         sources=("scene", "density")),
-    Step("03", "03_rbfn_regression.ipynb",
-         config_sections=("rbfn", "reward", "agent", "grid", "seed"),
-         needs=("02",), sources=("density", "surrogate", "tasks")),
-    Step("04", "04_reinforce.ipynb",
-         config_sections=("agent", "reward", "task", "rbfn", "profile", "seed", "n_seeds"),
-         needs=("03",), agent="reinforce", sources=("agents", "surrogate",
-                                                                        "tasks")),
-    Step("05", "05_nac.ipynb",
-         config_sections=("agent", "reward", "task", "rbfn", "profile", "seed", "n_seeds"),
-         needs=("03",), agent="nac", sources=("agents", "surrogate", "tasks")),
-    Step("06", "06_comparison.ipynb",
-         config_sections=("scene", "sensors", "rbfn", "reward", "agent", "metrics", "ppo",
-                          "profile", "seed", "n_seeds"),
-         needs=("02", "03"),
-         sources=("comparison.py", "transfer.py", "agents", "metrics", "baselines", "surrogate",
-                  "tasks", "scene", "density")),
+    Step(
+        "00",
+        "00_parameters.ipynb",
+        config_sections=("agent", "reward", "grid", "profile"),
+        sources=("parameters.py",),
+    ),
+    Step(
+        "01",
+        "01_model_evolution.ipynb",
+        config_sections=("scene", "sensors", "evolution"),
+        sources=("scene",),
+    ),
+    Step(
+        "02",
+        "02_density_push.ipynb",
+        config_sections=("scene", "sensors", "grid"),
+        sources=("scene", "density"),
+    ),
+    Step(
+        "03",
+        "03_rbfn_regression.ipynb",
+        config_sections=("rbfn", "reward", "agent", "grid", "seed"),
+        needs=("02",),
+        sources=("density", "surrogate", "tasks"),
+    ),
+    Step(
+        "04",
+        "04_reinforce.ipynb",
+        config_sections=("agent", "reward", "task", "rbfn", "profile", "seed", "n_seeds"),
+        needs=("03",),
+        agent="reinforce",
+        sources=("agents", "surrogate", "tasks"),
+    ),
+    Step(
+        "05",
+        "05_nac.ipynb",
+        config_sections=("agent", "reward", "task", "rbfn", "profile", "seed", "n_seeds"),
+        needs=("03",),
+        agent="nac",
+        sources=("agents", "surrogate", "tasks"),
+    ),
+    Step(
+        "06",
+        "06_comparison.ipynb",
+        config_sections=(
+            "scene",
+            "sensors",
+            "rbfn",
+            "reward",
+            "agent",
+            "metrics",
+            "ppo",
+            "profile",
+            "seed",
+            "n_seeds",
+        ),
+        needs=("02", "03"),
+        sources=(
+            "comparison.py",
+            "transfer.py",
+            "agents",
+            "metrics",
+            "baselines",
+            "surrogate",
+            "tasks",
+            "scene",
+            "density",
+        ),
+    ),
 )
 
 

@@ -25,16 +25,24 @@ SIDE_STRIP = 0.125  # fraction of the texture width holding the object's plain g
 OBJECT_GREY = 190  # 8-bit grey of the object's sides
 
 
-def create_palm(cid: int, size_m: tuple[float, float, float], friction: float,
-                stiffness: float, damping: float) -> int:
+def create_palm(
+    cid: int, size_m: tuple[float, float, float], friction: float, stiffness: float, damping: float
+) -> int:
     """Static elastic palm slab, top at z = 0 (soft contact: stiffness N/m, damping N s/m)."""
     hx, hy, hz = size_m[0] / 2, size_m[1] / 2, size_m[2] / 2
     col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[hx, hy, hz], physicsClientId=cid)
-    vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[hx, hy, hz],
-                              rgbaColor=[0.85, 0.7, 0.6, 1.0], physicsClientId=cid)
+    vis = p.createVisualShape(
+        p.GEOM_BOX, halfExtents=[hx, hy, hz], rgbaColor=[0.85, 0.7, 0.6, 1.0], physicsClientId=cid
+    )
     palm = p.createMultiBody(0.0, col, vis, [0.0, 0.0, -hz], physicsClientId=cid)
-    p.changeDynamics(palm, -1, lateralFriction=friction, contactStiffness=stiffness,
-                     contactDamping=damping, physicsClientId=cid)
+    p.changeDynamics(
+        palm,
+        -1,
+        lateralFriction=friction,
+        contactStiffness=stiffness,
+        contactDamping=damping,
+        physicsClientId=cid,
+    )
     return palm
 
 
@@ -56,9 +64,17 @@ class FingerBody:
     tip_link: int = 2
 
 
-def create_finger(cid: int, base_m: np.ndarray, approach: np.ndarray, radius: float,
-                  length: float, tip_mass: float, slider_mass: float, friction: float,
-                  rgba: tuple[float, float, float, float]) -> FingerBody:
+def create_finger(
+    cid: int,
+    base_m: np.ndarray,
+    approach: np.ndarray,
+    radius: float,
+    length: float,
+    tip_mass: float,
+    slider_mass: float,
+    friction: float,
+    rgba: tuple[float, float, float, float],
+) -> FingerBody:
     """Capsule fingertip (axis along ``approach``) on three prismatic slider joints.
 
     The base is fixed in the world; the two slider links carry no collision
@@ -67,10 +83,21 @@ def create_finger(cid: int, base_m: np.ndarray, approach: np.ndarray, radius: fl
     """
     orn = quat_from_z_to(approach)
     # the shape is turned, not the link frame: the joint axes stay the world axes
-    col = p.createCollisionShape(p.GEOM_CAPSULE, radius=radius, height=length,
-                                 collisionFrameOrientation=list(orn), physicsClientId=cid)
-    vis = p.createVisualShape(p.GEOM_CAPSULE, radius=radius, length=length, rgbaColor=rgba,
-                              visualFrameOrientation=list(orn), physicsClientId=cid)
+    col = p.createCollisionShape(
+        p.GEOM_CAPSULE,
+        radius=radius,
+        height=length,
+        collisionFrameOrientation=list(orn),
+        physicsClientId=cid,
+    )
+    vis = p.createVisualShape(
+        p.GEOM_CAPSULE,
+        radius=radius,
+        length=length,
+        rgbaColor=rgba,
+        visualFrameOrientation=list(orn),
+        physicsClientId=cid,
+    )
     body = p.createMultiBody(
         baseMass=0.0,
         baseCollisionShapeIndex=-1,
@@ -89,13 +116,25 @@ def create_finger(cid: int, base_m: np.ndarray, approach: np.ndarray, radius: fl
         physicsClientId=cid,
     )
     for link in (-1, 0, 1, 2):
-        p.changeDynamics(body, link, linearDamping=0.0, angularDamping=0.0, jointDamping=0.0,
-                         activationState=p.ACTIVATION_STATE_DISABLE_SLEEPING,
-                         physicsClientId=cid)
+        p.changeDynamics(
+            body,
+            link,
+            linearDamping=0.0,
+            angularDamping=0.0,
+            jointDamping=0.0,
+            activationState=p.ACTIVATION_STATE_DISABLE_SLEEPING,
+            physicsClientId=cid,
+        )
     p.changeDynamics(body, 2, lateralFriction=friction, physicsClientId=cid)
     masses = np.array([tip_mass + 2 * slider_mass, tip_mass + slider_mass, tip_mass])
-    return FingerBody(body=body, base_m=np.asarray(base_m, float), approach=np.asarray(approach),
-                      tip_reach_m=radius + length / 2, tip_mass_kg=tip_mass, axis_masses_kg=masses)
+    return FingerBody(
+        body=body,
+        base_m=np.asarray(base_m, float),
+        approach=np.asarray(approach),
+        tip_reach_m=radius + length / 2,
+        tip_mass_kg=tip_mass,
+        axis_masses_kg=masses,
+    )
 
 
 def tag_texture(tag_id: int, pixels: int) -> np.ndarray:
@@ -112,7 +151,7 @@ def tag_texture(tag_id: int, pixels: int) -> np.ndarray:
     strip = int(round(side * SIDE_STRIP / (1 - SIDE_STRIP)))
     img = np.full((side, side + strip, 3), 255, np.uint8)
     b = module * TAG_BORDER_MODULES
-    img[b:b + marker.shape[0], b:b + marker.shape[1]] = marker[:, :, None]
+    img[b : b + marker.shape[0], b : b + marker.shape[1]] = marker[:, :, None]
     img[:, side:] = OBJECT_GREY
     return img
 
@@ -161,20 +200,37 @@ def _object_mesh(shape: str, size_m: np.ndarray, tag_m: float, segments: int = 3
             "+z": ([-hx, -hy, hz], [hx, -hy, hz], [hx, hy, hz], [-hx, hy, hz]),
             "-z": ([-hx, hy, -hz], [hx, hy, -hz], [hx, -hy, -hz], [-hx, -hy, -hz]),
         }
-        normal_of = {"+x": [1, 0, 0], "-x": [-1, 0, 0], "+y": [0, 1, 0], "-y": [0, -1, 0],
-                     "+z": [0, 0, 1], "-z": [0, 0, -1]}
+        normal_of = {
+            "+x": [1, 0, 0],
+            "-x": [-1, 0, 0],
+            "+y": [0, 1, 0],
+            "-y": [0, -1, 0],
+            "+z": [0, 0, 1],
+            "-z": [0, 0, -1],
+        }
         for face, pts in corners.items():
             poly([np.array(q, float) for q in pts], np.array(normal_of[face], float))
     else:
         r = hx
-        ring = [np.array([r * math.cos(2 * math.pi * k / segments),
-                          r * math.sin(2 * math.pi * k / segments)]) for k in range(segments)]
+        ring = [
+            np.array(
+                [r * math.cos(2 * math.pi * k / segments), r * math.sin(2 * math.pi * k / segments)]
+            )
+            for k in range(segments)
+        ]
         for k in range(segments):
             a, b = ring[k], ring[(k + 1) % segments]
             mid = (a + b) / 2
             n = np.array([mid[0], mid[1], 0.0]) / np.linalg.norm(mid)
-            poly([np.array([a[0], a[1], -hz]), np.array([b[0], b[1], -hz]),
-                  np.array([b[0], b[1], hz]), np.array([a[0], a[1], hz])], n)
+            poly(
+                [
+                    np.array([a[0], a[1], -hz]),
+                    np.array([b[0], b[1], -hz]),
+                    np.array([b[0], b[1], hz]),
+                    np.array([a[0], a[1], hz]),
+                ],
+                n,
+            )
         poly([np.array([q[0], q[1], hz]) for q in ring], np.array([0.0, 0.0, 1.0]))
         poly([np.array([q[0], q[1], -hz]) for q in reversed(ring)], np.array([0.0, 0.0, -1.0]))
     # the tag quad: texture u in [0, 1 - SIDE_STRIP] spans the tag square (with its border)
@@ -182,14 +238,29 @@ def _object_mesh(shape: str, size_m: np.ndarray, tag_m: float, segments: int = 3
     z = hz + 2e-4
     u1 = 1.0 - SIDE_STRIP
     # texture v = 0 is the image's bottom row; the image's top row faces +x (the camera's up)
-    poly([np.array([-s, s, z]), np.array([-s, -s, z]), np.array([s, -s, z]), np.array([s, s, z])],
-         np.array([0.0, 0.0, 1.0]), uv=[[0.0, 0.0], [u1, 0.0], [u1, 1.0], [0.0, 1.0]])
+    poly(
+        [np.array([-s, s, z]), np.array([-s, -s, z]), np.array([s, -s, z]), np.array([s, s, z])],
+        np.array([0.0, 0.0, 1.0]),
+        uv=[[0.0, 0.0], [u1, 0.0], [u1, 1.0], [0.0, 1.0]],
+    )
     return verts, idx, uvs, normals
 
 
-def create_object(cid: int, shape: str, size_m: np.ndarray, mass: float, friction: float,
-                  spinning: float, rolling: float, stiffness: float, damping: float,
-                  tag_id: int, tag_m: float, texture_px: int, z_centre: float) -> int:
+def create_object(
+    cid: int,
+    shape: str,
+    size_m: np.ndarray,
+    mass: float,
+    friction: float,
+    spinning: float,
+    rolling: float,
+    stiffness: float,
+    damping: float,
+    tag_id: int,
+    tag_m: float,
+    texture_px: int,
+    z_centre: float,
+) -> int:
     """The grasped object: box or upright cylinder, with the tag textured on its top face.
 
     ``stiffness`` (N/m) > 0 gives soft contact (coffee pack, foam); 0 is rigid.
@@ -198,27 +269,35 @@ def create_object(cid: int, shape: str, size_m: np.ndarray, mass: float, frictio
     if shape == "box":
         col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[hx, hy, hz], physicsClientId=cid)
     else:
-        col = p.createCollisionShape(p.GEOM_CYLINDER, radius=hx, height=2 * hz,
-                                     physicsClientId=cid)
+        col = p.createCollisionShape(p.GEOM_CYLINDER, radius=hx, height=2 * hz, physicsClientId=cid)
     verts, idx, uvs, normals = _object_mesh(shape, np.asarray(size_m, float), tag_m)
-    vis = p.createVisualShape(p.GEOM_MESH, vertices=verts, indices=idx, uvs=uvs, normals=normals,
-                              physicsClientId=cid)
+    vis = p.createVisualShape(
+        p.GEOM_MESH, vertices=verts, indices=idx, uvs=uvs, normals=normals, physicsClientId=cid
+    )
     body = p.createMultiBody(mass, col, vis, [0.0, 0.0, z_centre], physicsClientId=cid)
     tex = p.loadTexture(_texture_file(tag_id, texture_px), physicsClientId=cid)
-    p.changeVisualShape(body, -1, textureUniqueId=tex, rgbaColor=[1, 1, 1, 1],
-                        physicsClientId=cid)
+    p.changeVisualShape(body, -1, textureUniqueId=tex, rgbaColor=[1, 1, 1, 1], physicsClientId=cid)
     kwargs = {}
     if stiffness > 0:
         kwargs = {"contactStiffness": stiffness, "contactDamping": damping}
-    p.changeDynamics(body, -1, lateralFriction=friction, spinningFriction=spinning,
-                     rollingFriction=rolling, linearDamping=0.0, angularDamping=0.0,
-                     activationState=p.ACTIVATION_STATE_DISABLE_SLEEPING, physicsClientId=cid,
-                     **kwargs)
+    p.changeDynamics(
+        body,
+        -1,
+        lateralFriction=friction,
+        spinningFriction=spinning,
+        rollingFriction=rolling,
+        linearDamping=0.0,
+        angularDamping=0.0,
+        activationState=p.ACTIVATION_STATE_DISABLE_SLEEPING,
+        physicsClientId=cid,
+        **kwargs,
+    )
     return body
 
 
-def face_contact(shape: str, size_m: np.ndarray, face: str, offset: float,
-                 height: float) -> tuple[np.ndarray, np.ndarray]:
+def face_contact(
+    shape: str, size_m: np.ndarray, face: str, offset: float, height: float
+) -> tuple[np.ndarray, np.ndarray]:
     """Point on an object face (world, object at its start pose) and the face's outward normal.
 
     ``offset`` shifts the point along the face horizontally (towards +x or +y),

@@ -59,8 +59,9 @@ class BulletPushEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
-    def __init__(self, overrides: list[str] | None = None, config: Any = None,
-                 render_mode: str | None = None) -> None:
+    def __init__(
+        self, overrides: list[str] | None = None, config: Any = None, render_mode: str | None = None
+    ) -> None:
         if config is None:
             from ..config import load_config
 
@@ -83,8 +84,9 @@ class BulletPushEnv(gym.Env):
         sat = float(config.sensors.haptic_saturation_counts)
         low = np.array([self.state_theta[0], self.state_alpha[0], 0.0, 0.0, 0.0, 0.0])
         high = np.array([self.state_theta[1], self.state_alpha[1], self.p_max, sat, sat, sat])
-        self.observation_space = spaces.Box(low.astype(np.float32), high.astype(np.float32),
-                                            dtype=np.float32)
+        self.observation_space = spaces.Box(
+            low.astype(np.float32), high.astype(np.float32), dtype=np.float32
+        )
         self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         self.render_mode = render_mode
         self.run = PushExecution(self.scene)
@@ -103,7 +105,8 @@ class BulletPushEnv(gym.Env):
         pk = np.nan_to_num(np.asarray(pk, float), nan=0.0, posinf=sat, neginf=0.0)
         obs = np.array([*params, *pk], dtype=np.float64)
         return np.clip(obs, self.observation_space.low, self.observation_space.high).astype(
-            np.float32)
+            np.float32
+        )
 
     # ------------------------------------------------------------------ API
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -137,10 +140,15 @@ class BulletPushEnv(gym.Env):
             reward = self.end_factor * r_v
         reward = float(np.nan_to_num(reward))
         terminated = self.t >= self.horizon or not result.valid
-        info = {"valid": result.valid, "reason": result.reason,
-                "visual_rotvec_deg": result.visual_rotvec_deg,
-                "visual_detected": result.visual_detected, "r_stepV": r_v, "r_stepH": r_h,
-                "direction_deg": (theta, alpha)}
+        info = {
+            "valid": result.valid,
+            "reason": result.reason,
+            "visual_rotvec_deg": result.visual_rotvec_deg,
+            "visual_detected": result.visual_detected,
+            "r_stepV": r_v,
+            "r_stepH": r_h,
+            "direction_deg": (theta, alpha),
+        }
         return self._obs((th, al, length), result.haptic_pdc), reward, terminated, False, info
 
     def render(self):

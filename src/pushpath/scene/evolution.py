@@ -52,11 +52,14 @@ PK_NAMES = ("pk1", "pk2", "pk4")  # pusher, s1, s2 (FINGERS order)
 
 
 # --------------------------------------------------------------------------- configs and pushes
-def push_set(thetas_deg: Iterable[float], alphas_deg: Iterable[float],
-             lengths_mm: Iterable[float]) -> list[Push]:
+def push_set(
+    thetas_deg: Iterable[float], alphas_deg: Iterable[float], lengths_mm: Iterable[float]
+) -> list[Push]:
     """Every ``(theta, alpha, P_l)`` of the product (deg, deg, mm), theta slowest."""
-    return [(float(t), float(a), float(length)) for t, a, length
-            in itertools.product(thetas_deg, alphas_deg, lengths_mm)]
+    return [
+        (float(t), float(a), float(length))
+        for t, a, length in itertools.product(thetas_deg, alphas_deg, lengths_mm)
+    ]
 
 
 def evolution_pushes(ev: EvolutionConfig) -> list[Push]:
@@ -69,8 +72,9 @@ def roll_pushes(ev: EvolutionConfig) -> list[Push]:
     return push_set([ev.roll_theta_deg], ev.roll_alphas_deg, ev.lengths_mm)
 
 
-def variant_config(overrides: Sequence[str] = (), support: str | None = None,
-                   obj: str | None = None):
+def variant_config(
+    overrides: Sequence[str] = (), support: str | None = None, obj: str | None = None
+):
     """The composed config with the support model and/or object replaced.
 
     Any ``scene/support=`` or ``scene/object=`` choice in ``overrides`` is
@@ -126,8 +130,9 @@ def _contact_slip_mm(scene: PushScene, name: str) -> float:
     return float(np.linalg.norm(slide) * 1e3)
 
 
-def measured_push(scene: PushScene, theta_deg: float, alpha_deg: float,
-                  length_mm: float) -> tuple[PushResult, dict[str, float]]:
+def measured_push(
+    scene: PushScene, theta_deg: float, alpha_deg: float, length_mm: float
+) -> tuple[PushResult, dict[str, float]]:
     """``scene.push`` (identical result) plus peak pressures and contact slips.
 
     Returns the :class:`PushResult` and a dict with ``peak_pk1/pk2/pk4``
@@ -170,8 +175,9 @@ def push_row(result: PushResult, extra: dict[str, float]) -> dict:
     return row
 
 
-def run_push_set(scene_cfg: SceneConfig, sensors_cfg: SensorsConfig,
-                 pushes: Sequence[Push]) -> pd.DataFrame:
+def run_push_set(
+    scene_cfg: SceneConfig, sensors_cfg: SensorsConfig, pushes: Sequence[Push]
+) -> pd.DataFrame:
     """One row per push (in order) on one scene; columns as in the module doc.
 
     Every push is range-checked before the first one runs (a bad push set
@@ -192,8 +198,9 @@ def run_push_set(scene_cfg: SceneConfig, sensors_cfg: SensorsConfig,
     return table
 
 
-def compare_supports(overrides: Sequence[str], supports: Sequence[str],
-                     pushes: Sequence[Push]) -> pd.DataFrame:
+def compare_supports(
+    overrides: Sequence[str], supports: Sequence[str], pushes: Sequence[Push]
+) -> pd.DataFrame:
     """The same pushes for every support model (object and the rest from ``overrides``)."""
     tables = []
     for support in supports:
@@ -202,8 +209,12 @@ def compare_supports(overrides: Sequence[str], supports: Sequence[str],
     return pd.concat(tables, ignore_index=True)
 
 
-def compare_objects(overrides: Sequence[str], objects: Sequence[str], supports: Sequence[str],
-                    pushes: Sequence[Push]) -> pd.DataFrame:
+def compare_objects(
+    overrides: Sequence[str],
+    objects: Sequence[str],
+    supports: Sequence[str],
+    pushes: Sequence[Push],
+) -> pd.DataFrame:
     """The same pushes for every (object, support model) pair, objects slowest."""
     tables = []
     for obj in objects:
@@ -227,12 +238,19 @@ def summarize(table: pd.DataFrame, by: Sequence[str] = ("support",)) -> pd.DataF
     for key, group in table.groupby(list(by), sort=False):
         key = key if isinstance(key, tuple) else (key,)
         ok = group[group.valid]
-        reasons = sorted(itertools.chain.from_iterable(
-            r.split(";") for r in group.loc[~group.valid, "reason"] if r))
+        reasons = sorted(
+            itertools.chain.from_iterable(
+                r.split(";") for r in group.loc[~group.valid, "reason"] if r
+            )
+        )
         row = dict(zip(by, key, strict=True))
-        row.update(n_pushes=len(group), n_valid=len(ok), grasp_losses=int((~group.valid).sum()),
-                   loss_reasons=" ".join(f"{r}:{reasons.count(r)}" for r in sorted(set(reasons))),
-                   has_s2=bool(group.has_s2.iloc[0]))
+        row.update(
+            n_pushes=len(group),
+            n_valid=len(ok),
+            grasp_losses=int((~group.valid).sum()),
+            loss_reasons=" ".join(f"{r}:{reasons.count(r)}" for r in sorted(set(reasons))),
+            has_s2=bool(group.has_s2.iloc[0]),
+        )
         for name in AXES:
             col = ok[f"{name}_per_mm"]
             row[f"mean_abs_{name}_per_mm"] = float(col.abs().mean())
@@ -250,8 +268,9 @@ def summarize(table: pd.DataFrame, by: Sequence[str] = ("support",)) -> pd.DataF
     return pd.DataFrame(rows)
 
 
-def recommend(summary: pd.DataFrame, need_all_pressures: bool = True,
-              by: str = "support") -> str | None:
+def recommend(
+    summary: pd.DataFrame, need_all_pressures: bool = True, by: str = "support"
+) -> str | None:
     """The group with the largest ``mean_abs_yaw_per_mm`` among those without grasp losses.
 
     With ``need_all_pressures`` only models with the second support count
@@ -266,11 +285,21 @@ def recommend(summary: pd.DataFrame, need_all_pressures: bool = True,
     return str(ok.loc[ok.mean_abs_yaw_per_mm.idxmax(), by])
 
 
-def paired_difference(table: pd.DataFrame, model: str, reference: str,
-                      columns: Sequence[str] = ("yaw_deg", "pitch_deg", "roll_deg", "slip_mm",
-                                                "peak_pk1", "peak_pk2", "peak_pk4"),
-                      keys: Sequence[str] = ("object", "theta_deg", "alpha_deg", "length_mm"),
-                      ) -> pd.DataFrame:
+def paired_difference(
+    table: pd.DataFrame,
+    model: str,
+    reference: str,
+    columns: Sequence[str] = (
+        "yaw_deg",
+        "pitch_deg",
+        "roll_deg",
+        "slip_mm",
+        "peak_pk1",
+        "peak_pk2",
+        "peak_pk4",
+    ),
+    keys: Sequence[str] = ("object", "theta_deg", "alpha_deg", "length_mm"),
+) -> pd.DataFrame:
     """Push by push, ``model`` beside ``reference``: ``<col>_<model>``, ``<col>_<reference>``,
     ``<col>_diff`` (model minus reference) and ``both_valid``."""
     keys = [k for k in keys if k in table]
@@ -288,8 +317,9 @@ def paired_difference(table: pd.DataFrame, model: str, reference: str,
 
 
 # --------------------------------------------------------------------------- one push, traced
-def trace_push(scene: PushScene, theta_deg: float, alpha_deg: float,
-               length_mm: float) -> tuple[pd.DataFrame, PushResult]:
+def trace_push(
+    scene: PushScene, theta_deg: float, alpha_deg: float, length_mm: float
+) -> tuple[pd.DataFrame, PushResult]:
     """A push recorded step by step (the result is identical to ``scene.push``).
 
     Columns: ``t_s``, ``phase`` (push / settle), ``yaw_deg`` (ground truth),
@@ -306,10 +336,14 @@ def trace_push(scene: PushScene, theta_deg: float, alpha_deg: float,
 
     def record(s: PushScene, i: int) -> None:
         pos, quat = s.object_pose()
-        row = {"t_s": i * s.dt, "phase": "push" if i <= n_push else "settle",
-               "yaw_deg": _yaw(s.quat0, quat),
-               "pusher_setpoint_x_mm": float((s.mounts["pusher"].setpoint[0]
-                                              - s.preload_setpoint["pusher"][0]) * 1e3)}
+        row = {
+            "t_s": i * s.dt,
+            "phase": "push" if i <= n_push else "settle",
+            "yaw_deg": _yaw(s.quat0, quat),
+            "pusher_setpoint_x_mm": float(
+                (s.mounts["pusher"].setpoint[0] - s.preload_setpoint["pusher"][0]) * 1e3
+            ),
+        }
         s2 = s.mounts.get("s2")
         if s2 is not None:
             set_d = (s2.setpoint - s.preload_setpoint["s2"]) * 1e3
@@ -342,8 +376,9 @@ def _yaw(quat0: np.ndarray, quat1: np.ndarray) -> float:
     return float(np.degrees(rel.as_rotvec()[2]))
 
 
-def trace_models(overrides: Sequence[str], supports: Sequence[str],
-                 push_: Sequence[float]) -> pd.DataFrame:
+def trace_models(
+    overrides: Sequence[str], supports: Sequence[str], push_: Sequence[float]
+) -> pd.DataFrame:
     """:func:`trace_push` of one push for each support model, stacked with a ``support`` column."""
     theta, alpha, length = (float(v) for v in push_)
     tables = []
@@ -367,13 +402,15 @@ def tag_poses(ev: EvolutionConfig) -> np.ndarray:
     """
     single = [np.eye(3)[i] * angle for angle in ev.tag_angles_deg for i in range(3)]
     rng = np.random.default_rng(ev.tag_seed)
-    random = rng.uniform(-ev.tag_random_max_deg, ev.tag_random_max_deg,
-                         size=(ev.tag_random_poses, 3))
+    random = rng.uniform(
+        -ev.tag_random_max_deg, ev.tag_random_max_deg, size=(ev.tag_random_poses, 3)
+    )
     return np.vstack([np.array(single).reshape(-1, 3), random])
 
 
-def tag_error_table(overrides: Sequence[str], objects: Sequence[str],
-                    poses_deg: np.ndarray) -> pd.DataFrame:
+def tag_error_table(
+    overrides: Sequence[str], objects: Sequence[str], poses_deg: np.ndarray
+) -> pd.DataFrame:
     """AprilTag-vs-ground-truth rotation error (deg) per object and known pose.
 
     Uses :func:`~.vision.apriltag_errors` on each object's settled grasp.
@@ -397,8 +434,10 @@ def tag_error_table(overrides: Sequence[str], objects: Sequence[str],
     return pd.DataFrame(rows)
 
 
-def scene_images(scene: PushScene, overview_px: tuple[int, int] = (640, 480),
-                 ) -> dict[str, np.ndarray | None]:
+def scene_images(
+    scene: PushScene,
+    overview_px: tuple[int, int] = (640, 480),
+) -> dict[str, np.ndarray | None]:
     """Images of the settled grasp: the tag camera's view and an oblique overview.
 
     ``tag_camera``: the configured camera's RGB image (what the AprilTag
@@ -412,12 +451,19 @@ def scene_images(scene: PushScene, overview_px: tuple[int, int] = (640, 480),
     corners = camera.detect(rgb)
     w, h = overview_px
     target = scene.pos0.tolist()
-    view = p.computeViewMatrixFromYawPitchRoll(target, 0.22, yaw=-130.0, pitch=-45.0, roll=0.0,
-                                               upAxisIndex=2, physicsClientId=scene.cid)
+    view = p.computeViewMatrixFromYawPitchRoll(
+        target, 0.22, yaw=-130.0, pitch=-45.0, roll=0.0, upAxisIndex=2, physicsClientId=scene.cid
+    )
     proj = p.computeProjectionMatrixFOV(45.0, w / h, 0.01, 2.0, physicsClientId=scene.cid)
-    _, _, rgba, _, _ = p.getCameraImage(w, h, view, proj, renderer=p.ER_TINY_RENDERER,
-                                        flags=p.ER_NO_SEGMENTATION_MASK,
-                                        physicsClientId=scene.cid)
+    _, _, rgba, _, _ = p.getCameraImage(
+        w,
+        h,
+        view,
+        proj,
+        renderer=p.ER_TINY_RENDERER,
+        flags=p.ER_NO_SEGMENTATION_MASK,
+        physicsClientId=scene.cid,
+    )
     overview = np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4)[:, :, :3].copy()
     return {"tag_camera": rgb, "tag_corners": corners, "overview": overview}
 

@@ -25,8 +25,9 @@ def noise_rng(sensors: SensorsConfig, key: Sequence[float]) -> np.random.Generat
     return np.random.default_rng([int(sensors.noise_seed), digest])
 
 
-def pdc(forces_n: np.ndarray, sensors: SensorsConfig,
-        rng: np.random.Generator | None = None) -> np.ndarray:
+def pdc(
+    forces_n: np.ndarray, sensors: SensorsConfig, rng: np.random.Generator | None = None
+) -> np.ndarray:
     """PDC counts of each fingertip from its summed normal force (N)."""
     forces = np.asarray(forces_n, dtype=float)
     value = sensors.haptic_baseline_counts + sensors.haptic_gain_counts_per_n * forces

@@ -26,8 +26,9 @@ JOINTS = [0, 1, 2]
 class CartesianMount:
     """Spring-damper mount of one fingertip. Set-points and positions are metres, per axis."""
 
-    def __init__(self, cid: int, finger: FingerBody, stiffness: float, damping_ratio: float,
-                 gravity: float) -> None:
+    def __init__(
+        self, cid: int, finger: FingerBody, stiffness: float, damping_ratio: float, gravity: float
+    ) -> None:
         self.cid = cid
         self.finger = finger
         self.k = float(stiffness)
@@ -39,8 +40,13 @@ class CartesianMount:
 
     def disable_motors(self) -> None:
         """Switch off pybullet's default joint velocity motors (re-send after restoreState)."""
-        p.setJointMotorControlArray(self.finger.body, JOINTS, p.VELOCITY_CONTROL,
-                                    forces=[0.0, 0.0, 0.0], physicsClientId=self.cid)
+        p.setJointMotorControlArray(
+            self.finger.body,
+            JOINTS,
+            p.VELOCITY_CONTROL,
+            forces=[0.0, 0.0, 0.0],
+            physicsClientId=self.cid,
+        )
 
     def read(self) -> None:
         """Read joint positions (m) and velocities (m/s)."""
@@ -56,8 +62,13 @@ class CartesianMount:
         """Read the joints, send this step's spring-damper force; returns it (N)."""
         self.read()
         force = self.k * (self.setpoint - self.q) - self.c * self.dq + self.gravity_comp
-        p.setJointMotorControlArray(self.finger.body, JOINTS, p.TORQUE_CONTROL,
-                                    forces=force.tolist(), physicsClientId=self.cid)
+        p.setJointMotorControlArray(
+            self.finger.body,
+            JOINTS,
+            p.TORQUE_CONTROL,
+            forces=force.tolist(),
+            physicsClientId=self.cid,
+        )
         return force
 
     def centre(self) -> np.ndarray:

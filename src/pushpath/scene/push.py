@@ -28,12 +28,15 @@ from .vision import NAN3, relative_rotvec_deg, rotvec_deg
 from .world import PushScene
 
 
-def check_push_input(cfg: SceneConfig, theta_deg: float, alpha_deg: float,
-                     length_mm: float) -> None:
+def check_push_input(
+    cfg: SceneConfig, theta_deg: float, alpha_deg: float, length_mm: float
+) -> None:
     """Raise ValueError naming the allowed range for an out-of-range push."""
     ph = cfg.physics
-    for name, value, (low, high) in (("theta_deg", theta_deg, ph.theta_range_deg),
-                                     ("alpha_deg", alpha_deg, ph.alpha_range_deg)):
+    for name, value, (low, high) in (
+        ("theta_deg", theta_deg, ph.theta_range_deg),
+        ("alpha_deg", alpha_deg, ph.alpha_range_deg),
+    ):
         if not (isinstance(value, (int, float)) and math.isfinite(value)):
             raise ValueError(f"{name}={value!r} must be a finite number in [{low}, {high}] deg")
         if not low <= value <= high:
@@ -85,8 +88,9 @@ class PushExecution:
         pusher.setpoint = start + delta * 1e-3
         self.steps += n
         self.displacement_mm = self.displacement_mm + delta
-        self.directions.append(direction_deg if direction_deg is not None
-                               else push_params(delta)[:2])
+        self.directions.append(
+            direction_deg if direction_deg is not None else push_params(delta)[:2]
+        )
         pos, quat = scene.object_pose()
         self.segment_rotvecs.append(rotvec_deg(scene.quat0, quat))
 
@@ -100,8 +104,12 @@ class PushExecution:
         scene = self.scene
         pos, quat = scene.object_pose()
         lin, ang = scene.object_velocity()
-        finite = bool(np.all(np.isfinite(pos)) and np.all(np.isfinite(quat))
-                      and np.all(np.isfinite(lin)) and np.all(np.isfinite(ang)))
+        finite = bool(
+            np.all(np.isfinite(pos))
+            and np.all(np.isfinite(quat))
+            and np.all(np.isfinite(lin))
+            and np.all(np.isfinite(ang))
+        )
         true_rv = rotvec_deg(scene.quat0, quat) if finite else NAN3.copy()
         disp = (pos - scene.pos0) * 1e3
         contacts = scene.contacts()
@@ -123,20 +131,38 @@ class PushExecution:
                 mount_f[i] = scene.mounts[name].spring_force()
         tip = (scene.mounts["pusher"].tip() - scene.tip0["pusher"]) * 1e3
         valid, reason = validity.check(
-            scene.cfg, has_s2="s2" in scene.mounts, object_force_n=contacts.object_force_n,
-            penetration_mm=contacts.penetration_mm, displacement_mm=disp, rotvec_deg=true_rv,
-            speed_m_s=float(np.linalg.norm(lin)), finite=finite)
+            scene.cfg,
+            has_s2="s2" in scene.mounts,
+            object_force_n=contacts.object_force_n,
+            penetration_mm=contacts.penetration_mm,
+            displacement_mm=disp,
+            rotvec_deg=true_rv,
+            speed_m_s=float(np.linalg.norm(lin)),
+            finite=finite,
+        )
         return PushResult(
-            theta_deg=theta, alpha_deg=alpha, length_mm=length,
+            theta_deg=theta,
+            alpha_deg=alpha,
+            length_mm=length,
             path_deg=tuple((float(t), float(a)) for t, a in self.directions),
             step_mm=float(step_mm),
-            visual_rotvec_deg=np.asarray(visual, float), visual_detected=bool(detected),
-            visual_source=source, true_rotvec_deg=true_rv,
+            visual_rotvec_deg=np.asarray(visual, float),
+            visual_detected=bool(detected),
+            visual_source=source,
+            true_rotvec_deg=true_rv,
             segment_rotvec_deg=np.array(self.segment_rotvecs).reshape(-1, 3),
-            displacement_mm=disp, haptic_pdc=pk, haptic_pdc_initial=pk0,
-            object_force_n=contacts.object_force_n, mount_force_n=mount_f, pusher_tip_mm=tip,
+            displacement_mm=disp,
+            haptic_pdc=pk,
+            haptic_pdc_initial=pk0,
+            object_force_n=contacts.object_force_n,
+            mount_force_n=mount_f,
+            pusher_tip_mm=tip,
             max_penetration_mm=float(np.max(contacts.penetration_mm)),
-            palm_sink_mm=contacts.palm_sink_mm, valid=valid, reason=reason, steps=self.steps)
+            palm_sink_mm=contacts.palm_sink_mm,
+            valid=valid,
+            reason=reason,
+            steps=self.steps,
+        )
 
     def _tag_rotvec(self) -> tuple[np.ndarray, bool]:
         scene = self.scene
@@ -172,8 +198,9 @@ class _SavedState:
         p.removeState(self.state, physicsClientId=self.scene.cid)
 
 
-def push(scene: PushScene, theta_deg: float, alpha_deg: float, length_mm: float,
-         repeat: int = 0) -> PushResult:
+def push(
+    scene: PushScene, theta_deg: float, alpha_deg: float, length_mm: float, repeat: int = 0
+) -> PushResult:
     """One straight push ``P = [theta, alpha, P_l]`` from the saved grasp.
 
     Args:
@@ -189,16 +216,19 @@ def push(scene: PushScene, theta_deg: float, alpha_deg: float, length_mm: float,
     """
     check_push_input(scene.cfg, theta_deg, alpha_deg, length_mm)
     run = PushExecution(scene).start()
-    run.move(direction(theta_deg, alpha_deg) * float(length_mm),
-             direction_deg=(float(theta_deg), float(alpha_deg)))
+    run.move(
+        direction(theta_deg, alpha_deg) * float(length_mm),
+        direction_deg=(float(theta_deg), float(alpha_deg)),
+    )
     run.settle()
     result = run.measure(step_mm=float(length_mm), noise_key=(float(repeat),) if repeat else ())
     # report the commanded parameters exactly (a zero-length push keeps its direction)
     return _with_params(result, float(theta_deg), float(alpha_deg), float(length_mm))
 
 
-def push_path(scene: PushScene, directions_deg: Sequence[tuple[float, float]],
-              step_mm: float) -> PushResult:
+def push_path(
+    scene: PushScene, directions_deg: Sequence[tuple[float, float]], step_mm: float
+) -> PushResult:
     """A multi-segment push: each ``(theta_deg, alpha_deg)`` followed for ``step_mm`` mm.
 
     Every direction must be within the configured angle ranges; the total
@@ -214,8 +244,10 @@ def push_path(scene: PushScene, directions_deg: Sequence[tuple[float, float]],
         raise ValueError(f"step_mm={step_mm!r} must be a finite length >= 0 mm")
     total = step_mm * len(directions_deg)
     if total > scene.cfg.physics.max_length_mm:
-        raise ValueError(f"path length {total} mm exceeds physics.max_length_mm="
-                         f"{scene.cfg.physics.max_length_mm} mm")
+        raise ValueError(
+            f"path length {total} mm exceeds physics.max_length_mm="
+            f"{scene.cfg.physics.max_length_mm} mm"
+        )
     run = PushExecution(scene).start()
     for theta, alpha in directions_deg:
         run.move(direction(theta, alpha) * step_mm, direction_deg=(float(theta), float(alpha)))

@@ -19,13 +19,20 @@ import numpy as np
 
 from ..config.scene import SceneConfig
 
-CODES = ("blow_up", "lost_contact_s1", "lost_contact_s2", "displacement", "rotation",
-         "penetration")
+CODES = ("blow_up", "lost_contact_s1", "lost_contact_s2", "displacement", "rotation", "penetration")
 
 
-def check(cfg: SceneConfig, *, has_s2: bool, object_force_n: np.ndarray,
-          penetration_mm: np.ndarray, displacement_mm: np.ndarray, rotvec_deg: np.ndarray,
-          speed_m_s: float, finite: bool) -> tuple[bool, str]:
+def check(
+    cfg: SceneConfig,
+    *,
+    has_s2: bool,
+    object_force_n: np.ndarray,
+    penetration_mm: np.ndarray,
+    displacement_mm: np.ndarray,
+    rotvec_deg: np.ndarray,
+    speed_m_s: float,
+    finite: bool,
+) -> tuple[bool, str]:
     """(valid, reason) of a push's end state; reason joins the failed codes with ``;``."""
     ph = cfg.physics
     reasons: list[str] = []

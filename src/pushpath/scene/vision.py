@@ -51,8 +51,9 @@ class TagCamera:
     from straight down about the palm y axis, with the palm's +x up in the image.
     """
 
-    def __init__(self, cid: int, sensors: SensorsConfig, target_m: np.ndarray,
-                 tag_size_m: float) -> None:
+    def __init__(
+        self, cid: int, sensors: SensorsConfig, target_m: np.ndarray, tag_size_m: float
+    ) -> None:
         self.cid = cid
         self.cfg = sensors
         self.w, self.h = int(sensors.image_width_px), int(sensors.image_height_px)
@@ -63,9 +64,13 @@ class TagCamera:
         self.eye = self.target + dist * np.array([-math.sin(tilt), 0.0, math.cos(tilt)])
         up = np.array([math.cos(tilt), 0.0, math.sin(tilt)])  # image up = palm +x, tilted
         self.view = p.computeViewMatrix(self.eye.tolist(), self.target.tolist(), up.tolist())
-        self.K = np.array([[sensors.fx_px, 0.0, sensors.cx_px],
-                           [0.0, sensors.fy_px, sensors.cy_px],
-                           [0.0, 0.0, 1.0]])
+        self.K = np.array(
+            [
+                [sensors.fx_px, 0.0, sensors.cx_px],
+                [0.0, sensors.fy_px, sensors.cy_px],
+                [0.0, 0.0, 1.0],
+            ]
+        )
         self.projection = self._projection()
         v = np.array(self.view).reshape(4, 4).T  # world -> OpenGL camera
         r_gl_w = v[:3, :3]
@@ -102,10 +107,15 @@ class TagCamera:
         """
         s = self.supersample
         w, h = self.w * s, self.h * s
-        _, _, rgba, _, _ = p.getCameraImage(w, h, self.view, self.projection,
-                                            renderer=p.ER_TINY_RENDERER,
-                                            flags=p.ER_NO_SEGMENTATION_MASK,
-                                            physicsClientId=self.cid)
+        _, _, rgba, _, _ = p.getCameraImage(
+            w,
+            h,
+            self.view,
+            self.projection,
+            renderer=p.ER_TINY_RENDERER,
+            flags=p.ER_NO_SEGMENTATION_MASK,
+            physicsClientId=self.cid,
+        )
         rgb = np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4)[:, :, :3]
         if s > 1:
             rgb = cv2.resize(rgb, (self.w, self.h), interpolation=cv2.INTER_AREA)
@@ -127,8 +137,9 @@ class TagCamera:
         corners = self.detect(rgb)
         if corners is None:
             return None
-        ok, rvec, tvec = cv2.solvePnP(self.object_points, corners, self.K, None,
-                                      flags=cv2.SOLVEPNP_IPPE_SQUARE)
+        ok, rvec, tvec = cv2.solvePnP(
+            self.object_points, corners, self.K, None, flags=cv2.SOLVEPNP_IPPE_SQUARE
+        )
         if not ok:
             return None
         return cv2.Rodrigues(rvec)[0], tvec.reshape(3)
@@ -159,9 +170,12 @@ def apriltag_errors(scene, rotations_deg: np.ndarray) -> tuple[np.ndarray, np.nd
     q0 = Rotation.from_quat(scene.quat0)
     for rv in np.asarray(rotations_deg, float).reshape(-1, 3):
         truth = Rotation.from_rotvec(np.radians(rv))
-        p.resetBasePositionAndOrientation(scene.object, scene.pos0.tolist(),
-                                          (truth * q0).as_quat().tolist(),
-                                          physicsClientId=scene.cid)
+        p.resetBasePositionAndOrientation(
+            scene.object,
+            scene.pos0.tolist(),
+            (truth * q0).as_quat().tolist(),
+            physicsClientId=scene.cid,
+        )
         r1 = camera.tag_rotation_world()
         if r1 is None:
             errors.append(np.nan)

@@ -28,8 +28,7 @@ from .diagnostics import capture_c_stdout
 from .mounts import CartesianMount
 
 FINGERS = ("pusher", "s1", "s2")  # BioTac indices 1, 2, 4: pK = [pk1, pk2, pk4]
-COLOURS = {"pusher": (0.2, 0.4, 0.9, 1.0), "s1": (0.9, 0.3, 0.2, 1.0),
-           "s2": (0.2, 0.7, 0.3, 1.0)}
+COLOURS = {"pusher": (0.2, 0.4, 0.9, 1.0), "s1": (0.9, 0.3, 0.2, 1.0), "s2": (0.2, 0.7, 0.3, 1.0)}
 
 
 @dataclass(frozen=True)
@@ -85,30 +84,61 @@ class PushScene:
     def _build(self) -> None:
         cid, ph, ob, su = self.cid, self.cfg.physics, self.cfg.object, self.cfg.support
         p.resetSimulation(physicsClientId=cid)
-        p.setPhysicsEngineParameter(fixedTimeStep=self.dt, numSolverIterations=ph.solver_iterations,
-                                    numSubSteps=0, deterministicOverlappingPairs=1,
-                                    physicsClientId=cid)
+        p.setPhysicsEngineParameter(
+            fixedTimeStep=self.dt,
+            numSolverIterations=ph.solver_iterations,
+            numSubSteps=0,
+            deterministicOverlappingPairs=1,
+            physicsClientId=cid,
+        )
         p.setGravity(0.0, 0.0, -ph.gravity_m_s2, physicsClientId=cid)
-        self.palm = bodies.create_palm(cid, tuple(v * 1e-3 for v in ph.palm_size_mm),
-                                       ph.palm_friction, ph.palm_contact_stiffness_n_per_m,
-                                       ph.palm_contact_damping_n_s_per_m)
+        self.palm = bodies.create_palm(
+            cid,
+            tuple(v * 1e-3 for v in ph.palm_size_mm),
+            ph.palm_friction,
+            ph.palm_contact_stiffness_n_per_m,
+            ph.palm_contact_damping_n_s_per_m,
+        )
         self.size_m = np.array(ob.size_mm) * 1e-3
         self.object = bodies.create_object(
-            cid, ob.shape, self.size_m, ob.mass_g * 1e-3, ob.lateral_friction,
-            ob.spinning_friction, ob.rolling_friction, ob.contact_stiffness_n_per_m,
+            cid,
+            ob.shape,
+            self.size_m,
+            ob.mass_g * 1e-3,
+            ob.lateral_friction,
+            ob.spinning_friction,
+            ob.rolling_friction,
+            ob.contact_stiffness_n_per_m,
             ob.contact_damping_n_s_per_m,
-            tag_id=self.sensors.tag_id if self.sensors else 0, tag_m=ob.tag_size_mm * 1e-3,
+            tag_id=self.sensors.tag_id if self.sensors else 0,
+            tag_m=ob.tag_size_mm * 1e-3,
             texture_px=self.sensors.tag_texture_px if self.sensors else 400,
-            z_centre=float(self.size_m[2] / 2))
+            z_centre=float(self.size_m[2] / 2),
+        )
         height = ob.grasp_height_mm * 1e-3
-        specs = [("pusher", "-x", ph.pusher_offset_mm, ph.pusher_stiffness_n_per_m,
-                  ph.pusher_damping_ratio, ph.pusher_preload_mm),
-                 ("s1", su.s1_face, su.s1_offset_mm, su.s1_stiffness_n_per_m,
-                  su.damping_ratio, su.s1_preload_mm)]
+        specs = [
+            (
+                "pusher",
+                "-x",
+                ph.pusher_offset_mm,
+                ph.pusher_stiffness_n_per_m,
+                ph.pusher_damping_ratio,
+                ph.pusher_preload_mm,
+            ),
+            (
+                "s1",
+                su.s1_face,
+                su.s1_offset_mm,
+                su.s1_stiffness_n_per_m,
+                su.damping_ratio,
+                su.s1_preload_mm,
+            ),
+        ]
         if su.s2_kind != "none":
             k2 = su.s1_stiffness_n_per_m if su.s2_kind == "fixed" else su.spring_stiffness_n_per_m
-            specs.append(("s2", su.s2_face, su.s2_offset_mm, k2, su.damping_ratio,
-                          su.s2_preload_mm))
+            specs.append(
+                ("s2", su.s2_face, su.s2_offset_mm, k2, su.damping_ratio, su.s2_preload_mm)
+            )
         radius, length = ph.finger_radius_mm * 1e-3, ph.finger_length_mm * 1e-3
         self.mounts: dict[str, CartesianMount] = {}
         self.preload_setpoint: dict[str, np.ndarray] = {}
@@ -116,9 +146,17 @@ class PushScene:
             point, normal = bodies.face_contact(ob.shape, self.size_m, face, offset * 1e-3, height)
             approach = -normal
             centre = point + normal * (radius + length / 2)
-            finger = bodies.create_finger(cid, centre, approach, radius, length,
-                                          ph.finger_mass_g * 1e-3, ph.slider_mass_g * 1e-3,
-                                          ph.finger_friction, COLOURS[name])
+            finger = bodies.create_finger(
+                cid,
+                centre,
+                approach,
+                radius,
+                length,
+                ph.finger_mass_g * 1e-3,
+                ph.slider_mass_g * 1e-3,
+                ph.finger_friction,
+                COLOURS[name],
+            )
             self.mounts[name] = CartesianMount(cid, finger, k, zeta, ph.gravity_m_s2)
             self.preload_setpoint[name] = approach * preload * 1e-3
         self.hybrid = su.s2_kind == "hybrid"
@@ -131,11 +169,18 @@ class PushScene:
             mount.disable_motors()
             mount.setpoint = self.preload_setpoint[name].copy()
             for link in (-1, 0, 1, 2):
-                p.changeDynamics(mount.finger.body, link,
-                                 activationState=p.ACTIVATION_STATE_DISABLE_SLEEPING,
-                                 physicsClientId=self.cid)
-        p.changeDynamics(self.object, -1, activationState=p.ACTIVATION_STATE_DISABLE_SLEEPING,
-                         physicsClientId=self.cid)
+                p.changeDynamics(
+                    mount.finger.body,
+                    link,
+                    activationState=p.ACTIVATION_STATE_DISABLE_SLEEPING,
+                    physicsClientId=self.cid,
+                )
+        p.changeDynamics(
+            self.object,
+            -1,
+            activationState=p.ACTIVATION_STATE_DISABLE_SLEEPING,
+            physicsClientId=self.cid,
+        )
 
     def _settle(self) -> None:
         self.step(int(round(self.cfg.physics.settle_s / self.dt)))
@@ -228,10 +273,12 @@ class PushScene:
 
             if self.sensors is None:
                 raise ValueError("this scene was built without a SensorsConfig: no camera")
-            top = self.pos0 + np.array(p.getMatrixFromQuaternion(self.quat0)).reshape(3, 3) @ \
-                np.array([0.0, 0.0, self.size_m[2] / 2])
-            self._camera = TagCamera(self.cid, self.sensors, top,
-                                     self.cfg.object.tag_size_mm * 1e-3)
+            top = self.pos0 + np.array(p.getMatrixFromQuaternion(self.quat0)).reshape(
+                3, 3
+            ) @ np.array([0.0, 0.0, self.size_m[2] / 2])
+            self._camera = TagCamera(
+                self.cid, self.sensors, top, self.cfg.object.tag_size_mm * 1e-3
+            )
         return self._camera
 
     def close(self) -> None:

@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 import torch
 
-from ..io import write_bytes_atomic, write_json_atomic
+from ..files import write_bytes_atomic, write_json_atomic
 from .crossval import Search, folds, out_of_fold, rbfn_predictor, scores, search_rbfn
 from .rbfn import RBFN, finetune, fit_rbfn
 

@@ -13,8 +13,14 @@ from .model import APPROXIMATORS, INPUTS, FitReport, Surrogate, anchor_rows, wit
 from .simulator import RBFNPushTask
 
 
-def compare_regressors(frame: pd.DataFrame, pk_ref: np.ndarray, rbfn_cfg, report: FitReport,
-                       low: np.ndarray, high: np.ndarray) -> pd.DataFrame:
+def compare_regressors(
+    frame: pd.DataFrame,
+    pk_ref: np.ndarray,
+    rbfn_cfg,
+    report: FitReport,
+    low: np.ndarray,
+    high: np.ndarray,
+) -> pd.DataFrame:
     """Held-out RMSE and R^2 per output for the RBFN and two standard regressors, same folds.
 
     The baselines train on the same anchored folds as the RBFN; scipy's RBFInterpolator
@@ -38,8 +44,11 @@ def compare_regressors(frame: pd.DataFrame, pk_ref: np.ndarray, rbfn_cfg, report
                 best = table.assign(method=f"scipy RBFInterpolator (smoothing {smoothing:g})")
         rows.append(best)
         predict = with_anchors(gaussian_process(low, high, rbfn_cfg.fit_seed), x_anchor, y_anchor)
-        rows.append(scores(y, out_of_fold(predict, x, y, splits), list(columns))
-                    .assign(method="scikit-learn GP"))
+        rows.append(
+            scores(y, out_of_fold(predict, x, y, splits), list(columns)).assign(
+                method="scikit-learn GP"
+            )
+        )
     table = pd.concat(rows, ignore_index=True)[["output", "method", "rmse", "r2"]]
     rbfn = table[table.method == "rbfn"].set_index("output").rmse
     others = table[table.method != "rbfn"].groupby("output").rmse.min()
@@ -57,22 +66,36 @@ def surface(surrogate: Surrogate, output: str, depth_mm: float, thetas, alphas) 
     column = APPROXIMATORS[name].index(output)
     with torch.no_grad():
         values = surrogate.models[name](grid)[:, column].numpy()
-    return pd.DataFrame({"theta_deg": grid[:, 0].numpy(), "alpha_deg": grid[:, 1].numpy(),
-                         "depth_mm": depth_mm, "output": output, "value": values,
-                         "extrapolated": depth_mm > float(surrogate.high[2])})
+    return pd.DataFrame(
+        {
+            "theta_deg": grid[:, 0].numpy(),
+            "alpha_deg": grid[:, 1].numpy(),
+            "depth_mm": depth_mm,
+            "output": output,
+            "value": values,
+            "extrapolated": depth_mm > float(surrogate.high[2]),
+        }
+    )
 
 
 def reward_landscape(task: RBFNPushTask, thetas, alphas, length_mm: float) -> pd.DataFrame:
     """``r_stepV`` and ``r_stepH`` of straight-push states over directions at one length."""
     states = torch.tensor([[t, a, length_mm] for a in alphas for t in thetas], dtype=torch.float64)
     rewards = task.step_rewards(task.clip_state(states))
-    return pd.DataFrame({"theta_deg": states[:, 0].numpy(), "alpha_deg": states[:, 1].numpy(),
-                         "length_mm": length_mm, "r_stepV": rewards[:, 0].numpy(),
-                         "r_stepH": rewards[:, 1].numpy()})
+    return pd.DataFrame(
+        {
+            "theta_deg": states[:, 0].numpy(),
+            "alpha_deg": states[:, 1].numpy(),
+            "length_mm": length_mm,
+            "r_stepV": rewards[:, 0].numpy(),
+            "r_stepH": rewards[:, 1].numpy(),
+        }
+    )
 
 
-def random_policy_terms(task: RBFNPushTask, k_haptic: float, gamma: float, end_factor: float,
-                        episodes: int, seed: int) -> pd.DataFrame:
+def random_policy_terms(
+    task: RBFNPushTask, k_haptic: float, gamma: float, end_factor: float, episodes: int, seed: int
+) -> pd.DataFrame:
     """The return's terms under uniformly random directions, one row per episode.
 
     Columns: ``visual_steps`` (sum_k gamma^(H-k) r_stepV), ``haptic_steps``
@@ -89,8 +112,10 @@ def random_policy_terms(task: RBFNPushTask, k_haptic: float, gamma: float, end_f
         rewards.append(step)
     rewards = torch.stack(rewards, dim=1)  # (episodes, H, 2)
     discount = return_weights(task.horizon, gamma)
-    return pd.DataFrame({
-        "visual_steps": (rewards[..., 0] * discount).sum(1).numpy(),
-        "haptic_steps": (k_haptic * rewards[..., 1] * discount).sum(1).numpy(),
-        "end": (end_factor * rewards[:, -1, 0]).numpy(),
-    })
+    return pd.DataFrame(
+        {
+            "visual_steps": (rewards[..., 0] * discount).sum(1).numpy(),
+            "haptic_steps": (k_haptic * rewards[..., 1] * discount).sum(1).numpy(),
+            "end": (end_factor * rewards[:, -1, 0]).numpy(),
+        }
+    )

@@ -7,7 +7,7 @@ import hashlib
 import pandas as pd
 import pytest
 
-from pushpath.io import file_sha256, tree_sha256, write_csv_atomic, write_text_atomic
+from pushpath.files import file_sha256, tree_sha256, write_csv_atomic, write_text_atomic
 
 
 class Exploding:
