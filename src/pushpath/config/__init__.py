@@ -7,8 +7,6 @@ from .loader import (
     compose_config,
     config_hash,
     load_config,
-    overrides_for_agent,
-    overrides_for_reward,
     to_validated,
 )
 from .schema import (
@@ -21,9 +19,16 @@ from .schema import (
     ReinforceConfig,
     RewardConfig,
 )
+from .variants import (
+    ConfigFamily,
+    overrides_for_agent,
+    overrides_for_reward,
+    variant_overrides,
+)
 
 __all__ = [
     "CONF_DIR",
+    "ConfigFamily",
     "REPO_ROOT",
     "ConfigError",
     "GridConfig",
@@ -43,4 +48,5 @@ __all__ = [
     "param",
     "to_validated",
     "validate",
+    "variant_overrides",
 ]

@@ -103,31 +103,3 @@ def config_hash(section: Any) -> str:
     node = OmegaConf.structured(section) if not isinstance(section, DictConfig) else section
     text = OmegaConf.to_yaml(node, resolve=True, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()
-
-
-def overrides_for_reward(overrides: list[str] | tuple[str, ...], reward: str) -> list[str]:
-    """The overrides to compose for one reward condition (``visual``, ``visual_haptic``).
-
-    A ``reward=<name>`` choice is replaced by ``reward``; ``reward.<field>`` overrides
-    (e.g. ``reward.end_factor=5``) apply to every condition.
-    """
-    rest = [o for o in overrides if o.lstrip("+~").split("=", 1)[0] != "reward"]
-    return [f"reward={reward}", *rest]
-
-
-def _targets_agent(override: str) -> bool:
-    key = override.lstrip("+~").split("=", 1)[0]
-    return key == "agent" or key.startswith("agent.")
-
-
-def overrides_for_agent(overrides: list[str] | tuple[str, ...], agent: str) -> list[str]:
-    """The overrides to compose for one agent (``reinforce`` or ``nac``).
-
-    The user's ``agent...`` overrides target the agent they select (``agent=nac
-    agent.batch_size=50``; without ``agent=``, the default agent). The selected agent
-    gets every override; any other agent gets the rest, with ``agent=<agent>``.
-    """
-    overrides = list(overrides)
-    if compose_config(overrides).agent.name == agent:
-        return overrides
-    return [*[o for o in overrides if not _targets_agent(o)], f"agent={agent}"]
