@@ -1,5 +1,6 @@
 # pushpath: two commands do all the set-up on a fresh machine.
 #   make reproduce   create .venv from environment.lock (if missing or older), run every notebook
+#                    (FORCE=1 reruns all; OVERRIDES="..." writes a run folder under runs/)
 #   make test        create .venv likewise, run the test suite
 # Extra pip flags for other machines (see README, "Other machines"), e.g.
 #   make reproduce PIP_FLAGS="--extra-index-url https://download.pytorch.org/whl/cpu"
@@ -10,6 +11,9 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.pushpath-installed
 PIP_FLAGS ?=
 OVERRIDES ?=
+# FORCE=1 reruns every step; RUN=name writes to runs/name/.
+FORCE ?=
+RUN ?=
 
 .PHONY: setup reproduce test check lint lock clean-venv
 
@@ -25,8 +29,10 @@ $(STAMP): environment.lock pyproject.toml
 	$(BIN)/python -m pip check
 	touch $@
 
+# No OVERRIDES (and no RUN): the canonical run, which writes results/ and then compares it
+# with the committed record. With OVERRIDES: a run folder under runs/, results/ untouched.
 reproduce: $(STAMP)
-	$(BIN)/pushpath reproduce $(OVERRIDES)
+	$(BIN)/pushpath reproduce $(if $(FORCE),--force) $(if $(RUN),--run $(RUN)) $(OVERRIDES)
 
 # pytest exits 5 when it collected no test: make fails on any non-zero exit, so that fails too.
 test: $(STAMP)

@@ -17,14 +17,19 @@ defaults:
   - evolution: default
   - ppo: default
   - profile: full  # last: a profile resizes what the groups above set
+  - override hydra/job_logging: stdout  # no log file: a run folder holds only finished results
 
 seed: 0
 n_seeds: 30  # DESIGN.md: many seeds, 30 by default
 
-# Training runs (pushpath train, multirun sweeps): one folder per agent and reward condition.
+# Training runs (pushpath train): each run its own timestamped folder under the repo's runs/
+# (ignored by git), whatever the current directory. Hydra writes no .hydra/ provenance at
+# the start (a failed run would leave it beside nothing); the app writes config.yaml,
+# overrides.yaml and run.json only with a finished log.
 hydra:
+  output_subdir: null
   run:
-    dir: results/train/${agent.name}_${reward.name}
+    dir: ${repo_root:}/runs/train/${agent.name}_${reward.name}/${now:%Y-%m-%d_%H-%M-%S}
   sweep:
-    dir: results/train/sweep
+    dir: ${repo_root:}/runs/train/sweep/${now:%Y-%m-%d_%H-%M-%S}
     subdir: ${agent.name}_${reward.name}

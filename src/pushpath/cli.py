@@ -7,22 +7,45 @@ import sys
 
 from .config import ConfigError, compose_config, to_validated
 
+MAX_DRIFTS_SHOWN = 20
+
 
 def _reproduce(args: argparse.Namespace) -> int:
-    from .pipeline import PipelineError, reproduce
+    from .pipeline import PipelineError, check_results, reproduce
 
     try:
-        reproduce(args.overrides, force=args.force, only=args.only)
-    except (ConfigError, PipelineError, KeyError) as error:
+        outcomes = reproduce(args.overrides, force=args.force, only=args.only, run=args.run)
+    except (ConfigError, PipelineError, KeyError, ValueError) as error:
         print(f"pushpath reproduce: {error}", file=sys.stderr)
         return 2
-    return 0
+    except KeyboardInterrupt:
+        print(
+            "pushpath reproduce: interrupted; the running step's staging folder was removed, "
+            "finished steps are kept (run the same command again to go on)",
+            file=sys.stderr,
+        )
+        return 130
+    if args.overrides or args.run or not any(o.status == "ran" for o in outcomes):
+        return 0
+    drifts = check_results()
+    for drift in drifts[:MAX_DRIFTS_SHOWN]:
+        print(f"DRIFT {drift}")
+    more = len(drifts) - MAX_DRIFTS_SHOWN
+    if more > 0:
+        print(f"... and {more} more (pushpath check lists all)")
+    print(f"pushpath reproduce: {len(drifts)} drift(s) against the committed results (HEAD)")
+    return 1 if drifts else 0
 
 
 def _check(args: argparse.Namespace) -> int:
     from .pipeline import check_results
+    from .pipeline.check import CheckError
 
-    drifts = check_results(ref=args.ref)
+    try:
+        drifts = check_results(ref=args.ref)
+    except CheckError as error:
+        print(f"pushpath check: {error}", file=sys.stderr)
+        return 2
     for drift in drifts:
         print(f"DRIFT {drift}")
     print(f"pushpath check: {len(drifts)} drift(s) against {args.ref}")
@@ -42,9 +65,36 @@ def _config(args: argparse.Namespace) -> int:
     return 0
 
 
+def train_jobs(overrides: list[str]) -> list[list[str]]:
+    """The config overrides of every job a ``pushpath train`` command line would run.
+
+    Hydra's own flags (``-m``, ``--multirun``) and ``hydra...`` overrides are left out;
+    sweep values (``agent=reinforce,nac``) expand to one job each, as Hydra's basic
+    sweeper expands them.
+    """
+    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    strings = [
+        o for o in overrides if not o.startswith("-") and not o.lstrip("+~").startswith("hydra")
+    ]
+    try:
+        parsed = OverridesParser.create().parse_overrides(strings)
+    except Exception as error:  # Hydra's OverrideParseException and its grammar errors
+        raise ConfigError(f"cannot parse the overrides {strings}: {error}") from None
+    return [list(job) for batch in BasicSweeper.split_arguments(parsed, None) for job in batch]
+
+
 def _train(args: argparse.Namespace) -> int:
     from .agents import app
 
+    if not {"--help", "-h", "--hydra-help", "--cfg", "-c", "--info"} & set(args.overrides):
+        try:
+            for job in train_jobs(args.overrides):
+                to_validated(compose_config(job))  # every job, before any trains
+        except ConfigError as error:
+            print(f"pushpath train: {error}", file=sys.stderr)
+            return 2
     sys.argv = ["pushpath train", *args.overrides]  # Hydra parses its own command line
     app.main()
     return 0
@@ -58,6 +108,11 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. profile=smoke agent=nac")
     run.add_argument("--force", action="store_true", help="rerun steps even when unchanged")
     run.add_argument("--only", metavar="NN", help="run step NN and the steps it needs")
+    run.add_argument(
+        "--run",
+        metavar="NAME",
+        help="write to runs/NAME/ (default with overrides: a name made from them)",
+    )
     run.set_defaults(func=_reproduce)
 
     check = sub.add_parser("check", help="compare results/ with the committed results")

@@ -10,11 +10,14 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import IO, Any
 
+FILE_MODE = 0o644
+
 
 def _atomic(path: Path, write: Callable[[IO[Any]], None], mode: str) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+    os.fchmod(fd, FILE_MODE)  # mkstemp makes 0600; results are for every reader
     try:
         with os.fdopen(fd, mode) as handle:
             write(handle)

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import gzip
 import io
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .config import REPO_ROOT
 from .files import write_bytes_atomic, write_csv_atomic, write_json_atomic
 
 
@@ -24,11 +24,22 @@ class Results:
     inputs: Path
 
     @classmethod
-    def at(cls, results_dir: str | Path = "", inputs_dir: str | Path = "") -> Results:
-        """Write to ``results_dir``, read from ``inputs_dir`` (empty: the repo's ``results/``)."""
-        committed = REPO_ROOT / "results"
-        root = Path(results_dir) if str(results_dir) else committed
-        return cls(root, Path(inputs_dir) if str(inputs_dir) else committed)
+    def at(
+        cls,
+        results_dir: str | Path = "",
+        inputs_dir: str | Path = "",
+        overrides: Sequence[str] = (),
+    ) -> Results:
+        """Write to ``results_dir``, read earlier steps' outputs from ``inputs_dir``.
+
+        An empty ``results_dir`` (a notebook run by hand or interactively) writes to a run
+        folder of its own, ``runs/manual-<overrides>-<hash>/``, never to the committed
+        ``results/``; an empty ``inputs_dir`` reads the committed ``results/``.
+        """
+        from .runs import COMMITTED_RESULTS, open_run
+
+        root = Path(results_dir) if str(results_dir) else open_run(overrides, prefix="manual")
+        return cls(root, Path(inputs_dir) if str(inputs_dir) else COMMITTED_RESULTS)
 
     def input(self, *parts: str) -> Path:
         """Path of an earlier step's output, e.g. ``input("data")``."""

@@ -77,6 +77,25 @@ def test_load_names_the_fix_when_missing(tmp_path):
         Surrogate.load(tmp_path)
 
 
+@pytest.mark.parametrize(
+    "damage",
+    [
+        lambda d: (d / "rbfn.pt").write_bytes((d / "rbfn.pt").read_bytes()[:-100]),  # truncated
+        lambda d: (d / "rbfn.pt").write_bytes(b"not a torch file"),  # corrupt
+        lambda d: (d / "rbfn_card.json").write_text('{"weights_sha256": "0" }'),  # another fit
+        lambda d: (d / "rbfn_card.json").write_text("{"),  # broken card
+    ],
+)
+def test_a_damaged_or_mismatched_file_names_the_refit(tmp_path, fitted, damage):
+    from pushpath.surrogate.model import SurrogateFileError
+
+    fitted[0].save(tmp_path)
+    damage(tmp_path)
+    with pytest.raises(SurrogateFileError, match=r"pushpath reproduce --only 03 --force") as error:
+        Surrogate.load(tmp_path)
+    assert "weights_only" not in str(error.value)
+
+
 def test_baselines_score_on_the_same_folds(frame):
     x = frame[["theta_deg", "alpha_deg", "length_mm"]].to_numpy()
     y = frame[["yaw_deg"]].to_numpy()

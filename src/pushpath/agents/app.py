@@ -14,7 +14,11 @@ its folder (``train.output_dir`` when set, else Hydra's run or sweep job dir):
 - ``final_params.csv``: each learner's initial and final policy parameters,
   one row per learner and parameter index;
 - ``run.json``: agent, reward condition, seeds, task, episodes, seconds, and
-  the sha256 of the composed config.
+  the sha256 of the composed config;
+- ``config.yaml`` and ``overrides.yaml``: the composed config and the overrides of the job.
+
+The last three are written only after the log: a failed run leaves no provenance
+claiming a log it did not write.
 """
 
 from __future__ import annotations
@@ -26,11 +30,11 @@ from pathlib import Path
 import hydra
 import pandas as pd
 from hydra.core.hydra_config import HydraConfig
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from ..config import CONF_DIR, REPO_ROOT, ConfigError, PushPathConfig, config_hash, to_validated
 from ..config.store import register
-from ..files import write_csv_atomic, write_json_atomic
+from ..files import write_csv_atomic, write_json_atomic, write_text_atomic
 from ..tasks import BatchedTask
 from ..tasks.lqr import LinearQuadraticTask
 from .enac import train_enac
@@ -40,6 +44,8 @@ from .reinforce import train_reinforce
 LOG_NAME = "learning_log.csv"
 PARAMS_NAME = "final_params.csv"
 SUMMARY_NAME = "run.json"
+CONFIG_NAME = "config.yaml"
+OVERRIDES_NAME = "overrides.yaml"
 
 register()  # the structured schemas must be in Hydra's ConfigStore before @hydra.main composes
 
@@ -118,7 +124,15 @@ def run(cfg: DictConfig, output_dir: Path | None = None) -> Path:
             "config_sha256": config_hash(cfg),
         },
     )
+    write_text_atomic(folder / CONFIG_NAME, OmegaConf.to_yaml(cfg))
+    write_text_atomic(folder / OVERRIDES_NAME, OmegaConf.to_yaml(_job_overrides()))
     return path
+
+
+def _job_overrides() -> list[str]:
+    if HydraConfig.initialized():
+        return list(HydraConfig.get().overrides.task)
+    return []
 
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
+import re
 from pathlib import Path
 from typing import Any
 
@@ -14,7 +15,7 @@ from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from .fields import ConfigError, validate
-from .schema import PushPathConfig
+from .schema import GROUP_SCHEMAS, PushPathConfig
 from .store import register
 
 REPO_ROOT = Path(__file__).resolve().parents[3]
@@ -46,16 +47,24 @@ def compose_config(
 
 
 def _explain(error: Exception, overrides: list[str]) -> str:
+    """One line: what Hydra or OmegaConf said (its first line and its deepest cause's), the
+    overrides given and the fix."""
     text = str(error).strip()
+    parts = [text.splitlines()[0]]
+    options = re.search(r"Available options in '([^']+)':\n((?:\t.*\n?)+)", text)
+    if options:  # the group's choices, without the internal *_schema entries of the store
+        names = [n.strip() for n in options.group(2).splitlines()]
+        internal = {name for group, name, _ in GROUP_SCHEMAS if group == options.group(1)}
+        shown = [n for n in names if n and n not in internal]
+        parts.append(f"options for {options.group(1)}= are {', '.join(shown)}")
     cause = error.__cause__
-    while cause is not None:  # Hydra wraps OmegaConf's precise message ("Value 'abc' ...")
-        text += "\n  " + str(cause).strip().replace("\n", "\n  ")
+    while cause is not None:  # Hydra wraps OmegaConf's precise message ("Key 'foo' not in")
+        parts.append(str(cause).strip().splitlines()[0])
         cause = cause.__cause__
     given = " ".join(overrides) or "(none)"
     return (
-        f"invalid config: {text}\n  overrides given: {given}\n"
-        "  fix: use a key and type from conf/ (see notebooks/00_parameters.ipynb or "
-        "`pushpath config` to print the composed config)"
+        f"invalid config: {': '.join(dict.fromkeys(parts))} (overrides given: {given}; fix: "
+        "use a key and type from conf/, `pushpath config` prints the composed config)"
     )
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from hydra.core.config_store import ConfigStore
+from omegaconf import OmegaConf
 
 from .schema import GROUP_SCHEMAS, PushPathConfig
 
@@ -10,7 +11,11 @@ ROOT_SCHEMA = "pushpath_schema"
 
 
 def register() -> None:
-    """Store the root schema and every group's schema (idempotent)."""
+    """Store the root schema and every group's schema (idempotent); register the
+    ``${repo_root:}`` resolver (the repo's folder, whatever the current directory)."""
+    from .loader import REPO_ROOT
+
+    OmegaConf.register_new_resolver("repo_root", lambda: str(REPO_ROOT), replace=True)
     store = ConfigStore.instance()
     store.store(name=ROOT_SCHEMA, node=PushPathConfig)
     for group, name, node in GROUP_SCHEMAS:

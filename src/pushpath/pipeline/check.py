@@ -23,6 +23,10 @@ CHECKED = ("tables/*.csv", "data/*.csv", "data/*.csv.gz", "metrics/*.json")
 """Which result files carry numbers to check (relative to results/)."""
 
 
+class CheckError(RuntimeError):
+    """The reference revision cannot be read; the message names the fix."""
+
+
 @dataclass(frozen=True)
 class Tolerance:
     """Numbers in matching files and columns/keys may differ by rtol * |committed| + atol."""
@@ -135,6 +139,17 @@ def compare_json(file: str, committed: object, fresh: object) -> list[Drift]:
 
 
 def _committed_files(ref: str, repo: Path) -> dict[str, bytes]:
+    found = subprocess.run(
+        ["git", "rev-parse", "--verify", "--quiet", f"{ref}^{{commit}}"],
+        cwd=repo,
+        capture_output=True,
+        text=True,
+    )
+    if found.returncode != 0:
+        raise CheckError(
+            f"--ref {ref!r} is not a revision of {repo} (use a commit, tag or branch, "
+            "e.g. HEAD or HEAD~1; `git log --oneline -- results/` lists the results' commits)"
+        )
     listing = subprocess.run(
         ["git", "ls-tree", "-r", "--name-only", ref, "results/"],
         cwd=repo,

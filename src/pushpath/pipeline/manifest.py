@@ -45,9 +45,11 @@ class Manifest:
         return True
 
 
-def read_manifest(results_dir: Path, number: str) -> Manifest | None:
-    """The manifest of step ``number``, or None when it has not run (or is unreadable)."""
-    path = Path(results_dir) / MANIFEST_DIR / f"{number}.json"
+def read_manifest(results_dir: Path, number: str, in_subfolder: bool = True) -> Manifest | None:
+    """The manifest of step ``number`` (in ``results_dir/manifests/``, or in ``results_dir``
+    itself when not ``in_subfolder``), or None when it has not run (or is unreadable)."""
+    folder = Path(results_dir) / MANIFEST_DIR if in_subfolder else Path(results_dir)
+    path = folder / f"{number}.json"
     try:
         return Manifest(**json.loads(path.read_text()))
     except (FileNotFoundError, json.JSONDecodeError, TypeError):

@@ -20,14 +20,18 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 from .. import __version__
-from ..config import REPO_ROOT, compose_config, overrides_for_agent, to_validated
+from ..config import REPO_ROOT, compose_config, to_validated, variant_overrides
 from ..files import file_sha256, tree_sha256, write_json_atomic
-from .manifest import Manifest, read_manifest
+from ..runs import COMMITTED_RESULTS, LOCAL_CACHE, open_run
+from .manifest import MANIFEST_DIR, Manifest, read_manifest
 from .steps import SHARED_SOURCES, STEPS, Step, with_needs
 
 KERNEL_NAME = "pushpath"
 NOTEBOOKS_DIR = REPO_ROOT / "notebooks"
-RESULTS_DIR = REPO_ROOT / "results"
+STAGING_DIR = ".staging"
+FAILED_DIR = LOCAL_CACHE / "failed"
+"""Executed copies of failed notebooks (with their tracebacks), kept for reading."""
+ENCRYPTED_KERNEL_MANAGER = "pushpath.pipeline.kernel.EncryptedKernelManager"
 SOURCE_DIR = Path(__file__).resolve().parents[1]
 
 
@@ -82,7 +86,7 @@ def fingerprint(step: Step, cfg, notebooks_dir: Path, results_dir: Path) -> dict
     """Everything a step's outputs depend on, as hashes.
 
     ``cfg`` is the config the step's notebook composes (for an agent's step,
-    ``overrides_for_agent(overrides, step.agent)``).
+    ``variant_overrides(overrides, {"agent": step.agent})``).
     """
 
     inputs = {}
@@ -99,13 +103,23 @@ def fingerprint(step: Step, cfg, notebooks_dir: Path, results_dir: Path) -> dict
     }
 
 
-def _is_current(step: Step, prints: dict, results_dir: Path) -> bool:
-    manifest = read_manifest(results_dir, step.number)
+def _is_current(step: Step, prints: dict, cache_dir: Path, results_dir: Path) -> bool:
+    """The step's last run into ``results_dir`` (cached in ``cache_dir``) had these inputs."""
+    manifest = read_manifest(cache_dir, step.number, in_subfolder=False)
     return (
         manifest is not None
         and manifest.fingerprint == prints
         and manifest.outputs_intact(results_dir)
     )
+
+
+def _committed_match(step: Step, prints: dict) -> Manifest | None:
+    """The committed record's manifest of the step, when it was made from the same inputs."""
+    manifest = read_manifest(COMMITTED_RESULTS, step.number)
+    if manifest is not None and manifest.fingerprint == prints:
+        if manifest.outputs_intact(COMMITTED_RESULTS):
+            return manifest
+    return None
 
 
 def _execute(
@@ -126,17 +140,19 @@ def _execute(
                 "inputs_dir": str(results_dir),
             },
             kernel_name=KERNEL_NAME,
+            kernel_manager_class=ENCRYPTED_KERNEL_MANAGER,
             cwd=str(notebooks_dir),
             progress_bar=sys.stderr.isatty(),
             log_output=False,
         )
     except PapermillExecutionError as error:
+        kept = FAILED_DIR / step.notebook
+        kept.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(executed, kept)
         raise PipelineError(
             f"step {step.number} ({step.notebook}) failed in cell {error.exec_count} "
-            f"with {error.ename}: {error.evalue}\n"
-            f"--- cell source ---\n{error.source}\n"
-            f"--- traceback ---\n" + "\n".join(error.traceback) + "\n"
-            f"executed copy kept at {executed}; earlier results are untouched"
+            f"with {error.ename}: {error.evalue} (cell source and traceback: {kept}; "
+            f"earlier results are untouched)"
         ) from None
 
 
@@ -152,6 +168,59 @@ def _promote(staging: Path, results_dir: Path) -> dict[str, str]:
     return outputs
 
 
+def _copy_committed(manifest: Manifest, results_dir: Path) -> dict[str, str]:
+    """Copy a committed step's outputs into a run folder (write, then rename)."""
+    for relative in manifest.outputs:
+        target = results_dir / relative
+        target.parent.mkdir(parents=True, exist_ok=True)
+        part = target.with_name(f".{target.name}.part")
+        shutil.copyfile(COMMITTED_RESULTS / relative, part)
+        os.replace(part, target)
+    return dict(manifest.outputs)
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def remove_stale_staging(results_dir: Path) -> list[Path]:
+    """Remove staging folders left by runs that are no longer alive (``NN-<pid>``)."""
+    removed = []
+    for folder in sorted((Path(results_dir) / STAGING_DIR).glob("*-*")):
+        pid = folder.name.rsplit("-", 1)[-1]
+        if not pid.isdigit() or not _pid_alive(int(pid)):
+            shutil.rmtree(folder, ignore_errors=True)
+            removed.append(folder)
+    return removed
+
+
+@dataclass(frozen=True)
+class Target:
+    """Where a run writes (``results_dir``) and where it keeps its skip cache."""
+
+    results_dir: Path
+    cache_dir: Path
+    canonical: bool
+
+    @classmethod
+    def of(cls, overrides: list[str], results_dir: Path | None, run: str | None) -> Target:
+        """The committed record for the canonical run (no overrides), else a run folder."""
+        if results_dir is None and run is None and not overrides:
+            return cls(COMMITTED_RESULTS, LOCAL_CACHE / "results", True)
+        if results_dir is None:
+            results_dir = open_run(overrides, name=run)
+        results_dir = Path(results_dir)
+        canonical = results_dir.resolve() == COMMITTED_RESULTS.resolve()
+        cache = LOCAL_CACHE / "results" if canonical else results_dir / MANIFEST_DIR
+        return cls(results_dir, cache, canonical)
+
+
 def reproduce(
     overrides: list[str] = (),
     *,
@@ -159,38 +228,57 @@ def reproduce(
     only: str | None = None,
     steps: tuple[Step, ...] = STEPS,
     notebooks_dir: Path = NOTEBOOKS_DIR,
-    results_dir: Path = RESULTS_DIR,
+    results_dir: Path | None = None,
+    run: str | None = None,
     log=print,
 ) -> list[StepOutcome]:
-    """Run the pipeline (or ``only`` one step and what it needs) under ``overrides``."""
+    """Run the pipeline (or ``only`` one step and what it needs) under ``overrides``.
+
+    With no overrides (and no ``results_dir`` or ``run``) it is the canonical run and writes
+    the committed ``results/``; otherwise it writes ``results_dir`` or ``runs/<run>/``
+    (default name from the overrides), where a step whose inputs equal the committed
+    record's is copied from ``results/`` instead of recomputed. A step reruns when its
+    fingerprint differs from the one cached for that folder on this machine (never the
+    committed manifests: a fresh clone recomputes every step).
+    """
     overrides = list(overrides)
     cfg = compose_config(overrides)
     to_validated(cfg)  # a bad override fails here, before any notebook runs
     _check_kernel()
     plan = with_needs(only, steps) if only is not None else list(steps)
-    results_dir = Path(results_dir)
+    target = Target.of(overrides, results_dir, run)
+    results_dir = target.results_dir
+    remove_stale_staging(results_dir)
+    if not target.canonical:
+        log(f"writing to {results_dir} (the committed results/ are not touched)")
     outcomes = []
     for index, step in enumerate(plan, start=1):
         head = f"[{index}/{len(plan)}] {step.name}"
         step_cfg = (
-            compose_config(overrides_for_agent(overrides, step.agent)) if (step.agent) else cfg
+            compose_config(
+                variant_overrides(overrides, {"agent": step.agent}, selected_agent=cfg.agent.name)
+            )
+            if step.agent
+            else cfg
         )
         prints = fingerprint(step, step_cfg, notebooks_dir, results_dir)
-        if not force and _is_current(step, prints, results_dir):
-            log(f"{head}: skipped (unchanged since its last run)")
+        if not force and _is_current(step, prints, target.cache_dir, results_dir):
+            log(f"{head}: skipped (unchanged since its last run here)")
             outcomes.append(StepOutcome(step, "skipped", 0.0))
             continue
-        log(f"{head}: running ...")
-        staging = results_dir / ".staging" / f"{step.number}-{os.getpid()}"
-        shutil.rmtree(staging, ignore_errors=True)
-        start = time.perf_counter()
-        _execute(step, overrides, notebooks_dir, staging, results_dir)
-        wall_s = time.perf_counter() - start
+        committed = None if (force or target.canonical) else _committed_match(step, prints)
         previous = read_manifest(results_dir, step.number)
-        outputs = _promote(staging, results_dir)
+        start = time.perf_counter()
+        if committed is not None:
+            outputs = _copy_committed(committed, results_dir)
+            wall_s, status = committed.wall_s, "copied"
+            log(f"{head}: same inputs as the committed record, copied from results/")
+        else:
+            log(f"{head}: running ...")
+            outputs, status = _run_step(step, overrides, notebooks_dir, results_dir), "ran"
+            wall_s = time.perf_counter() - start
         for relative in set(previous.outputs if previous else ()) - set(outputs):
             (results_dir / relative).unlink(missing_ok=True)  # no longer written by the step
-        shutil.rmtree(staging, ignore_errors=True)
         manifest = Manifest(
             step=step.number,
             notebook=step.notebook,
@@ -202,6 +290,20 @@ def reproduce(
             wall_s=round(wall_s, 2),
         )
         write_json_atomic(manifest.path(results_dir), manifest.to_json())
-        log(f"{head}: done in {wall_s:.1f} s, {len(outputs)} files")
-        outcomes.append(StepOutcome(step, "ran", wall_s))
+        write_json_atomic(target.cache_dir / f"{step.number}.json", manifest.to_json())
+        if status == "ran":
+            log(f"{head}: done in {wall_s:.1f} s, {len(outputs)} files")
+        outcomes.append(StepOutcome(step, status, wall_s))
     return outcomes
+
+
+def _run_step(step: Step, overrides: list[str], notebooks_dir: Path, results_dir: Path):
+    """Execute the step's notebook into staging, then promote its outputs; staging is
+    removed whatever happens (a failure, Ctrl-C)."""
+    staging = results_dir / STAGING_DIR / f"{step.number}-{os.getpid()}"
+    shutil.rmtree(staging, ignore_errors=True)
+    try:
+        _execute(step, overrides, notebooks_dir, staging, results_dir)
+        return _promote(staging, results_dir)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)

@@ -8,6 +8,7 @@ pusher, the fixed support and the spring support.
 
 from __future__ import annotations
 
+import hashlib
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -16,7 +17,7 @@ import numpy as np
 import pandas as pd
 import torch
 
-from ..files import write_bytes_atomic, write_json_atomic
+from ..files import file_sha256, write_bytes_atomic, write_json_atomic
 from .crossval import Search, folds, out_of_fold, rbfn_predictor, scores, search_rbfn
 from .rbfn import RBFN, finetune, fit_rbfn
 
@@ -30,6 +31,10 @@ APPROXIMATORS: dict[str, tuple[str, ...]] = {
     "pk4": ("pk4",),
 }
 """Approximator name -> the data columns it predicts."""
+
+
+class SurrogateFileError(ValueError):
+    """A saved simulator that is damaged or does not match its card; names the fix."""
 
 
 @dataclass
@@ -71,7 +76,9 @@ class Surrogate:
 
         buffer = io.BytesIO()
         torch.save(tensors, buffer)
-        write_bytes_atomic(Path(directory) / "rbfn.pt", buffer.getvalue())
+        weights = buffer.getvalue()
+        self.card["weights_sha256"] = hashlib.sha256(weights).hexdigest()
+        write_bytes_atomic(Path(directory) / "rbfn.pt", weights)
         write_json_atomic(Path(directory) / "rbfn_card.json", self.card)
 
     @classmethod
@@ -84,8 +91,21 @@ class Surrogate:
                 f"no fitted RBFN simulator in {directory} (missing {', '.join(missing)}): "
                 "run `pushpath reproduce --only 03` to fit it"
             )
+        refit = "refit it with `pushpath reproduce --only 03 --force`"
+        try:
+            card = json.loads((directory / "rbfn_card.json").read_text())
+        except json.JSONDecodeError as error:
+            raise SurrogateFileError(
+                f"{directory / 'rbfn_card.json'} is not valid JSON ({error}): {refit}"
+            ) from None
+        recorded, actual = card.get("weights_sha256"), file_sha256(directory / "rbfn.pt")
+        if recorded != actual:
+            raise SurrogateFileError(
+                f"{directory / 'rbfn.pt'} does not match its card (sha256 {actual[:12]}..., "
+                f"card says {str(recorded)[:12]}...): the file is damaged or from another "
+                f"fit; {refit}"
+            )
         tensors = torch.load(directory / "rbfn.pt", weights_only=True)
-        card = json.loads((directory / "rbfn_card.json").read_text())
         models = {}
         for name, outputs in APPROXIMATORS.items():
             state = {k.split(".", 1)[1]: v for k, v in tensors.items() if k.startswith(name + ".")}

@@ -1,0 +1,40 @@
+"""The command line: one-line errors that name the fix."""
+
+from __future__ import annotations
+
+import pytest
+
+from pushpath.cli import main, train_jobs
+from pushpath.config import ConfigError, compose_config
+
+
+def test_check_names_a_bad_ref(capsys):
+    assert main(["check", "--ref", "no-such-revision"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "no-such-revision" in err and "is not a revision" in err and "\n" not in err
+
+
+@pytest.mark.parametrize(
+    ("overrides", "named"),
+    [
+        (["agent.sigma=-1"], "agent.sigma=-1.0 is out of range"),
+        (["-m", "agent=reinforce,nac", "agent.foo=2"], "Key 'foo' not in"),
+        (["task=nope"], "Could not find 'task/nope'"),
+    ],
+)
+def test_train_rejects_a_bad_override_in_one_line(capsys, overrides, named):
+    assert main(["train", *overrides, "profile=smoke"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("pushpath train: ") and named in err and "\n" not in err
+
+
+def test_train_jobs_expand_sweeps_and_skip_hydra_flags():
+    jobs = train_jobs(["-m", "agent=reinforce,nac", "reward=visual", "hydra/launcher=joblib"])
+    assert jobs == [["agent=reinforce", "reward=visual"], ["agent=nac", "reward=visual"]]
+
+
+def test_option_lists_hide_the_internal_schemas():
+    with pytest.raises(ConfigError) as error:
+        compose_config(["profile=bogus"])
+    message = str(error.value)
+    assert "options for profile= are full, smoke" in message and "schema" not in message
