@@ -14,6 +14,8 @@ from typing import Any
 
 from omegaconf import MISSING
 
+from .animation import GROUP_SCHEMAS as ANIMATION_SCHEMAS
+from .animation import AnimationConfig
 from .comparison import GROUP_SCHEMAS as COMPARISON_SCHEMAS
 from .comparison import PPOConfig
 from .evolution import GROUP_SCHEMAS as EVOLUTION_SCHEMAS
@@ -196,6 +198,7 @@ class PushPathConfig:
     train: TrainConfig = MISSING
     ppo: PPOConfig = MISSING
     profile: ProfileConfig = MISSING
+    animation: AnimationConfig = MISSING
 
 
 # (group, schema name, dataclass): registered in Hydra's ConfigStore by store.register().
@@ -205,6 +208,7 @@ GROUP_SCHEMAS: list[tuple[str, str, type]] = [
     *EVOLUTION_SCHEMAS,
     *LEARNING_SCHEMAS,
     *COMPARISON_SCHEMAS,
+    *ANIMATION_SCHEMAS,
     ("grid", "schema", GridConfig),
     ("rbfn", "schema", RBFNConfig),
     ("reward", "schema", RewardConfig),
