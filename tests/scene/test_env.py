@@ -6,14 +6,15 @@ import warnings
 
 import gymnasium as gym
 import numpy as np
+import torch
 from gymnasium.utils.env_checker import check_env
 
-import pushpath.scene  # noqa: F401  (registers the env)
 from pushpath.scene import ENV_ID
+from pushpath.tasks import StudyReturn
 
 
 def test_env_passes_check_env():
-    env = gym.make(ENV_ID)
+    env = gym.make(ENV_ID)  # no arguments: the default config's task
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         check_env(env.unwrapped, skip_render_check=True)
@@ -24,13 +25,18 @@ def test_episode_return_is_the_studys_formula():
     env = gym.make(ENV_ID).unwrapped
     obs, _ = env.reset(seed=0)
     assert obs.shape == (6,) and obs[2] == 0.0
-    total, steps, info = 0.0, 0, {}
+    total, steps, info, step_rewards = 0.0, 0, {}, []
     terminated = False
     while not terminated:
         obs, reward, terminated, truncated, info = env.step(np.array([0.5, 0.0], np.float32))
+        assert not truncated  # the end at H is terminal: SB3 does not bootstrap past it
         total += reward
         steps += 1
+        step_rewards.append([info["r_stepV"], info["r_stepH"]])
     assert steps == env.horizon and info["valid"]
+    study_return = StudyReturn.from_config(env.config)
+    expected = float(study_return.total(torch.tensor(step_rewards, dtype=torch.float64)))
+    assert np.isclose(total, expected, rtol=1e-12, atol=0)
     assert obs[2] == np.float32(env.p_max)  # cumulative push reached P_max
     assert obs[0] == np.float32(30.0)  # action 0.5 -> theta = 30 deg
     # visual-only reward: positive yaw desired, theta = 30 turns the object negative

@@ -15,7 +15,7 @@ from pushpath.scene import geometry
 from pushpath.surrogate import ENV_ID, RBFNPushTask, SurrogatePushEnv, fit_surrogate
 from pushpath.surrogate.simulator import direction, push_params, straight_push_states
 from pushpath.surrogate.synthetic import PK_REF
-from pushpath.tasks import BatchedTask, study_return
+from pushpath.tasks import BatchedTask, StudyReturn
 
 
 @pytest.fixture(scope="module")
@@ -83,31 +83,28 @@ def test_haptic_reward_is_near_zero_at_the_initial_grasp(task):
 
 
 def test_env_passes_the_checker_and_sums_to_the_study_return(task, cfg):
-    env = SurrogatePushEnv(task, cfg.reward.k, cfg.agent.gamma, cfg.reward.end_factor)
+    env = SurrogatePushEnv(task, StudyReturn.from_config(cfg))
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # the checker's advice counts as a failure
         check_env(env, skip_render_check=True)
     assert ENV_ID in gym.registry
     obs, _ = env.reset(seed=3)
-    total, step_rewards = 0.0, []
+    total, step_rewards, ends = 0.0, [], []
     action = np.array([0.5, 0.2])
     for _ in range(task.horizon):
         obs, reward, terminated, truncated, info = env.step(action)
         total += reward
         step_rewards.append([info["r_stepV"], info["r_stepH"]])
-    assert truncated and not terminated
-    expected = study_return(
-        torch.tensor([step_rewards], dtype=torch.float64),
-        torch.tensor([cfg.reward.k], dtype=torch.float64),
-        cfg.agent.gamma,
-        cfg.reward.end_factor,
-    )
-    assert total == pytest.approx(float(expected[0]), rel=1e-12)
+        ends.append((terminated, truncated))
+    # the episode terminates at H (never truncates), so SB3 does not bootstrap past it
+    assert ends == [(False, False)] * (task.horizon - 1) + [(True, False)]
+    expected = StudyReturn.from_config(cfg).total(torch.tensor(step_rewards, dtype=torch.float64))
+    assert total == pytest.approx(float(expected), rel=1e-12)
 
 
 def test_env_is_deterministic_for_a_seed(task, cfg):
     def rollout(seed):
-        env = SurrogatePushEnv(task, cfg.reward.k, cfg.agent.gamma, cfg.reward.end_factor)
+        env = SurrogatePushEnv(task, StudyReturn.from_config(cfg))
         obs, _ = env.reset(seed=seed)
         trace = [obs]
         for _ in range(task.horizon):
@@ -115,3 +112,14 @@ def test_env_is_deterministic_for_a_seed(task, cfg):
         return np.array(trace)
 
     assert np.array_equal(rollout(7), rollout(7))
+
+
+def test_sb3_sees_a_terminal_state_at_h_and_does_not_bootstrap(task, cfg):
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    vec = DummyVecEnv([lambda: SurrogatePushEnv(task, StudyReturn.from_config(cfg))])
+    vec.seed(0)
+    vec.reset()
+    for _ in range(task.horizon):
+        _, _, dones, infos = vec.step(np.array([[0.1, -0.3]]))
+    assert dones[0] and infos[0]["TimeLimit.truncated"] is False

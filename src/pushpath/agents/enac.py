@@ -42,7 +42,7 @@ import torch
 from tqdm.auto import tqdm
 
 from ..tasks import BatchedTask
-from .learners import EpisodeLog, Learners, TrainingResult, check_divergence, haptic_term
+from .learners import EpisodeLog, Learners, TrainingResult, check_divergence
 from .policies import DTYPE, GaussianPolicy, RBFGaussianPolicy
 from .reinforce import check_dimensions
 from .rollout import EpisodeNoise, rollout
@@ -175,7 +175,7 @@ def train_enac(
                 update,
                 batch.returns,
                 batch.step_rewards,
-                haptic_term(batch.step_rewards, k, cfg.gamma),
+                batch.terms.haptic,
                 natural.baseline,
                 params,
                 policy.mean(params, nominal_start)[:, 0],

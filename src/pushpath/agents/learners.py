@@ -16,7 +16,6 @@ import pandas as pd
 import torch
 
 from ..files import write_csv_atomic
-from ..tasks import return_weights
 from .policies import DTYPE, GaussianPolicy
 
 LOG_COLUMNS = {
@@ -169,12 +168,6 @@ class EpisodeLog:
         frame = pd.DataFrame(data)
         frame["update"] = frame["update"].astype("int64")
         return frame
-
-
-def haptic_term(step_rewards: torch.Tensor, reward_weights: torch.Tensor, gamma: float):
-    """The haptic part ``(L, E)`` of the study's return (the r_end term is visual only)."""
-    discount = return_weights(step_rewards.shape[-2], gamma, step_rewards.dtype)
-    return reward_weights[:, 1:2] * (step_rewards[..., 1] * discount).sum(-1) + 0.0  # no -0.0
 
 
 def check_divergence(

@@ -17,7 +17,7 @@ import torch
 from tqdm.auto import tqdm
 
 from ..tasks import BatchedTask
-from .learners import EpisodeLog, Learners, TrainingResult, check_divergence, haptic_term
+from .learners import EpisodeLog, Learners, TrainingResult, check_divergence
 from .policies import DTYPE, GaussianPolicy, MLPGaussianPolicy
 from .rollout import EpisodeNoise, rollout
 
@@ -92,7 +92,7 @@ def train_reinforce(
             j,
             episode.returns,
             episode.step_rewards,
-            haptic_term(episode.step_rewards, k, cfg.gamma),
+            episode.terms.haptic,
             baseline,
             params,
             policy.mean(params, nominal_start)[:, 0],

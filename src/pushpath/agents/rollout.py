@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import torch
 
-from ..tasks import BatchedTask, study_return
+from ..tasks import BatchedTask, ReturnTerms, StudyReturn
 from .policies import DTYPE, GaussianPolicy
 
 NOISE_BLOCK_EPISODES = 250
@@ -59,6 +59,7 @@ class Episodes:
     step_rewards: torch.Tensor  # (L, E, H, 2): [r_stepV, r_stepH] of x_1 .. x_H
     eligibility: torch.Tensor  # (L, E, P): sum_k grad log pi(u_k | x_k)
     returns: torch.Tensor  # (L, E): the study's return
+    terms: ReturnTerms  # (L, E) each: its visual, haptic and end terms
 
 
 def rollout(
@@ -90,13 +91,14 @@ def rollout(
         actions.append(action)
         rewards.append(reward.view(n, episodes, 2))
     step_rewards = torch.stack(rewards, dim=2)
-    k = reward_weights[:, None, :].expand(n, episodes, 2)
+    study_return = StudyReturn(reward_weights[:, None, :], gamma, end_factor)  # k (L, 1, 2)
     return Episodes(
         states=torch.stack(states, dim=2),
         actions=torch.stack(actions, dim=2),
         step_rewards=step_rewards,
         eligibility=eligibility,
-        returns=study_return(step_rewards, k, gamma, end_factor),
+        returns=study_return.total(step_rewards),
+        terms=study_return.terms(step_rewards),
     )
 
 

@@ -10,7 +10,9 @@ straddles an update. Training stops once the budget's episodes are logged.
 
 The log has the agents' tidy format (:data:`pushpath.agents.LOG_COLUMNS`,
 ``agent = "ppo"``), so :mod:`pushpath.metrics.learned` applies unchanged:
-``return`` is the episode's summed reward (= the study's return),
+``return`` is the study's return of the episode's step rewards (= its summed
+reward up to round-off; the env terminates at H, so SB3 does not bootstrap
+its value past the horizon and PPO optimises this finite-horizon return),
 ``visual_outcome`` / ``haptic_outcome`` are ``r_stepV(x_H)`` / ``r_stepH(x_H)``,
 ``haptic_term`` the haptic part of the return, ``update`` the 1-based rollout
 (PPO update) the episode fed, ``baseline`` NaN, ``param_norm`` the norm of all
@@ -37,8 +39,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from ..agents import LOG_COLUMNS
 from ..metrics.optimum import single_thread
 from ..surrogate import RBFNPushTask, SurrogatePushEnv
-from ..tasks import study_return
-from ..tasks.returns import return_weights
+from ..tasks import StudyReturn
 
 DTYPE = torch.float64
 
@@ -56,27 +57,22 @@ class EpisodeRecorder(BaseCallback):
     """Records every finished episode of a single-env PPO run; stops at ``max_episodes``."""
 
     def __init__(
-        self, task: RBFNPushTask, k: torch.Tensor, gamma: float, max_episodes: int, n_steps: int
+        self, task: RBFNPushTask, study_return: StudyReturn, max_episodes: int, n_steps: int
     ):
         super().__init__()
-        self.task, self.k_haptic, self.max_episodes, self.n_steps = (
-            task,
-            float(k[1]),
-            max_episodes,
-            n_steps,
-        )
-        self.discount = return_weights(task.horizon, gamma).numpy()
+        self.task, self.study_return = task, study_return
+        self.max_episodes, self.n_steps = max_episodes, n_steps
         self.nominal_start = np.zeros((1, task.state_dim))
         self.rows: list[dict] = []
-        self._reward, self._haptic, self._t = 0.0, 0.0, 0
+        self._step_rewards: list[list[float]] = []  # [r_stepV, r_stepH] of this episode's steps
 
     def _on_step(self) -> bool:
         info = self.locals["infos"][0]
-        self._reward += float(self.locals["rewards"][0])
-        self._haptic += self.discount[self._t] * self.k_haptic * info["r_stepH"]
-        self._t += 1
+        self._step_rewards.append([info["r_stepV"], info["r_stepH"]])
         if not self.locals["dones"][0]:
             return True
+        step_rewards = torch.tensor(self._step_rewards, dtype=DTYPE)  # (H, 2)
+        self._step_rewards = []
         policy = self.model.policy
         unit, _ = self.model.predict(self.nominal_start, deterministic=True)
         low, high = self.task.action_low.numpy(), self.task.action_high.numpy()
@@ -86,10 +82,10 @@ class EpisodeRecorder(BaseCallback):
         self.rows.append(
             {
                 "update": (self.num_timesteps - 1) // self.n_steps + 1,
-                "return": self._reward,
+                "return": float(self.study_return.total(step_rewards)),
                 "visual_outcome": info["r_stepV"],
                 "haptic_outcome": info["r_stepH"],
-                "haptic_term": self._haptic + 0.0,
+                "haptic_term": float(self.study_return.terms(step_rewards).haptic),
                 "baseline": np.nan,
                 "param_norm": float(norm),
                 **{
@@ -100,7 +96,6 @@ class EpisodeRecorder(BaseCallback):
                 },
             }
         )
-        self._reward, self._haptic, self._t = 0.0, 0.0, 0
         return len(self.rows) < self.max_episodes
 
 
@@ -124,7 +119,7 @@ def make_ppo(env: SurrogatePushEnv, ppo_cfg, seed: int) -> PPO:
 
 
 def policy_expected_return(
-    model: PPO, task: RBFNPushTask, k, gamma: float, end_factor: float, episodes: int, seed: int
+    model: PPO, task: RBFNPushTask, study_return: StudyReturn, episodes: int, seed: int
 ) -> float:
     """Monte Carlo mean study return of a PPO policy (stochastic, as it explores), batched.
 
@@ -142,8 +137,7 @@ def policy_expected_return(
         unit = (dist.mean.to(DTYPE) + dist.stddev.to(DTYPE) * eps).clamp(-1.0, 1.0)
         state, reward = task.step(state, low + (unit + 1.0) * 0.5 * (high - low))
         rewards.append(reward)
-    k = torch.as_tensor(k, dtype=DTYPE).expand(episodes, 2)
-    return float(study_return(torch.stack(rewards, dim=1), k, gamma, end_factor).mean())
+    return float(study_return.total(torch.stack(rewards, dim=1)).mean())
 
 
 def train_ppo(
@@ -162,16 +156,14 @@ def train_ppo(
     ``ppo_cfg``: a :class:`~pushpath.config.comparison.PPOConfig`. Learner ``i`` has
     seed ``seeds[i]``. R_init uses ``eval_episodes`` episodes with ``eval_seed``.
     """
-    k = torch.as_tensor(list(reward.k), dtype=DTYPE)
+    study_return = StudyReturn(list(reward.k), gamma, reward.end_factor)
     logs, references, models = [], [], []
     with single_thread():
         for learner, seed in enumerate(seeds):
-            env = SurrogatePushEnv(task, k, gamma, reward.end_factor)
+            env = SurrogatePushEnv(task, study_return)
             model = make_ppo(env, ppo_cfg, int(seed))
-            r_init = policy_expected_return(
-                model, task, k, gamma, reward.end_factor, eval_episodes, eval_seed
-            )
-            recorder = EpisodeRecorder(task, k, gamma, ppo_cfg.max_episodes, model.n_steps)
+            r_init = policy_expected_return(model, task, study_return, eval_episodes, eval_seed)
+            recorder = EpisodeRecorder(task, study_return, ppo_cfg.max_episodes, model.n_steps)
             model.learn(total_timesteps=ppo_cfg.max_episodes * task.horizon, callback=recorder)
             frame = pd.DataFrame(recorder.rows)
             frame.insert(0, "episode", np.arange(1, len(frame) + 1))

@@ -40,7 +40,7 @@ from dataclasses import dataclass
 import pandas as pd
 import torch
 
-from ..tasks import BatchedTask, study_return
+from ..tasks import BatchedTask, StudyReturn
 
 DTYPE = torch.float64
 
@@ -102,7 +102,8 @@ def sequence_returns(
         rewards.append(reward)
     step_rewards = torch.stack(rewards, dim=1)
     k = torch.as_tensor(reward_weights, dtype=DTYPE).expand(n, 2)
-    return study_return(step_rewards, k, gamma, end_factor), torch.stack(states, 1), step_rewards
+    returns = StudyReturn(k, gamma, end_factor).total(step_rewards)
+    return returns, torch.stack(states, 1), step_rewards
 
 
 def noisy_sequence_return(

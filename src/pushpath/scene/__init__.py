@@ -10,18 +10,16 @@ Public API (units: mm, deg at the API; see each module)::
         result = scene.push(theta_deg=30, alpha_deg=0, length_mm=8)   # PushResult
         path = scene.push_path([(0, 0), (30, 15)], step_mm=2)
 
-Importing this package registers the Gymnasium env ``pushpath/BulletPush-v0``.
+Its Gymnasium env ``pushpath/BulletPush-v0`` is registered by ``import pushpath``.
 """
 
-from .env import ENV_ID, BulletPushEnv, register
+from .env import ENV_ID, BulletPushEnv
 from .geometry import direction, push_params
 from .haptics import haptic_reward, pdc
 from .push import PushExecution, check_push_input, push, push_path
 from .result import PushResult
 from .vision import TagCamera, apriltag_errors, relative_rotvec_deg, rotvec_deg
 from .world import FINGERS, Contacts, PushScene
-
-register()
 
 __all__ = [
     "ENV_ID",
@@ -40,7 +38,6 @@ __all__ = [
     "push",
     "push_params",
     "push_path",
-    "register",
     "relative_rotvec_deg",
     "rotvec_deg",
 ]

@@ -24,7 +24,8 @@ Action (``Box``, float32, shape (2,), normalised to [-1, 1]):
 | 0 | theta of the next push increment | 1 | ``physics.theta_range_deg`` linearly (deg) |
 | 1 | alpha of the next push increment | 1 | ``physics.alpha_range_deg`` linearly (deg) |
 
-Reward: the study's return split over the steps, so that the undiscounted sum
+Reward: the study's return split over the steps
+(:meth:`pushpath.tasks.StudyReturn.step_reward`), so that the undiscounted sum
 of an episode's rewards is ``r = sum_{k=1}^{H-1} gamma^(H-k) k^T r_step(x_k) +
 end_factor * r_stepV(x_H)``, with ``r_stepV = V_r . V_r'`` (deg) and ``r_stepH =
 -||pK - pK'||`` (counts): step ``k < H`` returns ``gamma^(H-k) k^T r_step(x_k)``,
@@ -32,10 +33,18 @@ step ``H`` returns ``end_factor * r_stepV(x_H)``. ``k``, ``end_factor``,
 ``V_r'`` come from the ``reward`` config, ``gamma`` and ``H`` from the ``agent``
 config, ``P_max`` is the grid's longest push.
 
-Termination: after ``H`` steps, or when the push becomes invalid (grasp lost
-or blow-up; ``info["reason"]``). If the AprilTag source misses the tag, the
-last detected ``V_r`` is held for the reward and ``info["visual_detected"]`` is
-False. The initial state is the settled grasp at zero push (no noise).
+Termination: step ``H`` *terminates* the episode (``terminated=True``,
+``truncated=False``), as for :class:`~pushpath.surrogate.SurrogatePushEnv`: the
+study's task is finite-horizon, so a learner that bootstraps on truncation
+(stable-baselines3 adds ``gamma V(x_H)`` when ``TimeLimit.truncated`` is set)
+would optimise another objective than the return. An invalid push (grasp lost
+or blow-up; ``info["reason"]``) terminates it earlier. If the AprilTag source
+misses the tag, the last detected ``V_r`` is held for the reward and
+``info["visual_detected"]`` is False. The initial state is the settled grasp at
+zero push (no noise).
+
+Made with no arguments (``gym.make("pushpath/BulletPush-v0")``), the env is the
+default config's (``overrides=[...]`` or ``config=`` choose another).
 """
 
 from __future__ import annotations
@@ -46,12 +55,13 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from ..registration import BULLET_ENV_ID
 from .geometry import direction, push_params
 from .haptics import haptic_reward
 from .push import PushExecution
 from .world import PushScene
 
-ENV_ID = "pushpath/BulletPush-v0"
+ENV_ID = BULLET_ENV_ID  # the id gym.make knows this env by (registered by import pushpath)
 
 
 class BulletPushEnv(gym.Env):
@@ -76,9 +86,9 @@ class BulletPushEnv(gym.Env):
         self.state_alpha = (float(grid.alpha_min_deg), float(grid.alpha_max_deg))
         self.p_max = float(max(grid.lengths_mm))
         self.horizon = int(config.agent.horizon)
-        self.gamma = float(config.agent.gamma)
-        self.k = np.array(config.reward.k, dtype=float)
-        self.end_factor = float(config.reward.end_factor)
+        from ..tasks import StudyReturn  # here, not at the top: importing scene needs no torch
+
+        self.study_return = StudyReturn.from_config(config)
         desired = np.array(config.reward.desired_rotation, dtype=float)
         self.desired = desired / np.linalg.norm(desired)
         sat = float(config.sensors.haptic_saturation_counts)
@@ -134,11 +144,8 @@ class BulletPushEnv(gym.Env):
             self.last_visual = result.visual_rotvec_deg
         r_v = float(np.dot(self.last_visual, self.desired))
         r_h = haptic_reward(result.haptic_pdc, self.pk_initial)
-        if self.t < self.horizon:
-            reward = self.gamma ** (self.horizon - self.t) * float(self.k @ np.array([r_v, r_h]))
-        else:
-            reward = self.end_factor * r_v
-        reward = float(np.nan_to_num(reward))
+        reward = self.study_return.step_reward(self.t, self.horizon, [r_v, r_h])
+        reward = float(np.nan_to_num(float(reward)))
         terminated = self.t >= self.horizon or not result.valid
         info = {
             "valid": result.valid,
@@ -158,9 +165,3 @@ class BulletPushEnv(gym.Env):
 
     def close(self) -> None:
         self.scene.close()
-
-
-def register() -> None:
-    """Register ``pushpath/BulletPush-v0`` with Gymnasium (idempotent)."""
-    if ENV_ID not in gym.registry:
-        gym.register(id=ENV_ID, entry_point="pushpath.scene.env:BulletPushEnv")

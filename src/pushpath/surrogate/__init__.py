@@ -1,14 +1,12 @@
 """The learned simulator: RBFN approximators of the push outcome, as batched task and env.
 
-Importing this package registers the Gymnasium env ``pushpath/SurrogatePush-v0``.
+Its Gymnasium env ``pushpath/SurrogatePush-v0`` is registered by ``import pushpath``.
 """
 
-from .env import ENV_ID, SurrogatePushEnv, register
+from .env import ENV_ID, SurrogatePushEnv, surrogate_folder
 from .model import APPROXIMATORS, HAPTIC, INPUTS, VISUAL, Surrogate, fit_surrogate
 from .rbfn import RBFN, RBFNHyper, fit_rbfn
 from .simulator import RBFNPushTask, direction, push_params
-
-register()
 
 __all__ = [
     "APPROXIMATORS",
@@ -25,5 +23,5 @@ __all__ = [
     "fit_rbfn",
     "fit_surrogate",
     "push_params",
-    "register",
+    "surrogate_folder",
 ]

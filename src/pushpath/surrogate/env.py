@@ -20,33 +20,67 @@ index  name   meaning                                                unit
 1      alpha  tilt of the next increment (down positive), likewise   1
 =====  =====  =====================================================  =====
 
-Reward at step t (1-based) of H: ``gamma^(H-t) k^T r_step(x_t)`` for t < H and
-``end_factor * r_stepV(x_H)`` at t = H, so the undiscounted sum of an episode's
-rewards is exactly the study's return. The episode truncates after H steps.
+Reward at step t (1-based) of H: :meth:`~pushpath.tasks.StudyReturn.step_reward`,
+``gamma^(H-t) k^T r_step(x_t)`` for t < H and ``end_factor * r_stepV(x_H)`` at t = H,
+so the undiscounted sum of an episode's rewards is the study's return.
+
+End of an episode: step H *terminates* it (``terminated=True``, ``truncated=False``),
+as for :class:`~pushpath.scene.BulletPushEnv`. The study's task is finite-horizon, so
+nothing comes after x_H: a learner that bootstraps on truncation (stable-baselines3
+adds ``gamma V(x_H)`` when ``TimeLimit.truncated`` is set) would optimise another
+objective than the return.
+
+Made with no arguments (``gym.make("pushpath/SurrogatePush-v0")``), the env is the
+default config's task (the ``visual`` reward condition) on the surrogate in
+``cfg.task.surrogate_dir`` (default: the committed ``results/surrogate/``; missing, a
+FileNotFoundError names ``pushpath reproduce --only 03``).
 """
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 import torch
 
-from ..tasks.returns import return_weights
+from ..config import REPO_ROOT, load_config
+from ..registration import SURROGATE_ENV_ID
+from ..tasks import StudyReturn
+from .model import Surrogate
 from .simulator import RBFNPushTask
 
-ENV_ID = "pushpath/SurrogatePush-v0"
+ENV_ID = SURROGATE_ENV_ID  # the id gym.make knows this env by (registered by import pushpath)
+
+
+def surrogate_folder(cfg) -> Path:
+    """A config's surrogate folder: ``cfg.task.surrogate_dir`` ('' = results/surrogate)."""
+    return Path(cfg.task.surrogate_dir or REPO_ROOT / "results" / "surrogate")
 
 
 class SurrogatePushEnv(gym.Env):
-    """One episode of :class:`RBFNPushTask` at a time."""
+    """One episode of :class:`RBFNPushTask` at a time, rewarded by a :class:`StudyReturn`."""
 
     metadata = {"render_modes": []}
 
-    def __init__(self, task: RBFNPushTask, k, gamma: float, end_factor: float) -> None:
+    def __init__(
+        self,
+        task: RBFNPushTask | None = None,
+        study_return: StudyReturn | None = None,
+        *,
+        overrides: list[str] | None = None,
+        config=None,
+    ) -> None:
+        """``task`` and ``study_return`` left out come from ``config`` (default: composed
+        from ``overrides``): :meth:`from_config` on :func:`surrogate_folder`'s surrogate."""
+        if task is None or study_return is None:
+            if config is None:
+                config = load_config(list(overrides or []))
+            if task is None:
+                task = RBFNPushTask.from_config(Surrogate.load(surrogate_folder(config)), config)
+            study_return = study_return or StudyReturn.from_config(config)
         self.task = task
-        self.k = torch.as_tensor(k, dtype=torch.float64)
-        self.end_factor = float(end_factor)
-        self.discount = return_weights(task.horizon, gamma)
+        self.study_return = study_return
         self.observation_space = gym.spaces.Box(
             task.state_low.numpy(), task.state_high.numpy(), dtype=np.float64
         )
@@ -55,14 +89,9 @@ class SurrogatePushEnv(gym.Env):
         self._t = 0
 
     @classmethod
-    def from_config(cls, surrogate, cfg) -> SurrogatePushEnv:
+    def from_config(cls, surrogate: Surrogate, cfg) -> SurrogatePushEnv:
         """The env of a composed config (reward condition, agent's gamma and H)."""
-        return cls(
-            RBFNPushTask.from_config(surrogate, cfg),
-            cfg.reward.k,
-            cfg.agent.gamma,
-            cfg.reward.end_factor,
-        )
+        return cls(RBFNPushTask.from_config(surrogate, cfg), StudyReturn.from_config(cfg))
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
@@ -79,16 +108,7 @@ class SurrogatePushEnv(gym.Env):
         action = low + (unit + 1.0) * 0.5 * (high - low)  # [-1, 1] -> rad
         self._state, rewards = self.task.step(self._state, action)
         self._t += 1
-        last = self._t >= self.task.horizon
-        if last:
-            reward = self.end_factor * float(rewards[0, 0])
-        else:
-            reward = float(self.discount[self._t - 1] * (self.k @ rewards[0]))
+        reward = float(self.study_return.step_reward(self._t, self.task.horizon, rewards[0]))
+        terminated = self._t >= self.task.horizon
         info = {"r_stepV": float(rewards[0, 0]), "r_stepH": float(rewards[0, 1])}
-        return self._state[0].numpy().copy(), reward, False, last, info
-
-
-def register() -> None:
-    """Register ``pushpath/SurrogatePush-v0`` (idempotent)."""
-    if ENV_ID not in gym.registry:
-        gym.register(id=ENV_ID, entry_point=SurrogatePushEnv)
+        return self._state[0].numpy().copy(), reward, terminated, False, info

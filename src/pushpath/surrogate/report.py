@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import torch
 
-from ..tasks.returns import return_weights
+from ..tasks import StudyReturn
 from .baselines import gaussian_process, rbf_interpolator
 from .crossval import folds, out_of_fold, scores
 from .model import APPROXIMATORS, INPUTS, FitReport, Surrogate, anchor_rows, with_anchors
@@ -111,11 +111,11 @@ def random_policy_terms(
         states, step = task.step(states, actions)
         rewards.append(step)
     rewards = torch.stack(rewards, dim=1)  # (episodes, H, 2)
-    discount = return_weights(task.horizon, gamma)
+    terms = StudyReturn([1.0, k_haptic], gamma, end_factor).terms(rewards)
     return pd.DataFrame(
         {
-            "visual_steps": (rewards[..., 0] * discount).sum(1).numpy(),
-            "haptic_steps": (k_haptic * rewards[..., 1] * discount).sum(1).numpy(),
-            "end": (end_factor * rewards[:, -1, 0]).numpy(),
+            "visual_steps": terms.visual.numpy(),
+            "haptic_steps": terms.haptic.numpy(),
+            "end": terms.end.numpy(),
         }
     )

@@ -9,7 +9,7 @@ closed form here. It follows :class:`pushpath.tasks.BatchedTask`:
     r_stepH(x) = -x^T Q_H x                         haptic: stay near the start (x = 0)
 
 Step rewards are of the next state, as on the push task, and the episode
-return is the study's (:func:`pushpath.tasks.study_return`). The task clips
+return is the study's (:class:`pushpath.tasks.StudyReturn`). The task clips
 actions to ``[action_low, action_high]``; the closed forms below hold only
 without clipping (``action_limit=inf`` in :meth:`LinearQuadraticTask.default`,
 as the exact tests use). The push-like default clips to +-60 deg in rad, as
@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 import torch
 
-from .returns import study_return
+from .returns import StudyReturn
 
 DTYPE = torch.float64
 
@@ -173,7 +173,8 @@ def expected_return(
     study's return of the expected step rewards.
     """
     expected = expected_step_rewards(task, gain, sigma)
-    return study_return(expected, reward_weights.expand(*expected.shape[:-2], 2), gamma, end_factor)
+    k = reward_weights.expand(*expected.shape[:-2], 2)
+    return StudyReturn(k, gamma, end_factor).total(expected)
 
 
 def episodic_fisher(task: LinearQuadraticTask, gain: torch.Tensor, sigma: float) -> torch.Tensor:

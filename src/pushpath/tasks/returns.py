@@ -1,38 +1,111 @@
-"""The study's episode return.
+"""The study's episode return, in one place: :class:`StudyReturn`.
 
-    r = sum_{k=1}^{H-1} gamma^(H-k) k^T r_step(x_k) + end_factor * r_stepV(x_H)
+    r = sum_{t=1}^{H-1} gamma^(H-t) k^T r_step(x_t) + end_factor * r_stepV(x_H)
 
 with ``r_step(x) = [r_stepV(x), r_stepH(x)]`` the step rewards of the state
-after step k, and ``k`` the reward weights (visual only ``[1, 0]``,
-visual-haptic ``[1, 1/100]``). Note the slide's discount ``gamma^(H-k)``
+after step t, and ``k`` the reward weights (visual only ``[1, 0]``,
+visual-haptic ``[1, 1/100]``). Note the slide's discount ``gamma^(H-t)``
 weights *late* steps most: the last intermediate step gets ``gamma``, the
 first ``gamma^(H-1)``.
+
+The learners, the envs (one reward a step), the offline optimum, PPO's
+evaluation and the reports all read the return from here: its total
+(:meth:`StudyReturn.total`), the reward an env hands out at step t
+(:meth:`StudyReturn.step_reward`, which sums over an episode to the total) and
+its three terms (:meth:`StudyReturn.terms`: visual intermediate, haptic
+intermediate, end).
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Any
+
 import torch
 
+DTYPE = torch.float64
 
-def return_weights(horizon: int, gamma: float, dtype=torch.float64) -> torch.Tensor:
-    """Discount of each step k = 1..H for the intermediate terms: ``(H,)``, last entry 0.
 
-    Entry k-1 is ``gamma^(H-k)`` for k < H; the last step only enters through r_end.
+@dataclass(frozen=True)
+class ReturnTerms:
+    """The three terms of the study's return ``(...)``; their sum is the total (up to round-off).
+
+    ``visual = sum_{t<H} gamma^(H-t) k_V r_stepV(x_t)``,
+    ``haptic = sum_{t<H} gamma^(H-t) k_H r_stepH(x_t)``,
+    ``end = end_factor r_stepV(x_H)``.
     """
-    k = torch.arange(1, horizon + 1, dtype=dtype)
-    weights = gamma ** (horizon - k)
-    weights[-1] = 0.0
-    return weights
+
+    visual: torch.Tensor
+    haptic: torch.Tensor
+    end: torch.Tensor
 
 
-def study_return(
-    step_rewards: torch.Tensor, k: torch.Tensor, gamma: float, end_factor: float
-) -> torch.Tensor:
-    """Episode returns ``(...)`` from step rewards ``(..., H, 2)`` and weights ``k`` ``(..., 2)``.
+@dataclass(frozen=True)
+class StudyReturn:
+    """The study's return for reward weights ``k``, discount ``gamma`` and ``end_factor``.
 
-    ``step_rewards[..., t, :]`` are the rewards of the state after step t + 1.
+    ``k`` is ``(2,)`` = ``[k_V, k_H]`` for one reward condition, or ``(*batch, 2)``
+    for one condition per batch entry, broadcast against the leading dimensions
+    ``step_rewards.shape[:-2]`` of the step rewards it is applied to (e.g.
+    ``(L, 1, 2)`` for ``L`` learners' ``(L, E, H, 2)`` episodes). Float64.
     """
-    horizon = step_rewards.shape[-2]
-    discount = return_weights(horizon, gamma, step_rewards.dtype)
-    weighted = (step_rewards * k.unsqueeze(-2)).sum(-1)  # (..., H): k^T r_step(x_t)
-    return (weighted * discount).sum(-1) + end_factor * step_rewards[..., -1, 0]
+
+    k: torch.Tensor
+    gamma: float
+    end_factor: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "k", torch.as_tensor(self.k, dtype=DTYPE))
+        object.__setattr__(self, "gamma", float(self.gamma))
+        object.__setattr__(self, "end_factor", float(self.end_factor))
+
+    @classmethod
+    def from_config(cls, cfg: Any) -> StudyReturn:
+        """The return of a composed config: ``reward.k``, ``agent.gamma``, ``reward.end_factor``."""
+        return cls(list(cfg.reward.k), cfg.agent.gamma, cfg.reward.end_factor)
+
+    def weights(self, horizon: int) -> torch.Tensor:
+        """Discount of each step t = 1..H for the intermediate terms: ``(H,)``, last entry 0.
+
+        Entry t-1 is ``gamma^(H-t)`` for t < H; the last step only enters through r_end.
+        """
+        t = torch.arange(1, horizon + 1, dtype=DTYPE)
+        weights = self.gamma ** (horizon - t)
+        weights[-1] = 0.0
+        return weights
+
+    def total(self, step_rewards: torch.Tensor) -> torch.Tensor:
+        """Episode returns ``(...)`` of step rewards ``(..., H, 2)``.
+
+        ``step_rewards[..., t, :]`` are ``[r_stepV, r_stepH]`` of the state after step t + 1.
+        """
+        discount = self.weights(step_rewards.shape[-2]).to(step_rewards.dtype)
+        weighted = (step_rewards * self.k.unsqueeze(-2)).sum(-1)  # (..., H): k^T r_step(x_t)
+        return (weighted * discount).sum(-1) + self.end_factor * step_rewards[..., -1, 0]
+
+    def terms(self, step_rewards: torch.Tensor) -> ReturnTerms:
+        """The visual, haptic and end terms ``(...)`` of step rewards ``(..., H, 2)``."""
+        discount = self.weights(step_rewards.shape[-2]).to(step_rewards.dtype)
+
+        def intermediate(i: int) -> torch.Tensor:
+            return self.k[..., i] * (step_rewards[..., i] * discount).sum(-1) + 0.0  # no -0.0
+
+        return ReturnTerms(
+            visual=intermediate(0),
+            haptic=intermediate(1),
+            end=self.end_factor * step_rewards[..., -1, 0],
+        )
+
+    def step_reward(self, step: int, horizon: int, rewards: torch.Tensor) -> torch.Tensor:
+        """The reward ``(...)`` an env hands out at ``step`` (1-based) of ``horizon``.
+
+        ``rewards`` ``(..., 2)`` = ``[r_stepV, r_stepH]`` of the state after the step:
+        ``gamma^(H-t) k^T r_step(x_t)`` for t < H, ``end_factor r_stepV(x_H)`` at t = H,
+        so that the undiscounted sum over an episode's H steps is :meth:`total`.
+        """
+        if not 1 <= step <= horizon:
+            raise ValueError(f"step {step} is outside 1..{horizon}")
+        rewards = torch.as_tensor(rewards, dtype=DTYPE)
+        if step == horizon:
+            return self.end_factor * rewards[..., 0]
+        return self.weights(horizon)[step - 1] * (rewards * self.k).sum(-1)
