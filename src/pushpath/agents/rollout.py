@@ -33,17 +33,29 @@ class EpisodeNoise:
         self.width = task.state_dim + task.horizon * task.action_dim  # numbers per episode
         self.buffer = torch.empty(len(self.generators), 0, self.width, dtype=DTYPE)
 
-    def _refill(self) -> None:
-        block = [
-            torch.randn(NOISE_BLOCK_EPISODES, self.width, generator=g, dtype=DTYPE)
-            for g in self.generators
+    def _refill(self, episodes: int) -> None:
+        """Append the fewest whole blocks that make the buffer hold ``episodes`` episodes.
+
+        One ``randn`` call per learner and block (the stream the module docstring fixes),
+        joined to the buffer by one concatenation: linear in ``episodes``.
+        """
+        missing = episodes - self.buffer.shape[1]
+        n_blocks = -(-missing // NOISE_BLOCK_EPISODES)  # ceil
+        blocks = [
+            torch.stack(
+                [
+                    torch.randn(NOISE_BLOCK_EPISODES, self.width, generator=g, dtype=DTYPE)
+                    for g in self.generators
+                ]
+            )
+            for _ in range(n_blocks)
         ]
-        self.buffer = torch.cat([self.buffer, torch.stack(block)], dim=1)
+        self.buffer = torch.cat([self.buffer, *blocks], dim=1)
 
     def next(self, episodes: int) -> tuple[torch.Tensor, torch.Tensor]:
         """Noise of the next ``episodes``: initial ``(L, E, S)`` and actions ``(L, E, H, A)``."""
-        while self.buffer.shape[1] < episodes:
-            self._refill()
+        if self.buffer.shape[1] < episodes:
+            self._refill(episodes)
         taken, self.buffer = self.buffer[:, :episodes], self.buffer[:, episodes:]
         s, h, a = self.shape
         n = len(self.generators)
