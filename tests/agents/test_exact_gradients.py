@@ -115,3 +115,26 @@ def test_enac_ridge_is_ridge_regression_with_a_free_baseline(episodes):
     solution = torch.linalg.solve(design.T @ design + penalty, design.T @ returns[0])
     torch.testing.assert_close(result.natural_gradient[0], solution[:-1])
     torch.testing.assert_close(result.baseline[0], solution[-1])
+
+
+def test_running_mean_baseline_shrinks_the_gradient_by_one_minus_h_n_over_n(episodes, exact):
+    """Algorithm 1's b_j includes episode j: E[(r_j - b_j) e_j] = (1 - 1/j) grad J.
+
+    Averaged over episodes 1..N at fixed parameters, the expected estimate is
+    (1 - H_N / N) grad J, H_N the harmonic number (:mod:`pushpath.agents.reinforce`).
+    """
+    n = 10
+    returns = episodes.returns[0].reshape(-1, n)  # replicas x N episodes, the same parameters
+    eligibility = episodes.eligibility[0].reshape(-1, n, episodes.eligibility.shape[-1])
+    baseline = returns.cumsum(dim=1) / torch.arange(1, n + 1, dtype=DTYPE)  # b_j after episode j
+    per_episode = [
+        reinforce_gradient(returns[:, j : j + 1], eligibility[:, j : j + 1], baseline[:, j])[:, 0]
+        for j in range(n)
+    ]
+    replica_mean = torch.stack(per_episode, dim=1).mean(dim=1)  # (replicas, P)
+    grad = exact["grad"]
+    shrink = replica_mean @ grad / (grad @ grad)  # (replicas,): projection on the true gradient
+    expected = 1.0 - sum(1.0 / j for j in range(1, n + 1)) / n  # 1 - H_10 / 10 = 0.7071
+    se = float(standard_errors(shrink.unsqueeze(-1))[0])
+    assert abs(float(shrink.mean()) - expected) < Z * se, (float(shrink.mean()), expected, se)
+    assert 1.0 - expected > 2 * Z * se  # the test has power: an unbiased estimate would fail it

@@ -29,7 +29,8 @@ LOG_COLUMNS = {
     "visual_outcome": "r_stepV(x_H): the visual task outcome at the end of the episode",
     "haptic_outcome": "r_stepH(x_H): the haptic step reward at the end of the episode",
     "haptic_term": "the haptic part of the return, sum_k gamma^(H-k) k_H r_stepH(x_k)",
-    "baseline": "REINFORCE: running-mean b after the episode; eNAC: the batch's b",
+    "baseline": "REINFORCE: running-mean b after (incl.) the episode, see agents.reinforce; "
+    "eNAC: the batch's b",
     "param_norm": "||theta|| of the parameters the episode was run with",
     "mean_action_<i>": "policy mean action i at the nominal start x_0 (rad on push tasks)",
 }

@@ -9,6 +9,17 @@ For each episode j = 1, 2, ... and every learner at once:
 
 with the table's alpha = 0.005, sigma = 0.4 and the tanh MLP 3-8-2 mean
 (:class:`MLPGaussianPolicy`). Shapes: ``L`` learners, ``P`` parameters.
+
+The baseline and its bias. ``(r - b) e`` estimates grad J without bias only
+for a baseline that does not depend on the episode it multiplies (then
+``E[b e] = b E[e] = 0``). The slides' running mean includes the current
+episode, ``b_j = (1/j) sum_{i<=j} r_i``, so ``(r_j - b_j) e_j = ((1 - 1/j) r_j
+- (1/j) sum_{i<j} r_i) e_j`` has expectation ``(1 - 1/j) grad J``: the first
+step is exactly zero, and over episodes 1..N the expected steps sum to ``(N -
+H_N) grad J``, a shrink of ``(1 - H_N / N)`` on their mean (``H_N`` the
+harmonic number; 0.71 for N = 10, 0.996 for N = 2000). This is Algorithm 1 as
+the slides write it, kept as such; tests/agents/test_exact_gradients.py
+measures the shrink on the linear-quadratic task against its exact gradient.
 """
 
 from __future__ import annotations
@@ -35,7 +46,9 @@ def reinforce_gradient(
     """Per-episode gradient estimates ``(r - b) e`` ``(L, E, P)``.
 
     ``returns (L, E)``, ``eligibility (L, E, P)``, ``baseline (L,)``. Unbiased
-    for grad J when ``b`` does not depend on the episode (``E[e] = 0``).
+    only for a baseline that does not depend on the episode; the running mean
+    of :func:`train_reinforce` does, see "The baseline and its bias" in the module
+    docstring.
     """
     return (returns - baseline.unsqueeze(1)).unsqueeze(-1) * eligibility
 
@@ -86,7 +99,8 @@ def train_reinforce(
             task, policy, params, initial_noise, action_noise, k, cfg.gamma, learners.end_factor
         )
         returns = episode.returns[:, 0]  # (L,)
-        baseline = baseline + (returns - baseline) / j  # updated before the step, as Algorithm 1
+        # updated before the step, as Algorithm 1: shrinks the step by (1 - 1/j) (module docstring)
+        baseline = baseline + (returns - baseline) / j
         log.record(
             slice(j - 1, j),
             j,
