@@ -16,7 +16,6 @@ import pandas as pd
 import torch
 
 from ..files import write_csv_atomic
-from ..tasks import return_weights
 from .policies import DTYPE, GaussianPolicy
 
 LOG_COLUMNS = {
@@ -30,7 +29,8 @@ LOG_COLUMNS = {
     "visual_outcome": "r_stepV(x_H): the visual task outcome at the end of the episode",
     "haptic_outcome": "r_stepH(x_H): the haptic step reward at the end of the episode",
     "haptic_term": "the haptic part of the return, sum_k gamma^(H-k) k_H r_stepH(x_k)",
-    "baseline": "REINFORCE: running-mean b after the episode; eNAC: the batch's b",
+    "baseline": "REINFORCE: running-mean b after (incl.) the episode, see agents.reinforce; "
+    "eNAC: the batch's b",
     "param_norm": "||theta|| of the parameters the episode was run with",
     "mean_action_<i>": "policy mean action i at the nominal start x_0 (rad on push tasks)",
 }
@@ -169,12 +169,6 @@ class EpisodeLog:
         frame = pd.DataFrame(data)
         frame["update"] = frame["update"].astype("int64")
         return frame
-
-
-def haptic_term(step_rewards: torch.Tensor, reward_weights: torch.Tensor, gamma: float):
-    """The haptic part ``(L, E)`` of the study's return (the r_end term is visual only)."""
-    discount = return_weights(step_rewards.shape[-2], gamma, step_rewards.dtype)
-    return reward_weights[:, 1:2] * (step_rewards[..., 1] * discount).sum(-1) + 0.0  # no -0.0
 
 
 def check_divergence(

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import torch
 
-from ..tasks import BatchedTask, study_return
+from ..tasks import BatchedTask, ReturnTerms, StudyReturn
 from .policies import DTYPE, GaussianPolicy
 
 NOISE_BLOCK_EPISODES = 250
@@ -33,17 +33,29 @@ class EpisodeNoise:
         self.width = task.state_dim + task.horizon * task.action_dim  # numbers per episode
         self.buffer = torch.empty(len(self.generators), 0, self.width, dtype=DTYPE)
 
-    def _refill(self) -> None:
-        block = [
-            torch.randn(NOISE_BLOCK_EPISODES, self.width, generator=g, dtype=DTYPE)
-            for g in self.generators
+    def _refill(self, episodes: int) -> None:
+        """Append the fewest whole blocks that make the buffer hold ``episodes`` episodes.
+
+        One ``randn`` call per learner and block (the stream the module docstring fixes),
+        joined to the buffer by one concatenation: linear in ``episodes``.
+        """
+        missing = episodes - self.buffer.shape[1]
+        n_blocks = -(-missing // NOISE_BLOCK_EPISODES)  # ceil
+        blocks = [
+            torch.stack(
+                [
+                    torch.randn(NOISE_BLOCK_EPISODES, self.width, generator=g, dtype=DTYPE)
+                    for g in self.generators
+                ]
+            )
+            for _ in range(n_blocks)
         ]
-        self.buffer = torch.cat([self.buffer, torch.stack(block)], dim=1)
+        self.buffer = torch.cat([self.buffer, *blocks], dim=1)
 
     def next(self, episodes: int) -> tuple[torch.Tensor, torch.Tensor]:
         """Noise of the next ``episodes``: initial ``(L, E, S)`` and actions ``(L, E, H, A)``."""
-        while self.buffer.shape[1] < episodes:
-            self._refill()
+        if self.buffer.shape[1] < episodes:
+            self._refill(episodes)
         taken, self.buffer = self.buffer[:, :episodes], self.buffer[:, episodes:]
         s, h, a = self.shape
         n = len(self.generators)
@@ -59,6 +71,7 @@ class Episodes:
     step_rewards: torch.Tensor  # (L, E, H, 2): [r_stepV, r_stepH] of x_1 .. x_H
     eligibility: torch.Tensor  # (L, E, P): sum_k grad log pi(u_k | x_k)
     returns: torch.Tensor  # (L, E): the study's return
+    terms: ReturnTerms  # (L, E) each: its visual, haptic and end terms
 
 
 def rollout(
@@ -90,13 +103,14 @@ def rollout(
         actions.append(action)
         rewards.append(reward.view(n, episodes, 2))
     step_rewards = torch.stack(rewards, dim=2)
-    k = reward_weights[:, None, :].expand(n, episodes, 2)
+    study_return = StudyReturn(reward_weights[:, None, :], gamma, end_factor)  # k (L, 1, 2)
     return Episodes(
         states=torch.stack(states, dim=2),
         actions=torch.stack(actions, dim=2),
         step_rewards=step_rewards,
         eligibility=eligibility,
-        returns=study_return(step_rewards, k, gamma, end_factor),
+        returns=study_return.total(step_rewards),
+        terms=study_return.terms(step_rewards),
     )
 
 
