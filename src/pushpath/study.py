@@ -19,6 +19,14 @@ class TableRow:
     config_key: str  # dotted key in the composed config, relative to the agent group
 
 
+FINGERS: tuple[str, str, str] = ("pusher", "s1", "s2")
+"""The fingertips: the pusher (index finger), the fixed support s1 (thumb) and the spring
+support s2 (ring finger)."""
+
+HAPTIC: tuple[str, str, str] = ("pk1", "pk2", "pk4")
+"""``pK = [pk1, pk2, pk4]``: the BioTac pressures of FINGERS, in that order (the study's BioTac
+indices 1, 2 and 4)."""
+
 REINFORCE_TABLE: tuple[TableRow, ...] = (
     TableRow("State dimensions", "n_s", 3, "state_dim"),
     TableRow("Action dimensions", "n_u", 2, "action_dim"),

@@ -25,13 +25,14 @@ from omegaconf import OmegaConf
 
 from .. import __version__
 from ..files import write_json_atomic, write_text_atomic
+from ..study import HAPTIC
 
 CSV_NAME = "density_push.csv"
 META_NAME = "density_push.meta.json"
 REGENERATE = "regenerate it with `pushpath reproduce --only 02 --force`"
 
 KEY_COLUMNS = ("theta_deg", "alpha_deg", "length_mm", "repeat")
-FEATURE_COLUMNS = ("roll_deg", "pitch_deg", "yaw_deg", "pk1", "pk2", "pk4")
+FEATURE_COLUMNS = ("roll_deg", "pitch_deg", "yaw_deg", *HAPTIC)
 REQUIRED_COLUMNS = (
     "push_index",
     *KEY_COLUMNS,

@@ -16,16 +16,20 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..config.scene import SceneConfig
+from ..study import FINGERS
 from . import validity
 from .geometry import direction, push_params
 from .haptics import noise_rng, pdc
 from .result import PushResult
 from .vision import NAN3, relative_rotvec_deg, rotvec_deg
-from .world import PushScene
+
+if TYPE_CHECKING:  # push runs on a scene; the scene's own push methods import this module
+    from .world import PushScene
 
 
 def check_push_input(
@@ -126,7 +130,7 @@ class PushExecution:
         else:
             pk, pk0 = NAN3.copy(), NAN3.copy()
         mount_f = np.zeros((3, 3))
-        for i, name in enumerate(("pusher", "s1", "s2")):
+        for i, name in enumerate(FINGERS):
             if name in scene.mounts:
                 mount_f[i] = scene.mounts[name].spring_force()
         tip = (scene.mounts["pusher"].tip() - scene.tip0["pusher"]) * 1e3

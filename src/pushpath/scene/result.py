@@ -7,7 +7,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-FINGER_ORDER = ("pusher", "s1", "s2")
+from ..study import FINGERS, HAPTIC
 
 
 @dataclass(frozen=True)
@@ -85,16 +85,15 @@ class PushResult:
             if f.name in ("path_deg", "segment_rotvec_deg"):
                 continue
             if f.name == "mount_force_n":
-                for i, finger in enumerate(FINGER_ORDER):
+                for i, finger in enumerate(FINGERS):
                     for j, axis in enumerate(axes):
                         row[f"mount_force_{finger}_{axis}_n"] = float(value[i, j])
             elif f.name in ("haptic_pdc", "haptic_pdc_initial"):
-                names = ("pk1", "pk2", "pk4")
                 suffix = "" if f.name == "haptic_pdc" else "_initial"
-                for i, name in enumerate(names):
+                for i, name in enumerate(HAPTIC):
                     row[f"{name}{suffix}"] = float(value[i])
             elif f.name == "object_force_n":
-                for i, finger in enumerate(FINGER_ORDER):
+                for i, finger in enumerate(FINGERS):
                     row[f"force_{finger}_n"] = float(value[i])
             elif isinstance(value, np.ndarray):
                 base = f.name.replace("_deg", "").replace("_mm", "")

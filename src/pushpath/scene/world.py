@@ -23,11 +23,13 @@ import pybullet as p
 
 from ..config.scene import OBJECTS, SUPPORT_MODELS, SceneConfig
 from ..config.sensors import SensorsConfig
+from ..study import FINGERS
 from . import bodies
 from .diagnostics import capture_c_stdout
 from .mounts import CartesianMount
+from .push import push, push_path
+from .vision import TagCamera
 
-FINGERS = ("pusher", "s1", "s2")  # BioTac indices 1, 2, 4: pK = [pk1, pk2, pk4]
 COLOURS = {"pusher": (0.2, 0.4, 0.9, 1.0), "s1": (0.9, 0.3, 0.2, 1.0), "s2": (0.2, 0.7, 0.3, 1.0)}
 
 
@@ -252,14 +254,10 @@ class PushScene:
 
     def push(self, theta_deg: float, alpha_deg: float, length_mm: float, repeat: int = 0):
         """One straight push from the saved grasp (deg, deg, mm): see :func:`.push.push`."""
-        from .push import push
-
         return push(self, theta_deg, alpha_deg, length_mm, repeat)
 
     def push_path(self, directions_deg, step_mm: float):
         """A multi-segment push (list of (theta, alpha) deg, step mm): :func:`.push.push_path`."""
-        from .push import push_path
-
         return push_path(self, directions_deg, step_mm)
 
     def render(self) -> np.ndarray:
@@ -269,8 +267,6 @@ class PushScene:
     def camera(self):
         """The tag camera of this scene (built on first use)."""
         if self._camera is None:
-            from .vision import TagCamera
-
             if self.sensors is None:
                 raise ValueError("this scene was built without a SensorsConfig: no camera")
             top = self.pos0 + np.array(p.getMatrixFromQuaternion(self.quat0)).reshape(

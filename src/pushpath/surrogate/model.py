@@ -17,17 +17,15 @@ import pandas as pd
 import torch
 
 from ..files import write_bytes_atomic, write_json_atomic
+from ..study import HAPTIC
 from .crossval import Search, folds, out_of_fold, rbfn_predictor, scores, search_rbfn
 from .rbfn import RBFN, finetune, fit_rbfn
 
 INPUTS = ("theta_deg", "alpha_deg", "length_mm")
 VISUAL = ("roll_deg", "pitch_deg", "yaw_deg")
-HAPTIC = ("pk1", "pk2", "pk4")
 APPROXIMATORS: dict[str, tuple[str, ...]] = {
     "visual": VISUAL,
-    "pk1": ("pk1",),
-    "pk2": ("pk2",),
-    "pk4": ("pk4",),
+    **{name: (name,) for name in HAPTIC},
 }
 """Approximator name -> the data columns it predicts."""
 

@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import torch
 
+from ..study import HAPTIC
 from .model import Surrogate
 
 
@@ -78,7 +79,7 @@ class FusedApproximators:
     """
 
     def __init__(self, surrogate: Surrogate) -> None:
-        models = [surrogate.models[name] for name in ("visual", "pk1", "pk2", "pk4")]
+        models = [surrogate.models[name] for name in ("visual", *HAPTIC)]
         first = models[0]
         self.scale = 2.0 / (first.high - first.low)
         self.offset = -first.low * self.scale - 1.0
