@@ -16,3 +16,9 @@ initial_noise_deg: 2.0
 initial_noise_mm: 0.1
 # The slides' visual regression figure: d = 0..14 mm; 12 and 14 lie beyond the measured 10 mm.
 surface_depths_mm: [0.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 14.0]
+# Notebook 03's report: the grid of its surfaces and landscape, the goal against the standard
+# regressors, and the random-policy check of the reward weights' scales.
+surface_step_deg: 5.0
+rmse_ratio_goal: 1.10  # within 10% of the best standard regressor
+term_episodes: 4096
+term_scale_range: [0.1, 10.0]  # within a factor 10: comparable scales

@@ -85,6 +85,27 @@ class RBFNConfig:
         le=50.0,
         min_len=1,
     )
+    surface_step_deg: float = param(
+        "theta and alpha spacing of the regression surfaces and the reward landscape, deg",
+        gt=0.0,
+        le=60.0,
+    )
+    rmse_ratio_goal: float = param(
+        "goal: RBFN held-out RMSE at most this times the best baseline's, per output", gt=0.0
+    )
+    term_episodes: int = param(
+        "episodes of uniformly random pushes whose return terms are compared", ge=1
+    )
+    term_scale_range: list[float] = param(
+        "[low, high]: mean |haptic term| / mean |visual terms| in it counts as one scale",
+        gt=0.0,
+        length=2,
+    )
+
+    def check(self, prefix: str) -> None:
+        low, high = self.term_scale_range
+        if not low < high:
+            raise ConfigError(f"{prefix}term_scale_range={self.term_scale_range}: need low < high")
 
 
 @dataclass

@@ -93,7 +93,7 @@ def save_dataset(frame: pd.DataFrame, directory: Path, cfg) -> dict:
         "n_rows": len(frame),
         "n_valid": int(frame["valid"].sum()),
         "columns": list(frame.columns),
-        "pk_ref": [float(frame[f"pk{i}_initial"].iloc[0]) for i in (1, 2, 4)],
+        "pk_ref": [float(frame[f"{name}_initial"].iloc[0]) for name in HAPTIC],
         "visual_source": cfg.sensors.visual_source,
         "pybullet_api_version": int(pybullet.getAPIVersion()),
         "package_version": __version__,

@@ -1,10 +1,10 @@
-"""The study's model evolution, measured: support models, push-and-roll, objects, tag error.
+"""The study's model evolution, measured on one scene: pushes, traces, tag error, images.
 
-Every support model (``conf/scene/support``) and every object
-(``conf/scene/object``) is loaded as a config variant (:func:`variant_config`)
-and given the same straight pushes (:func:`push_set`). One row per push
-(:func:`run_push_set`) holds the :class:`~.result.PushResult` row and these
-derived columns (units in the names):
+The step :mod:`pushpath.steps.evolution` gives every support model
+(``conf/scene/support``) and every object (``conf/scene/object``) the same
+straight pushes (:func:`push_set`). One row per push (:func:`run_push_set`)
+holds the :class:`~.result.PushResult` row and these derived columns (units in
+the names):
 
 * ``yaw_per_mm``, ``pitch_per_mm``, ``roll_per_mm``: the visual ``V_r``
   components (configured source; deg) divided by the push length ``P_l`` (mm);
@@ -34,21 +34,20 @@ import pandas as pd
 import pybullet as p
 from scipy.spatial.transform import Rotation
 
-from ..config import load_config
 from ..config.evolution import EvolutionConfig
 from ..config.scene import SceneConfig
 from ..config.sensors import SensorsConfig
+from ..study import HAPTIC
 from .haptics import pdc
 from .push import check_push_input, push
 from .result import PushResult
 from .vision import apriltag_errors
-from .world import FINGERS, PushScene
+from .world import PushScene
 
 Push = tuple[float, float, float]
 """A straight push ``(theta_deg, alpha_deg, length_mm)``."""
 
 AXES = {"roll": "x", "pitch": "y", "yaw": "z"}
-PK_NAMES = ("pk1", "pk2", "pk4")  # pusher, s1, s2 (FINGERS order)
 
 
 # --------------------------------------------------------------------------- configs and pushes
@@ -70,23 +69,6 @@ def evolution_pushes(ev: EvolutionConfig) -> list[Push]:
 def roll_pushes(ev: EvolutionConfig) -> list[Push]:
     """The push-and-roll alpha sweep: ``roll_theta_deg`` x ``roll_alphas_deg`` x lengths."""
     return push_set([ev.roll_theta_deg], ev.roll_alphas_deg, ev.lengths_mm)
-
-
-def variant_config(
-    overrides: Sequence[str] = (), support: str | None = None, obj: str | None = None
-):
-    """The composed config with the support model and/or object replaced.
-
-    Any ``scene/support=`` or ``scene/object=`` choice in ``overrides`` is
-    replaced by the requested one; every other override (e.g. a physics value)
-    applies to every variant.
-    """
-    keep = list(overrides)
-    for group, option in (("scene/support", support), ("scene/object", obj)):
-        if option is not None:
-            keep = [o for o in keep if not o.lstrip("+~").startswith(group + "=")]
-            keep.append(f"{group}={option}")
-    return load_config(keep)
 
 
 # --------------------------------------------------------------------------- one push, measured
@@ -155,7 +137,7 @@ def measured_push(
     if not np.all(np.isfinite(peak)):  # a zero-length push still settles; guard anyway
         peak = pdc(scene.contacts().tip_force_n, sensors)
     slips = {f"slip_{n}_mm": _contact_slip_mm(scene, n) for n in ("s1", "s2")}
-    extra = {f"peak_{k}": float(v) for k, v in zip(PK_NAMES, peak, strict=True)}
+    extra = {f"peak_{k}": float(v) for k, v in zip(HAPTIC, peak, strict=True)}
     extra.update(slips)
     extra["slip_mm"] = float(np.nanmax(list(slips.values())))
     return result, extra
@@ -196,124 +178,6 @@ def run_push_set(
     table.insert(0, "support", scene_cfg.support.name)
     table["has_s2"] = scene_cfg.support.s2_kind != "none"
     return table
-
-
-def compare_supports(
-    overrides: Sequence[str], supports: Sequence[str], pushes: Sequence[Push]
-) -> pd.DataFrame:
-    """The same pushes for every support model (object and the rest from ``overrides``)."""
-    tables = []
-    for support in supports:
-        cfg = variant_config(overrides, support=support)
-        tables.append(run_push_set(cfg.scene, cfg.sensors, pushes))
-    return pd.concat(tables, ignore_index=True)
-
-
-def compare_objects(
-    overrides: Sequence[str],
-    objects: Sequence[str],
-    supports: Sequence[str],
-    pushes: Sequence[Push],
-) -> pd.DataFrame:
-    """The same pushes for every (object, support model) pair, objects slowest."""
-    tables = []
-    for obj in objects:
-        for support in supports:
-            cfg = variant_config(overrides, support=support, obj=obj)
-            tables.append(run_push_set(cfg.scene, cfg.sensors, pushes))
-    return pd.concat(tables, ignore_index=True)
-
-
-# --------------------------------------------------------------------------- summaries
-def summarize(table: pd.DataFrame, by: Sequence[str] = ("support",)) -> pd.DataFrame:
-    """Per group: pushes, grasp losses, rotation per mm, slip and peak pressures.
-
-    Grasp losses count the invalid pushes (``valid`` False) with their reason
-    codes; rotation, slip and pressures are over the valid pushes only
-    (``mean_abs_yaw_per_mm`` = mean of |yaw / P_l| in deg/mm, ``max_yaw_per_mm``
-    the most positive, ``min_yaw_per_mm`` the most negative). ``peak_pkN`` is
-    the highest per-step PDC of any valid push; ``pkN_initial`` is ``pK'``.
-    """
-    rows = []
-    for key, group in table.groupby(list(by), sort=False):
-        key = key if isinstance(key, tuple) else (key,)
-        ok = group[group.valid]
-        reasons = sorted(
-            itertools.chain.from_iterable(
-                r.split(";") for r in group.loc[~group.valid, "reason"] if r
-            )
-        )
-        row = dict(zip(by, key, strict=True))
-        row.update(
-            n_pushes=len(group),
-            n_valid=len(ok),
-            grasp_losses=int((~group.valid).sum()),
-            loss_reasons=" ".join(f"{r}:{reasons.count(r)}" for r in sorted(set(reasons))),
-            has_s2=bool(group.has_s2.iloc[0]),
-        )
-        for name in AXES:
-            col = ok[f"{name}_per_mm"]
-            row[f"mean_abs_{name}_per_mm"] = float(col.abs().mean())
-            row[f"max_abs_{name}_per_mm"] = float(col.abs().max())
-        row["max_yaw_per_mm"] = float(ok.yaw_per_mm.max())
-        row["min_yaw_per_mm"] = float(ok.yaw_per_mm.min())
-        row["mean_slip_mm"] = float(ok.slip_mm.mean())
-        row["max_slip_mm"] = float(ok.slip_mm.max())
-        row["mean_slip_per_mm"] = float((ok.slip_mm / ok.length_mm).mean())
-        row["max_centre_shift_mm"] = float(ok.centre_shift_mm.max())
-        for pk in PK_NAMES:
-            row[f"peak_{pk}"] = float(ok[f"peak_{pk}"].max())
-            row[f"{pk}_initial"] = float(group[f"{pk}_initial"].iloc[0])
-        rows.append(row)
-    return pd.DataFrame(rows)
-
-
-def recommend(
-    summary: pd.DataFrame, need_all_pressures: bool = True, by: str = "support"
-) -> str | None:
-    """The group with the largest ``mean_abs_yaw_per_mm`` among those without grasp losses.
-
-    With ``need_all_pressures`` only models with the second support count
-    (the density push experiment records ``pK = [pk1, pk2, pk4]``; without s2,
-    ``pk4`` is a constant baseline). None when no group qualifies.
-    """
-    ok = summary[summary.grasp_losses == 0]
-    if need_all_pressures:
-        ok = ok[ok.has_s2]
-    if ok.empty:
-        return None
-    return str(ok.loc[ok.mean_abs_yaw_per_mm.idxmax(), by])
-
-
-def paired_difference(
-    table: pd.DataFrame,
-    model: str,
-    reference: str,
-    columns: Sequence[str] = (
-        "yaw_deg",
-        "pitch_deg",
-        "roll_deg",
-        "slip_mm",
-        "peak_pk1",
-        "peak_pk2",
-        "peak_pk4",
-    ),
-    keys: Sequence[str] = ("object", "theta_deg", "alpha_deg", "length_mm"),
-) -> pd.DataFrame:
-    """Push by push, ``model`` beside ``reference``: ``<col>_<model>``, ``<col>_<reference>``,
-    ``<col>_diff`` (model minus reference) and ``both_valid``."""
-    keys = [k for k in keys if k in table]
-    a = table[table.support == model].set_index(keys)
-    b = table[table.support == reference].set_index(keys)
-    if len(a) != len(b) or not a.index.equals(b.index):
-        raise ValueError(f"{model!r} and {reference!r} were not given the same pushes")
-    out = pd.DataFrame(index=a.index)
-    for col in columns:
-        out[f"{col}_{model}"] = a[col]
-        out[f"{col}_{reference}"] = b[col]
-        out[f"{col}_diff"] = a[col] - b[col]
-    out["both_valid"] = a.valid & b.valid
-    return out.reset_index()
 
 
 # --------------------------------------------------------------------------- one push, traced
@@ -361,7 +225,7 @@ def trace_push(
             row[f"s2_tip_{axis}_mm"] = float(tip_d[j])
         row["s2_contact_speed_mm_s"] = contact_speed
         if sensors is not None:
-            for k, v in zip(PK_NAMES, pdc(s.contacts().tip_force_n, sensors), strict=True):
+            for k, v in zip(HAPTIC, pdc(s.contacts().tip_force_n, sensors), strict=True):
                 row[k] = float(v)
         rows.append(row)
 
@@ -374,22 +238,6 @@ def trace_push(
 def _yaw(quat0: np.ndarray, quat1: np.ndarray) -> float:
     rel = Rotation.from_quat(quat1) * Rotation.from_quat(quat0).inv()
     return float(np.degrees(rel.as_rotvec()[2]))
-
-
-def trace_models(
-    overrides: Sequence[str], supports: Sequence[str], push_: Sequence[float]
-) -> pd.DataFrame:
-    """:func:`trace_push` of one push for each support model, stacked with a ``support`` column."""
-    theta, alpha, length = (float(v) for v in push_)
-    tables = []
-    for support in supports:
-        cfg = variant_config(overrides, support=support)
-        with PushScene(cfg.scene, cfg.sensors) as scene:
-            check_push_input(cfg.scene, theta, alpha, length)
-            trace, _ = trace_push(scene, theta, alpha, length)
-        trace.insert(0, "support", support)
-        tables.append(trace)
-    return pd.concat(tables, ignore_index=True)
 
 
 # --------------------------------------------------------------------------- vision
@@ -408,29 +256,24 @@ def tag_poses(ev: EvolutionConfig) -> np.ndarray:
     return np.vstack([np.array(single).reshape(-1, 3), random])
 
 
-def tag_error_table(
-    overrides: Sequence[str], objects: Sequence[str], poses_deg: np.ndarray
-) -> pd.DataFrame:
-    """AprilTag-vs-ground-truth rotation error (deg) per object and known pose.
+def tag_error_table(scene: PushScene, poses_deg: np.ndarray) -> pd.DataFrame:
+    """AprilTag-vs-ground-truth rotation error (deg) of the scene's object at known poses.
 
-    Uses :func:`~.vision.apriltag_errors` on each object's settled grasp.
-    Columns: ``object``, ``pose``, ``true_{x,y,z}_deg``, ``tag_{x,y,z}_deg``,
-    ``detected``, ``error_deg`` (NaN when the tag was missed).
+    Uses :func:`~.vision.apriltag_errors` on the settled grasp. Columns: ``pose``,
+    ``true_{x,y,z}_deg``, ``tag_{x,y,z}_deg``, ``detected``, ``error_deg`` (NaN when the tag
+    was missed).
     """
+    errors, estimates = apriltag_errors(scene, poses_deg)
     rows = []
-    for obj in objects:
-        cfg = variant_config(overrides, obj=obj)
-        with PushScene(cfg.scene, cfg.sensors) as scene:
-            errors, estimates = apriltag_errors(scene, poses_deg)
-        for i, (truth, est, err) in enumerate(zip(poses_deg, estimates, errors, strict=True)):
-            row = {"object": obj, "pose": i}
-            for j, axis in enumerate("xyz"):
-                row[f"true_{axis}_deg"] = float(truth[j])
-            for j, axis in enumerate("xyz"):
-                row[f"tag_{axis}_deg"] = float(est[j])
-            row["detected"] = bool(np.isfinite(err))
-            row["error_deg"] = float(err)
-            rows.append(row)
+    for i, (truth, est, err) in enumerate(zip(poses_deg, estimates, errors, strict=True)):
+        row = {"pose": i}
+        for j, axis in enumerate("xyz"):
+            row[f"true_{axis}_deg"] = float(truth[j])
+        for j, axis in enumerate("xyz"):
+            row[f"tag_{axis}_deg"] = float(est[j])
+        row["detected"] = bool(np.isfinite(err))
+        row["error_deg"] = float(err)
+        rows.append(row)
     return pd.DataFrame(rows)
 
 
@@ -469,24 +312,17 @@ def scene_images(
 
 
 __all__ = [
-    "FINGERS",
+    "AXES",
     "Push",
-    "compare_objects",
-    "compare_supports",
     "evolution_pushes",
     "measured_push",
-    "paired_difference",
     "push_row",
     "push_set",
-    "recommend",
     "recording_steps",
     "roll_pushes",
     "run_push_set",
     "scene_images",
-    "summarize",
     "tag_error_table",
     "tag_poses",
-    "trace_models",
     "trace_push",
-    "variant_config",
 ]

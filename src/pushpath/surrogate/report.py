@@ -1,4 +1,4 @@
-"""What notebook 03 shows about the fit: baselines, surfaces, reward landscape, reward scales."""
+"""The fit evaluated: against standard regressors, over (theta, alpha), as a reward landscape."""
 
 from __future__ import annotations
 
@@ -6,7 +6,6 @@ import numpy as np
 import pandas as pd
 import torch
 
-from ..tasks.returns import return_weights
 from .baselines import gaussian_process, rbf_interpolator
 from .crossval import folds, out_of_fold, scores
 from .model import APPROXIMATORS, INPUTS, FitReport, Surrogate, anchor_rows, with_anchors
@@ -89,33 +88,5 @@ def reward_landscape(task: RBFNPushTask, thetas, alphas, length_mm: float) -> pd
             "length_mm": length_mm,
             "r_stepV": rewards[:, 0].numpy(),
             "r_stepH": rewards[:, 1].numpy(),
-        }
-    )
-
-
-def random_policy_terms(
-    task: RBFNPushTask, k_haptic: float, gamma: float, end_factor: float, episodes: int, seed: int
-) -> pd.DataFrame:
-    """The return's terms under uniformly random directions, one row per episode.
-
-    Columns: ``visual_steps`` (sum_k gamma^(H-k) r_stepV), ``haptic_steps``
-    (sum_k gamma^(H-k) k_H r_stepH), ``end`` (end_factor r_stepV(x_H)): is the study's
-    ``k_H = 1/100`` putting the haptic term on the scale of the visual one?
-    """
-    generator = torch.Generator().manual_seed(seed)
-    states = task.reset(torch.randn(episodes, 3, generator=generator, dtype=torch.float64))
-    rewards = []
-    for _ in range(task.horizon):
-        unit = torch.rand(episodes, 2, generator=generator, dtype=torch.float64)
-        actions = task.action_low + unit * (task.action_high - task.action_low)
-        states, step = task.step(states, actions)
-        rewards.append(step)
-    rewards = torch.stack(rewards, dim=1)  # (episodes, H, 2)
-    discount = return_weights(task.horizon, gamma)
-    return pd.DataFrame(
-        {
-            "visual_steps": (rewards[..., 0] * discount).sum(1).numpy(),
-            "haptic_steps": (k_haptic * rewards[..., 1] * discount).sum(1).numpy(),
-            "end": (end_factor * rewards[:, -1, 0]).numpy(),
         }
     )

@@ -1,0 +1,15 @@
+"""One module per notebook of the pipeline: everything a notebook computes and writes.
+
+Each module has ``run(config_or_family, out, ...)``, which does the step's computation,
+writes its tables, data and metrics through ``out`` (:class:`pushpath.results.Results`) and
+returns a small dataclass of what the notebook shows, and ``figures(out)``, which draws
+every figure of the step only from the files ``run`` wrote under ``out.root``.
+
+- :mod:`.parameters`: notebook 00, the study's parameter tables beside the composed config;
+- :mod:`.evolution`: notebook 01, support models, push-and-roll, the hybrid model, objects;
+- :mod:`.density`: notebook 02, the density push experiment;
+- :mod:`.rbfn`: notebook 03, the RBFN simulator, its baselines and the reward scales.
+
+Import the step module you need (``from pushpath.steps import density``); this package
+imports none of them.
+"""

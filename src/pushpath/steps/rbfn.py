@@ -1,0 +1,241 @@
+"""Notebook 03: fit the RBFN simulator and report on it.
+
+:func:`run` fits the four approximators on the density push data of notebook 02 (saved to
+``surrogate/``), compares them with two standard regressors on the same folds, evaluates
+the regression surfaces, the reward landscape of straight pushes and the scales of the
+return's terms under a random policy, and writes ``metrics/rbfn.json``. :func:`figures`
+draws every figure from the data files ``run`` wrote.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+import seaborn as sns
+import torch
+
+from ..config import ConfigFamily
+from ..density import load_dataset
+from ..density.grid import axis_values
+from ..plotting import direction_maps, parity
+from ..results import Results
+from ..surrogate import RBFNPushTask, fit_surrogate
+from ..surrogate.model import FitReport, Surrogate
+from ..surrogate.report import compare_regressors, reward_landscape, surface
+from ..tasks.returns import return_weights
+
+SURFACES = {"yaw_deg": ("yaw (deg)", "vlag"), "pk1": ("pk1 (PDC)", "rocket")}
+"""Output -> (colour-bar label, colour map) of the regression-surface figures."""
+LANDSCAPE = {"r_stepV": ("deg", "vlag"), "r_stepH": ("PDC", "mako")}
+"""Step reward -> (unit, colour map) of the reward-landscape figures."""
+
+
+@dataclass(frozen=True)
+class RBFNResult:
+    """What notebook 03 shows.
+
+    ``surrogate``/``report``: the fit and its cross-validation; ``hyper``: the chosen
+    hyper-parameters per approximator; ``comparison``: held-out RMSE and R^2 of the RBFN and
+    the baselines (:func:`~pushpath.surrogate.report.compare_regressors`); ``landscape``:
+    step rewards of straight pushes to ``P_max``; ``terms``: the return's terms per random
+    episode; ``metrics``: what ``metrics/rbfn.json`` holds.
+    """
+
+    surrogate: Surrogate
+    report: FitReport
+    hyper: dict[str, dict]
+    comparison: pd.DataFrame
+    landscape: pd.DataFrame
+    terms: pd.DataFrame
+    rmse_ratio_goal: float
+    term_scale_range: tuple[float, float]
+    metrics: dict
+
+    @property
+    def ratios(self) -> pd.Series:
+        """RBFN RMSE / best baseline RMSE per output."""
+        return rmse_ratios(self.comparison)
+
+    def ratio_lines(self) -> list[str]:
+        """One line per output: the ratio and whether it meets the goal."""
+        return [
+            f"{output}: RBFN RMSE / best baseline RMSE = {ratio:.2f} "
+            f"({'within' if ratio <= self.rmse_ratio_goal else 'NOT within'} "
+            f"{self.rmse_ratio_goal:g} x the best)"
+            for output, ratio in self.ratios.items()
+        ]
+
+    def best_push_line(self) -> str:
+        """The straight push with the largest r_stepV."""
+        best = self.landscape.loc[self.landscape.r_stepV.idxmax()]
+        return (
+            f"best straight push for the desired rotation: theta={best.theta_deg:g}, "
+            f"alpha={best.alpha_deg:g} deg -> r_stepV={best.r_stepV:.2f} deg"
+        )
+
+    def scale_lines(self) -> list[str]:
+        """The haptic-over-visual ratio of the terms and whether the scales are comparable."""
+        ratio = self.metrics["haptic_over_visual_random"]
+        low, high = self.term_scale_range
+        return [
+            f"mean |haptic term| / mean |visual terms| = {ratio:.2f} under a random policy",
+            "comparable scales" if low <= ratio <= high else "NOT comparable: one term dominates",
+        ]
+
+
+def cv_curves(report: FitReport) -> pd.DataFrame:
+    """Held-out RMSE per (centres, beta) at each approximator's best ridge, stacked with an
+    ``approximator`` column."""
+    return pd.concat(
+        [
+            s.table[s.table.ridge == s.best.ridge].assign(approximator=name)
+            for name, s in report.searches.items()
+        ],
+        ignore_index=True,
+    )
+
+
+def rmse_ratios(comparison: pd.DataFrame) -> pd.Series:
+    """``rbfn_vs_best`` per output (one value per output in ``comparison``)."""
+    return comparison.drop_duplicates("output").set_index("output").rbfn_vs_best
+
+
+def surfaces(surrogate: Surrogate, output: str, depths_mm, thetas, alphas) -> pd.DataFrame:
+    """:func:`~pushpath.surrogate.report.surface` of ``output`` at each depth, stacked."""
+    return pd.concat(
+        [surface(surrogate, output, d, thetas, alphas) for d in depths_mm], ignore_index=True
+    )
+
+
+def haptic_over_visual(terms: pd.DataFrame) -> float:
+    """mean |haptic_steps| / (mean |visual_steps| + mean |end|) over the episodes."""
+    scale = terms.abs().mean()
+    return float(scale.haptic_steps / (scale.visual_steps + scale.end))
+
+
+def random_policy_terms(
+    task: RBFNPushTask, k_haptic: float, gamma: float, end_factor: float, episodes: int, seed: int
+) -> pd.DataFrame:
+    """The return's terms under uniformly random directions, one row per episode.
+
+    Columns: ``visual_steps`` (sum_k gamma^(H-k) r_stepV), ``haptic_steps``
+    (sum_k gamma^(H-k) k_H r_stepH), ``end`` (end_factor r_stepV(x_H)): is the study's
+    ``k_H = 1/100`` putting the haptic term on the scale of the visual one?
+    """
+    generator = torch.Generator().manual_seed(seed)
+    states = task.reset(torch.randn(episodes, 3, generator=generator, dtype=torch.float64))
+    rewards = []
+    for _ in range(task.horizon):
+        unit = torch.rand(episodes, 2, generator=generator, dtype=torch.float64)
+        actions = task.action_low + unit * (task.action_high - task.action_low)
+        states, step = task.step(states, actions)
+        rewards.append(step)
+    rewards = torch.stack(rewards, dim=1)  # (episodes, H, 2)
+    discount = return_weights(task.horizon, gamma)
+    return pd.DataFrame(
+        {
+            "visual_steps": (rewards[..., 0] * discount).sum(1).numpy(),
+            "haptic_steps": (k_haptic * rewards[..., 1] * discount).sum(1).numpy(),
+            "end": (end_factor * rewards[:, -1, 0]).numpy(),
+        }
+    )
+
+
+def rbfn_metrics(report: FitReport, comparison: pd.DataFrame, terms: pd.DataFrame) -> dict:
+    """R^2 and RMSE per output, the worst RMSE ratio to the baselines, the terms' ratio."""
+    metrics = {f"{row.output}_r2": float(row.r2) for row in report.scores.itertuples()}
+    metrics.update({f"{row.output}_rmse": float(row.rmse) for row in report.scores.itertuples()})
+    metrics["rbfn_vs_best_max"] = float(rmse_ratios(comparison).max())
+    metrics["haptic_over_visual_random"] = haptic_over_visual(terms)
+    return metrics
+
+
+def run(family: ConfigFamily, out: Results) -> RBFNResult:
+    """Fit on ``out.input("data")`` (refuses stale data) and write every output of notebook 03.
+
+    The return's terms use the visual-haptic variant's reward (``k[1]``, ``end_factor``), so
+    a ``reward.k`` override reaches them.
+    """
+    cfg = family.cfg
+    frame, meta = load_dataset(out.input("data"), cfg)
+    pk_ref = np.array(meta["pk_ref"])
+    surrogate, report = fit_surrogate(frame, pk_ref, cfg.rbfn, meta["content_sha256"])
+    surrogate.save(out.root / "surrogate")
+    out.data(cv_curves(report), "rbfn_cv_curves")
+    comparison = compare_regressors(frame, pk_ref, cfg.rbfn, report, surrogate.low, surrogate.high)
+    out.table(comparison, "rbfn_vs_baselines")
+    out.data(report.held_out, "rbfn_parity")
+    step = cfg.rbfn.surface_step_deg
+    thetas = axis_values(cfg.grid.theta_min_deg, cfg.grid.theta_max_deg, step)
+    alphas = axis_values(cfg.grid.alpha_min_deg, cfg.grid.alpha_max_deg, step)
+    for output in SURFACES:
+        values = surfaces(surrogate, output, cfg.rbfn.surface_depths_mm, thetas, alphas)
+        out.data(values, f"rbfn_surface_{output.removesuffix('_deg')}")
+    task = RBFNPushTask.from_config(surrogate, cfg)
+    landscape = reward_landscape(task, thetas, alphas, task.p_max_mm)
+    out.data(landscape, "rbfn_reward_landscape")
+    reward = family.variant(reward="visual_haptic").reward
+    terms = random_policy_terms(
+        task,
+        k_haptic=reward.k[1],
+        gamma=cfg.agent.gamma,
+        end_factor=reward.end_factor,
+        episodes=cfg.rbfn.term_episodes,
+        seed=cfg.seed,
+    )
+    out.data(terms.describe().reset_index(), "rbfn_return_terms_random_policy")
+    metrics = rbfn_metrics(report, comparison, terms)
+    out.metrics(metrics, "rbfn")
+    return RBFNResult(
+        surrogate,
+        report,
+        {name: vars(s.best) for name, s in report.searches.items()},
+        comparison,
+        landscape,
+        terms,
+        cfg.rbfn.rmse_ratio_goal,
+        tuple(cfg.rbfn.term_scale_range),
+        metrics,
+    )
+
+
+def cv_figure(curves: pd.DataFrame) -> plt.Figure:
+    """Held-out RMSE against centres (log), one line per beta, one panel per approximator."""
+    grid = sns.relplot(
+        data=curves,
+        x="n_centres",
+        y="cv_rmse",
+        hue="beta",
+        col="approximator",
+        kind="line",
+        marker="o",
+        facet_kws={"sharey": False},
+        height=2.8,
+        palette="viridis",
+    )
+    grid.set(xscale="log")
+    grid.set_axis_labels("centres", "held-out RMSE")
+    return grid.figure
+
+
+def figures(out: Results) -> dict[str, plt.Figure]:
+    """CV curves, parity, the yaw and pk1 surfaces and the two reward landscapes."""
+    data = out.root / "data"
+    figs = {
+        "rbfn_cv_curves": cv_figure(pd.read_csv(data / "rbfn_cv_curves.csv")),
+        "rbfn_parity": parity(pd.read_csv(data / "rbfn_parity.csv")),
+    }
+    for output, (label, cmap) in SURFACES.items():
+        name = f"rbfn_surface_{output.removesuffix('_deg')}"
+        values = pd.read_csv(data / f"{name}.csv")
+        figs[name] = direction_maps(values, "value", "depth_mm", label, cmap, "extrapolated")
+    landscape = pd.read_csv(data / "rbfn_reward_landscape.csv")
+    for reward, (unit, cmap) in LANDSCAPE.items():
+        part = landscape.rename(columns={"length_mm": "P_l"})
+        figs[f"rbfn_reward_landscape_{reward}"] = direction_maps(
+            part, reward, "P_l", f"{reward} ({unit})", cmap
+        )
+    return figs
