@@ -688,8 +688,25 @@ def scene_figure(
     return fig
 
 
+def _diverging_map(ax, grid: pd.DataFrame, limit: float, label: str, cbar: bool = True) -> None:
+    """Heat map of ``grid`` (alpha rows, theta columns) on a colour scale symmetric about 0."""
+    sns.heatmap(
+        grid,
+        ax=ax,
+        cmap="RdBu_r",
+        vmin=-limit,
+        vmax=limit,
+        center=0,
+        cbar=cbar,
+        xticklabels=[f"{v:g}" for v in grid.columns],
+        yticklabels=[f"{v:g}" for v in grid.index],
+        cbar_kws={"label": label},
+    )
+
+
 def _mark_lost(ax, grid: pd.DataFrame, lost: pd.DataFrame) -> None:
-    for alpha, theta in zip(lost.alpha_deg, lost.theta_deg, strict=True):
+    cells = lost.pivot(index="alpha_deg", columns="theta_deg", values="valid").stack().index
+    for alpha, theta in cells:  # by alpha, then theta
         ax.text(
             grid.columns.get_loc(theta) + 0.5,
             grid.index.get_loc(alpha) + 0.5,
@@ -719,18 +736,7 @@ def rotation_figure(at_length: pd.DataFrame) -> plt.Figure:
             ax = axes[i, j]
             part = at_length[at_length.support == support]
             grid = part.pivot(index="alpha_deg", columns="theta_deg", values=f"{name}_per_mm")
-            sns.heatmap(
-                grid,
-                ax=ax,
-                cmap="RdBu_r",
-                vmin=-limit,
-                vmax=limit,
-                center=0,
-                cbar=j == len(supports) - 1,
-                xticklabels=[f"{v:g}" for v in grid.columns],
-                yticklabels=[f"{v:g}" for v in grid.index],
-                cbar_kws={"label": f"{name} per mm, deg/mm"},
-            )
+            _diverging_map(ax, grid, limit, f"{name} per mm, deg/mm", j == len(supports) - 1)
             _mark_lost(ax, grid, part[~part.valid.astype(bool)])
             ax.invert_yaxis()
             ax.set_title(f"{support}: {name}" if i == 0 else name)
@@ -837,17 +843,7 @@ def hybrid_figure(diff: pd.DataFrame, traces: pd.DataFrame, setup: pd.Series) ->
         index="alpha_deg", columns="theta_deg", values="yaw_deg_diff"
     )
     limit = max(grid.abs().max().max(), 1e-6)
-    sns.heatmap(
-        grid,
-        ax=ax,
-        cmap="RdBu_r",
-        vmin=-limit,
-        vmax=limit,
-        center=0,
-        xticklabels=[f"{v:g}" for v in grid.columns],
-        yticklabels=[f"{v:g}" for v in grid.index],
-        cbar_kws={"label": "yaw hybrid - reference, deg"},
-    )
+    _diverging_map(ax, grid, limit, "yaw hybrid - reference, deg")
     ax.invert_yaxis()
     ax.set(
         title=f"yaw difference at P_l = {longest:g} mm", xlabel="theta, deg", ylabel="alpha, deg"
@@ -957,7 +953,8 @@ def figures(out: Results) -> dict[str, plt.Figure]:
         return pd.read_csv(data / f"{name}.csv")
 
     setup = read("evolution_setup").iloc[0]
-    with sns.axes_style("whitegrid"):
+    with plt.rc_context():  # the theme applies to these figures only
+        sns.set_theme(context="notebook", style="whitegrid")
         return {
             "evolution_scene": scene_figure(
                 *(_read_png(data / f"evolution_scene_{n}.png") for n in SCENE_IMAGES),
