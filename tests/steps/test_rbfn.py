@@ -73,6 +73,7 @@ def test_ratio_and_scale_lines_follow_the_configured_goal_and_range():
         {"output": ["yaw_deg", "yaw_deg", "pk1"], "rbfn_vs_best": [1.05, 1.05, 1.2]}
     )
     result = rbfn.RBFNResult(
+        {"n_valid": 17, "n_rows": 18, "pk_ref": [2012.04, 2139.8, 2135.44]},
         *[None] * 3,
         comparison,
         pd.DataFrame({"theta_deg": [0.0, 15.0], "alpha_deg": [5.0, -5.0], "r_stepV": [1.0, 2.5]}),
@@ -83,11 +84,12 @@ def test_ratio_and_scale_lines_follow_the_configured_goal_and_range():
     )
     assert rbfn.rmse_ratios(comparison).to_dict() == {"yaw_deg": 1.05, "pk1": 1.2}
     assert result.ratio_lines() == [
-        "yaw_deg: RBFN RMSE / best baseline RMSE = 1.05 (within 1.1 x the best)",
-        "pk1: RBFN RMSE / best baseline RMSE = 1.20 (NOT within 1.1 x the best)",
+        "yaw_deg: RBFN RMSE / best baseline RMSE = 1.05 (within 10% of the best)",
+        "pk1: RBFN RMSE / best baseline RMSE = 1.20 (NOT within 10% of the best)",
     ]
     assert result.best_push_line().startswith("best straight push for the desired rotation: ")
     assert "theta=15, alpha=-5 deg -> r_stepV=2.50 deg" in result.best_push_line()
+    assert result.data_line() == "17 valid of 18 pushes; pK' = [2012.  2139.8 2135.4]"
     assert result.scale_lines()[1] == "NOT comparable: one term dominates"
 
 

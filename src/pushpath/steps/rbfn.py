@@ -37,13 +37,15 @@ LANDSCAPE = {"r_stepV": ("deg", "vlag"), "r_stepH": ("PDC", "mako")}
 class RBFNResult:
     """What notebook 03 shows.
 
-    ``surrogate``/``report``: the fit and its cross-validation; ``hyper``: the chosen
+    ``meta``: the density data set's metadata; ``surrogate``/``report``: the fit and its
+    cross-validation; ``hyper``: the chosen
     hyper-parameters per approximator; ``comparison``: held-out RMSE and R^2 of the RBFN and
     the baselines (:func:`~pushpath.surrogate.report.compare_regressors`); ``landscape``:
     step rewards of straight pushes to ``P_max``; ``terms``: the return's terms per random
     episode; ``metrics``: what ``metrics/rbfn.json`` holds.
     """
 
+    meta: dict
     surrogate: Surrogate
     report: FitReport
     hyper: dict[str, dict]
@@ -53,6 +55,11 @@ class RBFNResult:
     rmse_ratio_goal: float
     term_scale_range: tuple[float, float]
     metrics: dict
+
+    def data_line(self) -> str:
+        """The data set fitted: valid pushes and pK' of the initial grasp (PDC)."""
+        pk_ref = np.array(self.meta["pk_ref"]).round(1)
+        return f"{self.meta['n_valid']} valid of {self.meta['n_rows']} pushes; pK' = {pk_ref}"
 
     @property
     def ratios(self) -> pd.Series:
@@ -64,7 +71,7 @@ class RBFNResult:
         return [
             f"{output}: RBFN RMSE / best baseline RMSE = {ratio:.2f} "
             f"({'within' if ratio <= self.rmse_ratio_goal else 'NOT within'} "
-            f"{self.rmse_ratio_goal:g} x the best)"
+            f"{self.rmse_ratio_goal - 1:.0%} of the best)"
             for output, ratio in self.ratios.items()
         ]
 
@@ -190,6 +197,7 @@ def run(family: ConfigFamily, out: Results) -> RBFNResult:
     metrics = rbfn_metrics(report, comparison, terms)
     out.metrics(metrics, "rbfn")
     return RBFNResult(
+        meta,
         surrogate,
         report,
         {name: vars(s.best) for name, s in report.searches.items()},
