@@ -273,3 +273,17 @@ def test_run_writes_every_output_and_figures_redraw_from_them(family, tmp_path):
         plt.close(fig)
     image = step._read_png(tmp_path / "data" / "evolution_scene_overview.png")
     assert image.dtype == np.uint8 and image.ndim == 3
+
+
+def test_tag_figure_jitter_is_seeded_and_stays_by_its_object():
+    tags = pd.DataFrame(
+        {"object": ["box", "box", "foam"], "pose": [0, 1, 0], "error_deg": [0.1, 0.2, 0.3]}
+    )
+    offsets = []
+    for _ in range(2):
+        fig = step.tag_figure(tags, jitter=0.2, seed=3)
+        offsets.append(fig.axes[0].collections[0].get_offsets().data.copy())
+        plt.close(fig)
+    assert np.array_equal(offsets[0], offsets[1])
+    assert np.all(np.abs(offsets[0][:, 0] - [0, 0, 1]) <= 0.2)
+    assert offsets[0][:, 1].tolist() == [0.1, 0.2, 0.3]

@@ -91,6 +91,8 @@ SUPPORT_METRICS = (
 """Columns of the support summary that ``metrics/evolution.json`` holds per model."""
 PAIRED_COLUMNS = ("yaw_deg", "pitch_deg", "roll_deg", "slip_mm", *(f"peak_{pk}" for pk in HAPTIC))
 SCENE_IMAGES = ("overview", "tag_camera")
+THEME = {"context": "notebook", "style": "whitegrid"}
+"""The seaborn theme of notebook 01's figures."""
 
 
 # --------------------------------------------------------------------------- config variants
@@ -932,10 +934,11 @@ def tag_figure(tags: pd.DataFrame, jitter: float = 0.2, seed: int = 0) -> plt.Fi
     rng = np.random.default_rng(seed)
     x = tags.object.map({o: i for i, o in enumerate(objects)}).to_numpy(float)
     x = x + rng.uniform(-jitter, jitter, size=len(x))
-    colours = sns.color_palette(n_colors=len(objects))
     fig, ax = plt.subplots(figsize=(8, 3.6))
-    ax.scatter(x, tags.error_deg, s=25, c=[colours[objects.index(o)] for o in tags.object])
+    ax.scatter(x, tags.error_deg, s=25, color="C0", linewidths=0)
     ax.set_xticks(range(len(objects)), objects)
+    ax.set_xlim(-0.5, len(objects) - 0.5)
+    ax.grid(False, axis="x")
     ax.set(
         ylabel="tag rotation error, deg",
         xlabel="",
@@ -953,26 +956,27 @@ def figures(out: Results) -> dict[str, plt.Figure]:
         return pd.read_csv(data / f"{name}.csv")
 
     setup = read("evolution_setup").iloc[0]
-    with plt.rc_context():  # the theme applies to these figures only
-        sns.set_theme(context="notebook", style="whitegrid")
-        return {
-            "evolution_scene": scene_figure(
-                *(_read_png(data / f"evolution_scene_{n}.png") for n in SCENE_IMAGES),
-                read("evolution_scene_tag_corners"),
-                setup,
-            ),
-            "evolution_support_rotation_per_mm": rotation_figure(
-                read("evolution_support_rotation_per_mm")
-            ),
-            "evolution_support_summary": support_summary_figure(
-                pd.read_csv(tables / "evolution_support_summary.csv")
-            ),
-            "evolution_push_and_roll": roll_figure(read("evolution_push_and_roll")),
-            "evolution_hybrid": hybrid_figure(
-                read("evolution_hybrid_difference"), read("evolution_hybrid_trace"), setup
-            ),
-            "evolution_objects": objects_figure(
-                read("evolution_objects_plot"), read("evolution_object_pushes")
-            ),
-            "evolution_apriltag_errors": tag_figure(read("evolution_apriltag_errors")),
-        }
+    # tick labels are laid out when a figure is saved, so the theme must still hold then: it
+    # is set for the process (as notebook 01 always did), not within a context
+    sns.set_theme(**THEME)
+    return {
+        "evolution_scene": scene_figure(
+            *(_read_png(data / f"evolution_scene_{n}.png") for n in SCENE_IMAGES),
+            read("evolution_scene_tag_corners"),
+            setup,
+        ),
+        "evolution_support_rotation_per_mm": rotation_figure(
+            read("evolution_support_rotation_per_mm")
+        ),
+        "evolution_support_summary": support_summary_figure(
+            pd.read_csv(tables / "evolution_support_summary.csv")
+        ),
+        "evolution_push_and_roll": roll_figure(read("evolution_push_and_roll")),
+        "evolution_hybrid": hybrid_figure(
+            read("evolution_hybrid_difference"), read("evolution_hybrid_trace"), setup
+        ),
+        "evolution_objects": objects_figure(
+            read("evolution_objects_plot"), read("evolution_object_pushes")
+        ),
+        "evolution_apriltag_errors": tag_figure(read("evolution_apriltag_errors")),
+    }
