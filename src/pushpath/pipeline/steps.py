@@ -59,7 +59,6 @@ STEPS: tuple[Step, ...] = (
         needs=("02",),
         sources=(
             "steps/__init__.py",
-            "steps/frames.py",
             "steps/rbfn.py",
             "density",
             "surrogate",
