@@ -25,13 +25,14 @@ from omegaconf import OmegaConf
 
 from .. import __version__
 from ..files import write_json_atomic, write_text_atomic
+from ..study import HAPTIC
 
 CSV_NAME = "density_push.csv"
 META_NAME = "density_push.meta.json"
 REGENERATE = "regenerate it with `pushpath reproduce --only 02 --force`"
 
 KEY_COLUMNS = ("theta_deg", "alpha_deg", "length_mm", "repeat")
-FEATURE_COLUMNS = ("roll_deg", "pitch_deg", "yaw_deg", "pk1", "pk2", "pk4")
+FEATURE_COLUMNS = ("roll_deg", "pitch_deg", "yaw_deg", *HAPTIC)
 REQUIRED_COLUMNS = (
     "push_index",
     *KEY_COLUMNS,
@@ -92,7 +93,7 @@ def save_dataset(frame: pd.DataFrame, directory: Path, cfg) -> dict:
         "n_rows": len(frame),
         "n_valid": int(frame["valid"].sum()),
         "columns": list(frame.columns),
-        "pk_ref": [float(frame[f"pk{i}_initial"].iloc[0]) for i in (1, 2, 4)],
+        "pk_ref": [float(frame[f"{name}_initial"].iloc[0]) for name in HAPTIC],
         "visual_source": cfg.sensors.visual_source,
         "pybullet_api_version": int(pybullet.getAPIVersion()),
         "package_version": __version__,
