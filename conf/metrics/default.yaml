@@ -12,3 +12,7 @@ cem_iterations: 200  # decided here: within 0.5% of the LQR optimum's range (tes
 cem_init_std: 0.5  # decided here: +-30 deg at the start on a +-60 deg box
 cem_smoothing: 0.3  # decided here: plain CEM (1.0) stalls on the badly conditioned return
 cem_seed: 0
+# Notebook 06's sensitivity grid (decided here): the default 0.9 / 20 and a step either side.
+sensitivity_thresholds: [0.8, 0.9, 0.95]
+sensitivity_windows: [10, 20, 50]
+n_transfer: 5  # decided here: pybullet runs about a second a path; 5 seeds x 4 conditions

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pandas as pd
 import seaborn as sns
 
@@ -93,7 +94,7 @@ def parity(held_out: pd.DataFrame) -> plt.Figure:
     return grid.figure
 
 
-def episodes_before_learned(
+def plot_episodes_before_learned(
     learned: pd.DataFrame, study_range: tuple[float, float], order: list[str]
 ) -> plt.Figure:
     """Episodes before learned per condition: box, seeds as points, censored runs as crosses.
@@ -119,31 +120,24 @@ def episodes_before_learned(
         showfliers=False,
         width=0.5,
     )
-    done = learned[learned.learned]
-    censored = learned[~learned.learned]
-    sns.stripplot(
-        data=done,
-        x="label",
-        y="episodes_before_learned",
-        order=order,
-        ax=ax,
-        color="steelblue",
-        size=4,
-        jitter=0.2,
-        label="learned",
-    )
-    sns.stripplot(
-        data=censored,
-        x="label",
-        y="episodes_before_learned",
-        order=order,
-        ax=ax,
-        color="firebrick",
-        marker="X",
-        size=6,
-        jitter=0.2,
-        label="never learned (censored at the budget)",
-    )
+    # the seeds as points, jittered sideways by a seeded generator (reproducible bytes)
+    jitter = np.random.default_rng(0)
+    position = {name: i for i, name in enumerate(order)}
+    for done, style in [
+        (True, {"color": "steelblue", "marker": "o", "s": 16, "label": "learned"}),
+        (
+            False,
+            {
+                "color": "firebrick",
+                "marker": "X",
+                "s": 36,
+                "label": "never learned (censored at the budget)",
+            },
+        ),
+    ]:
+        part = learned[learned.learned.astype(bool) == done]
+        x = part.label.map(position).to_numpy(float) + jitter.uniform(-0.2, 0.2, len(part))
+        ax.scatter(x, part.episodes_before_learned, zorder=3, lw=0, **style)
     handles, labels = ax.get_legend_handles_labels()
     unique = dict(zip(labels, handles, strict=True))
     ax.legend(
@@ -154,7 +148,7 @@ def episodes_before_learned(
     return fig
 
 
-def learning_curves(curves: pd.DataFrame, signal: str, ylabel: str) -> plt.Figure:
+def plot_median_curves(curves: pd.DataFrame, signal: str, ylabel: str) -> plt.Figure:
     """Median and inter-quartile band over seeds of ``signal`` per episode, one line per label."""
     fig, ax = plt.subplots(figsize=(8.5, 4.2), layout="constrained")
     for label, part in curves.groupby("label", sort=False):

@@ -14,7 +14,7 @@ from scipy import stats
 from pushpath.agents import Learners, mean_path, train_enac, train_reinforce
 from pushpath.agents.curves import (
     first_and_last,
-    learning_curves,
+    mean_curves,
     path_frame,
     plot_curves,
     plot_paths,
@@ -73,7 +73,7 @@ def test_learning_curves_mean_and_band_over_seeds():
             ("visual_haptic", 0): [0.0, 0.0],
         }
     )
-    curves = learning_curves(log, window=1)
+    curves = mean_curves(log, window=1)
     row = curves[
         (curves.condition == "visual") & (curves.metric == "return") & (curves.episode == 2)
     ].iloc[0]
@@ -81,7 +81,7 @@ def test_learning_curves_mean_and_band_over_seeds():
     assert (row["mean"], row.low, row.high, row.n_seeds) == pytest.approx((mean, low, high, 3))
     alone = curves[(curves.condition == "visual_haptic") & (curves.metric == "visual_outcome")]
     assert alone["mean"].tolist() == [0.0, 0.0] and alone.low.isna().all()
-    smooth = learning_curves(log, values=["return"], window=2)
+    smooth = mean_curves(log, values=["return"], window=2)
     last = smooth[(smooth.condition == "visual") & (smooth.episode == 2)].iloc[0]
     assert last["mean"] == pytest.approx(np.mean([2.0, 4.0, 7.5]))
 
@@ -148,9 +148,7 @@ def test_paths_and_diagnostics(task, learners):
 
 def test_figures_draw(task, learners):
     log = synthetic_log({("v", 0): [0.0, 1.0, 2.0], ("v", 1): [1.0, 1.0, 3.0]})
-    fig = plot_curves(
-        learning_curves(log, window=2), {"return": "return", "visual_outcome": "visual"}
-    )
+    fig = plot_curves(mean_curves(log, window=2), {"return": "return", "visual_outcome": "visual"})
     assert len(fig.axes) == 2
     landscape = pd.DataFrame(
         {

@@ -15,7 +15,7 @@ from pushpath.metrics import (
     cem_optimum,
     episodes_before_learned,
     first_learned,
-    learning_curves,
+    normalised_curves,
     reference_returns,
     trailing_mean,
     visual_outcome_summary,
@@ -104,7 +104,7 @@ def test_missing_or_degenerate_references_raise():
 def test_learning_curves_and_visual_summary():
     runs = {("nac", "visual", s): [0, 5, 10, 10] for s in range(3)}
     log = make_log(runs)
-    curves = learning_curves(log, references(runs), window=2)
+    curves = normalised_curves(log, references(runs), window=2)
     assert len(curves) == 4 and (curves["n_seeds"] == 3).all()
     np.testing.assert_allclose(curves["normalised_median"], [0, 0.5, 1, 1])
     np.testing.assert_allclose(curves["normalised_ma_median"], [np.nan, 0.25, 0.75, 1])

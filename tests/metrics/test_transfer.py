@@ -11,9 +11,9 @@ import torch
 from pushpath.agents import Learners, train_enac
 from pushpath.config import load_config
 from pushpath.metrics import sequence_returns
+from pushpath.metrics.transfer import best_straight_push, cumulative_push, transfer_table
 from pushpath.scene import PushScene
 from pushpath.surrogate.synthetic import synthetic_frame
-from pushpath.transfer import best_straight_push, cumulative_push, transfer_table
 
 ROTATION_TOLERANCE_DEG = 0.05  # 12 segments vs one push of the same length (measured <= 0.015)
 

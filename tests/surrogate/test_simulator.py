@@ -13,7 +13,7 @@ from gymnasium.utils.env_checker import check_env
 from pushpath.config import load_config
 from pushpath.scene import geometry
 from pushpath.surrogate import ENV_ID, RBFNPushTask, SurrogatePushEnv, fit_surrogate
-from pushpath.surrogate.simulator import direction, push_params, straight_push_states
+from pushpath.surrogate.simulator import push_params, straight_push_states, unit_directions
 from pushpath.surrogate.synthetic import PK_REF
 from pushpath.tasks import BatchedTask, study_return
 
@@ -36,7 +36,7 @@ def test_follows_the_protocol(task):
 
 @pytest.mark.parametrize(("theta", "alpha"), [(0, 0), (30, 15), (-60, 45), (12.5, -60)])
 def test_direction_matches_the_scene_and_inverts(theta, alpha):
-    d = direction(
+    d = unit_directions(
         torch.deg2rad(torch.tensor(float(theta), dtype=torch.float64)),
         torch.deg2rad(torch.tensor(float(alpha), dtype=torch.float64)),
     )

@@ -33,9 +33,8 @@ from ..config.store import register
 from ..files import write_csv_atomic, write_json_atomic
 from ..tasks import BatchedTask
 from ..tasks.lqr import LinearQuadraticTask
-from .enac import train_enac
 from .learners import Learners, TrainingResult, save_log
-from .reinforce import train_reinforce
+from .registry import agent_spec
 
 LOG_NAME = "learning_log.csv"
 PARAMS_NAME = "final_params.csv"
@@ -65,8 +64,7 @@ def train(
     task = task if task is not None else make_task(cfg)
     seeds = [cfg.seed + i for i in range(cfg.n_seeds)]
     learners = Learners.grid(seeds, [cfg.reward])
-    trainer = {"reinforce": train_reinforce, "nac": train_enac}[cfg.agent.name]
-    return trainer(task, cfg.agent, learners, progress=progress)
+    return agent_spec(cfg.agent.name).train(task, cfg.agent, learners, progress)
 
 
 def output_dir_of(cfg: PushPathConfig) -> Path:

@@ -1,6 +1,6 @@
 """What notebooks 04 and 05 show about a batch of learners: curves, finals, paths, figures.
 
-- :func:`learning_curves`: per episode, the mean over seeds of each learner's
+- :func:`mean_curves`: per episode, the mean over seeds of each learner's
   trailing moving average (``window`` episodes), with a two-sided Student-t
   interval over seeds, ``mean +- t_{(1+level)/2, n-1} sd / sqrt(n)`` (``n``
   seeds; no interval for ``n < 2``). Seeds are independent learners, so the
@@ -22,7 +22,6 @@
 
 from __future__ import annotations
 
-import re
 from collections.abc import Callable, Sequence
 
 import matplotlib.pyplot as plt
@@ -70,7 +69,7 @@ def smoothed(
     return rolled.reindex(log.index)
 
 
-def learning_curves(
+def mean_curves(
     log: pd.DataFrame,
     values: Sequence[str] = ("return", "visual_outcome"),
     window: int = 50,
@@ -149,27 +148,6 @@ def summarise(
     return pd.DataFrame(rows)
 
 
-_DIVERGED = re.compile(
-    r"^learner (\d+) \(seed (-?\d+), condition '([^']*)'\) diverged at "
-    r"episode (\d+): (.*)$",
-    re.S,
-)
-_SINGULAR = re.compile(r"episodes (\d+)-(\d+): (.*)$", re.S)
-
-
-def _which(error: Exception) -> tuple[int, int, str]:
-    """``(learner index, episode, reason)`` named by an agent's divergence error."""
-    if isinstance(error, SingularFisherError):
-        found = _SINGULAR.search(str(error))
-        if found is None:
-            raise ValueError(f"cannot tell the episode from {error}") from error
-        return error.learner, int(found.group(1)), found.group(3)
-    found = _DIVERGED.match(str(error))
-    if found is None:
-        raise ValueError(f"cannot tell the learner from {error}") from error
-    return int(found.group(1)), int(found.group(4)), found.group(5)
-
-
 def train_reporting_divergence(
     train: Callable[..., TrainingResult], task, cfg, learners: Learners, **kwargs
 ) -> tuple[TrainingResult | None, pd.DataFrame]:
@@ -190,17 +168,16 @@ def train_reporting_divergence(
         try:
             result = train(task, cfg, subset, **extra)
         except (DivergenceError, SingularFisherError) as error:
-            index, episode, reason = _which(error)
             diverged.append(
                 {
-                    "seed": subset.seeds[index],
-                    "condition": subset.conditions[index],
-                    "episode": episode,
-                    "reason": reason.strip(),
+                    "seed": subset.seeds[error.learner],
+                    "condition": subset.conditions[error.learner],
+                    "episode": error.episode,
+                    "reason": error.reason,
                     "error": type(error).__name__,
                 }
             )
-            del keep[index]
+            del keep[error.learner]
             continue
         return result, pd.DataFrame(diverged, columns=_DIVERGED_COLUMNS)
     return None, pd.DataFrame(diverged, columns=_DIVERGED_COLUMNS)

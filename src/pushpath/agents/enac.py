@@ -49,11 +49,39 @@ from .rollout import EpisodeNoise, rollout
 
 
 class SingularFisherError(ArithmeticError):
-    """A linear system of eNAC is not positive definite even with the configured ridge."""
+    """A linear system of eNAC is not positive definite even with the configured ridge.
 
-    def __init__(self, message: str, learner: int):
-        super().__init__(message)
-        self.learner = learner
+    Fields: ``learner`` (index in its batch), ``matrix`` (which system), and once the
+    trainer knows them ``seed``, ``condition``, ``episode`` (the batch's first episode)
+    and ``last_episode``. Raised only for finite batches: a learner whose returns,
+    eligibilities or parameters diverged raises :class:`DivergenceError` instead.
+    """
+
+    def __init__(
+        self,
+        learner: int,
+        matrix: str,
+        seed: int | None = None,
+        condition: str | None = None,
+        episode: int | None = None,
+        last_episode: int | None = None,
+    ):
+        self.learner, self.matrix = learner, matrix
+        self.seed, self.condition = seed, condition
+        self.episode, self.last_episode = episode, last_episode
+        where = (
+            ""
+            if episode is None
+            else f"seed {seed}, condition {condition!r}, episodes {episode}-{last_episode}: "
+        )
+        super().__init__(where + self.reason)
+
+    @property
+    def reason(self) -> str:
+        return (
+            f"{self.matrix} of learner {self.learner} is not positive definite; increase "
+            "agent.ridge or the batch size agent.batch_size"
+        )
 
 
 @dataclass(frozen=True)
@@ -73,11 +101,7 @@ def _cholesky(matrix: torch.Tensor, what: str) -> torch.Tensor:
     factor, info = torch.linalg.cholesky_ex(matrix)
     if (info != 0).any():
         learner = int(torch.nonzero(info)[0])
-        raise SingularFisherError(
-            f"{what} of learner {learner} is not positive definite; increase agent.ridge "
-            "or the batch size agent.batch_size",
-            learner,
-        )
+        raise SingularFisherError(learner, what)
     return factor
 
 
@@ -160,15 +184,20 @@ def train_enac(
             batch = rollout(
                 task, policy, params, initial_noise, action_noise, k, cfg.gamma, learners.end_factor
             )
-            check_divergence(learners, done + 1, batch.returns, params, cfg.max_param_norm)
+            check_divergence(
+                learners, done + 1, batch.returns, params, cfg.max_param_norm, batch.eligibility
+            )
             try:
                 natural = enac_natural_gradient(batch.eligibility, batch.returns, cfg.ridge)
             except SingularFisherError as error:
                 i = error.learner
                 raise SingularFisherError(
-                    f"seed {learners.seeds[i]}, condition {learners.conditions[i]!r}, "
-                    f"episodes {done + 1}-{done + size}: {error}",
                     i,
+                    error.matrix,
+                    learners.seeds[i],
+                    learners.conditions[i],
+                    done + 1,
+                    done + size,
                 ) from None
             log.record(
                 slice(done, done + size),

@@ -38,7 +38,40 @@ LOG_COLUMNS = {
 
 
 class DivergenceError(RuntimeError):
-    """A learner's return or parameters became non-finite or exploded."""
+    """A learner's return or parameters became non-finite or exploded.
+
+    Fields: ``learner`` (index in its batch), ``seed``, ``condition``, ``episode``
+    (1-based, the episode the quantity belongs to), ``quantity`` (what diverged, e.g.
+    ``'return'``, ``'parameter norm'``, ``'eligibility'``), ``value`` and, when a bound
+    was passed, ``bound``; the message is rendered from them.
+    """
+
+    def __init__(
+        self,
+        learner: int,
+        seed: int,
+        condition: str,
+        episode: int,
+        quantity: str,
+        value: float,
+        bound: float | None = None,
+    ):
+        self.learner, self.seed, self.condition = learner, seed, condition
+        self.episode, self.quantity, self.value, self.bound = episode, quantity, value, bound
+        super().__init__(
+            f"learner {learner} (seed {seed}, condition {condition!r}) diverged at "
+            f"episode {episode}: {self.reason}"
+        )
+
+    @property
+    def reason(self) -> str:
+        """What diverged, as text: ``'return nan'``, ``'parameter norm 1.2e+03 ...'``."""
+        if self.bound is None:
+            return f"{self.quantity} {self.value}"
+        return (
+            f"{self.quantity} {self.value:.4g} after the update "
+            f"(bound max_param_norm={self.bound:g})"
+        )
 
 
 @dataclass(frozen=True)
@@ -183,29 +216,44 @@ def check_divergence(
     returns: torch.Tensor,
     params: torch.Tensor,
     max_param_norm: float,
+    eligibility: torch.Tensor | None = None,
 ) -> None:
-    """Raise :class:`DivergenceError` naming the learner, seed and episode that diverged.
+    """Raise :class:`DivergenceError` naming the learner, seed, episode and quantity.
 
     ``returns (L, E)`` are episodes ``first_episode .. first_episode + E - 1``;
-    ``params (L, P)`` are the parameters after the update that followed them.
+    ``params (L, P)`` are the parameters after the update that followed them;
+    ``eligibility (L, E, P)``, when given, the episodes' summed scores (a non-finite
+    one diverged too: eNAC's Fisher solve would otherwise report it as singular).
     """
     bad_return = ~torch.isfinite(returns)
+    bad_eligibility = (
+        torch.zeros_like(bad_return)
+        if eligibility is None
+        else ~torch.isfinite(eligibility).all(dim=-1)
+    )
     norms = torch.linalg.vector_norm(params, dim=1)
     bad_params = ~torch.isfinite(params).all(dim=1) | (norms > max_param_norm)
-    if not (bad_return.any() or bad_params.any()):
-        return
+    bound = None
     if bad_return.any():
         learner, offset = (int(v) for v in torch.nonzero(bad_return)[0])
-        what = f"return {returns[learner, offset].item()}"
-    else:
+        quantity, value = "return", returns[learner, offset].item()
+    elif bad_eligibility.any():
+        learner, offset = (int(v) for v in torch.nonzero(bad_eligibility)[0])
+        quantity = "eligibility"
+        value = torch.linalg.vector_norm(eligibility[learner, offset]).item()
+    elif bad_params.any():
         learner, offset = int(torch.nonzero(bad_params)[0]), returns.shape[1] - 1
-        what = (
-            f"parameter norm {norms[learner].item():.4g} after the update "
-            f"(bound max_param_norm={max_param_norm:g})"
-        )
+        quantity, value, bound = "parameter norm", norms[learner].item(), max_param_norm
+    else:
+        return
     raise DivergenceError(
-        f"learner {learner} (seed {learners.seeds[learner]}, condition "
-        f"{learners.conditions[learner]!r}) diverged at episode {first_episode + offset}: {what}"
+        learner,
+        learners.seeds[learner],
+        learners.conditions[learner],
+        first_episode + offset,
+        quantity,
+        value,
+        bound,
     )
 
 

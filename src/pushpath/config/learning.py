@@ -8,6 +8,7 @@ Groups ``task`` and ``train`` (values in ``conf/task/*.yaml``,
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 from .fields import param
 
@@ -18,6 +19,8 @@ TASKS = ("rbfn", "lqr")
 class LQRTaskConfig:
     """The linear-quadratic test task (pushpath.tasks.lqr), push-shaped: S = 3, A = 2."""
 
+    STATE_DIM: ClassVar[int] = 3
+    ACTION_DIM: ClassVar[int] = 2
     name: str = param("task the learners train on", choices=TASKS)
     initial_std: float = param("std of the initial state around its mean, state units", ge=0.0)
 
@@ -26,6 +29,8 @@ class LQRTaskConfig:
 class RBFNTaskConfig:
     """The study's task: the RBFN simulator fitted in notebook 03 (pushpath.surrogate)."""
 
+    STATE_DIM: ClassVar[int] = 3  # the RBFN's input: [theta, alpha, P_l]
+    ACTION_DIM: ClassVar[int] = 2  # the next increment's direction (theta, alpha)
     name: str = param("task the learners train on", choices=TASKS)
     surrogate_dir: str = param("folder of rbfn.pt and rbfn_card.json; '' = results/surrogate")
 

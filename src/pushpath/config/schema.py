@@ -120,6 +120,15 @@ class ReinforceConfig:
     max_param_norm: float = param(
         "divergence bound: a learner stops with an error when ||theta|| exceeds this", gt=0.0
     )
+    curve_window: int = param(
+        "moving-average window of notebook 04's learning curves, episodes "
+        "(at most a tenth of max_episodes)",
+        ge=1,
+    )
+    sensitivity_rate_factors: list[float] = param(
+        "extra runs of notebook 04 (not the study's setting): learning_rate divided by each",
+        gt=0.0,
+    )
 
 
 @dataclass
@@ -143,6 +152,14 @@ class NACConfig:
     ridge: float = param("ridge lambda added to the mean Fisher <psi psi^T> in the solves", ge=0.0)
     max_param_norm: float = param(
         "divergence bound: a learner stops with an error when ||theta|| exceeds this", gt=0.0
+    )
+    curve_window: int = param(
+        "moving-average window of notebook 05's learning curves, episodes "
+        "(at most a tenth of max_episodes)",
+        ge=1,
+    )
+    sensitivity_batch_sizes: list[int] = param(
+        "extra runs of notebook 05: other batch sizes m (batch_size itself joins them)", ge=1
     )
 
 
@@ -169,6 +186,17 @@ class MetricsConfig:
         "CEM: step of the mean and std towards the elites' (1 = plain CEM)", gt=0.0, le=1.0
     )
     cem_seed: int = param("CEM: seed of its sampling generator", ge=0)
+    sensitivity_thresholds: list[float] = param(
+        "the comparison's sensitivity grid: learned thresholds", gt=0.0, le=1.0, min_len=1
+    )
+    sensitivity_windows: list[int] = param(
+        "the comparison's sensitivity grid: moving-average windows, episodes", ge=1, min_len=1
+    )
+    n_transfer: int = param(
+        "seeds per agent and condition (the first ones) whose learned paths run in pybullet "
+        "(at most n_seeds)",
+        ge=0,
+    )
 
 
 @dataclass
@@ -196,6 +224,17 @@ class PushPathConfig:
     train: TrainConfig = MISSING
     ppo: PPOConfig = MISSING
     profile: ProfileConfig = MISSING
+
+    def check(self, prefix: str) -> None:
+        # the agent's state and action sizes are the task's, not settings (study.py keeps
+        # them as table rows): a mismatch is a config error here, not a run-time error
+        for key in ("state_dim", "action_dim"):
+            given, task_value = getattr(self.agent, key, None), getattr(self.task, key.upper())
+            if given is not None and given != task_value:
+                raise ConfigError(
+                    f"{prefix}agent.{key}={given}, but the {self.task.name!r} task has "
+                    f"{key}={task_value}: it is the task's size, not a setting (drop the override)"
+                )
 
 
 # (group, schema name, dataclass): registered in Hydra's ConfigStore by store.register().

@@ -200,7 +200,7 @@ def episodes_before_learned(
     return pd.DataFrame(rows, columns=list(RESULT_COLUMNS))
 
 
-def learning_curves(log: pd.DataFrame, references: pd.DataFrame, window: int) -> pd.DataFrame:
+def normalised_curves(log: pd.DataFrame, references: pd.DataFrame, window: int) -> pd.DataFrame:
     """Per agent, condition and episode: median and quartiles over seeds of the learning signals.
 
     Columns: agent, condition, episode, n_seeds, and ``<signal>_median/_q25/_q75`` for

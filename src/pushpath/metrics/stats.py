@@ -182,18 +182,19 @@ def compare(
     }
 
 
-def comparison_table(
+def claim_rows(
     results: pd.DataFrame,
     claims: Sequence[Claim] = CLAIMS,
     seed: int = 0,
     n_resamples: int = 9999,
     alpha: float = ALPHA,
-) -> pd.DataFrame:
-    """One row per claim and stratum (each value of ``stratum_by``, then 'all'), with verdicts.
+) -> list[dict]:
+    """One dict per claim and stratum (each value of ``stratum_by``, then 'all').
 
     ``results``: one row per learner (agent, condition, seed,
     episodes_before_learned, learned, budget), e.g. of several agents concatenated.
-    Columns: claim, stratum, a, b, the numbers of :func:`compare`, verdict.
+    Keys: claim, stratum, a, b, the numbers of :func:`compare`, and ``verdict``, a
+    :class:`Verdict`.
     """
     rows = []
     for claim in claims:
@@ -212,11 +213,75 @@ def comparison_table(
             row.update(compare(a, b, seed=seed, n_resamples=n_resamples))
             row["verdict"] = verdict(row, alpha)
             rows.append(row)
-    return pd.DataFrame(rows)
+    return rows
 
 
-def verdict(row, alpha: float = ALPHA) -> str:
-    """A verdict on 'a is faster than b' from one comparison's numbers.
+def comparison_table(
+    results: pd.DataFrame,
+    claims: Sequence[Claim] = CLAIMS,
+    seed: int = 0,
+    n_resamples: int = 9999,
+    alpha: float = ALPHA,
+) -> pd.DataFrame:
+    """:func:`claim_rows` as a table, the verdict rendered as text (:meth:`Verdict.text`).
+
+    Columns: claim, stratum, a, b, the numbers of :func:`compare`, verdict.
+    """
+    rows = claim_rows(results, claims, seed, n_resamples, alpha)
+    return pd.DataFrame([{**row, "verdict": row["verdict"].text()} for row in rows])
+
+
+SUPPORTED, NOT_SUPPORTED, INCONCLUSIVE = "supported", "not supported", "inconclusive"
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The verdict on the claim 'a is faster than b', with the numbers it rests on.
+
+    ``outcome``: ``'supported'``, ``'not supported'`` or ``'inconclusive'``; ``reason``
+    says why when it is not plain support (``'the opposite is significant'``, ``'no
+    significant difference'``, ``'no run learned'``, ``'both medians censored'``);
+    ``statistic`` is Mann-Whitney's U of ``a``, ``p`` its two-sided p, ``effect`` the
+    rank-biserial r (+: a faster). Text only for display: :meth:`label`, :meth:`text`.
+    """
+
+    claim: str
+    outcome: str
+    reason: str
+    statistic: float
+    p: float
+    effect: float
+    a: str
+    b: str
+    median_a: float
+    median_b: float
+    learned_a: float
+    learned_b: float
+    horizon: int
+
+    def label(self) -> str:
+        """The outcome in words, without the numbers: e.g. ``'not supported: no significant
+        difference'`` (inconclusive verdicts give their reason with the numbers)."""
+        if self.outcome == NOT_SUPPORTED:
+            return f"{self.outcome}: {self.reason}"
+        return self.outcome
+
+    def text(self) -> str:
+        """The verdict with its numbers, as the tables show it."""
+        numbers = (
+            f"p={self.p:.3g}, {self.a} median {self.median_a:.0f} vs "
+            f"{self.b} median {self.median_b:.0f}, r={self.effect:+.2f}, "
+            f"learned {self.learned_a:.0%} vs {self.learned_b:.0%}"
+        )
+        if self.reason == "no run learned":
+            return f"{self.outcome} (no run learned in either group within {self.horizon} episodes)"
+        if self.reason == "both medians censored":
+            return f"{self.outcome} (both medians censored at {self.horizon}: {numbers})"
+        return f"{self.label()} ({numbers})"
+
+
+def verdict(row, alpha: float = ALPHA) -> Verdict:
+    """The verdict on 'a is faster than b' from one comparison's numbers (a mapping).
 
     - ``inconclusive``: no run learned in either group, or both medians censored
       (fewer than half learned in each group: the test mostly compares ties at the horizon);
@@ -224,20 +289,31 @@ def verdict(row, alpha: float = ALPHA) -> str:
     - ``not supported``: p >= alpha (no significant difference), or significant the
       other way (said so).
     """
-    numbers = (
-        f"p={row['p_two_sided']:.3g}, {row['a']} median {row['median_a']:.0f} vs "
-        f"{row['b']} median {row['median_b']:.0f}, r={row['rank_biserial']:+.2f}, "
-        f"learned {row['learned_a']:.0%} vs {row['learned_b']:.0%}"
-    )
     if row["learned_a"] == 0 and row["learned_b"] == 0:
-        return f"inconclusive (no run learned in either group within {row['horizon']} episodes)"
-    if row["median_censored_a"] and row["median_censored_b"]:
-        return f"inconclusive (both medians censored at {row['horizon']}: {numbers})"
-    if row["p_two_sided"] < alpha and row["rank_biserial"] > 0:
-        return f"supported ({numbers})"
-    if row["p_two_sided"] < alpha:
-        return f"not supported: the opposite is significant ({numbers})"
-    return f"not supported: no significant difference ({numbers})"
+        outcome, reason = INCONCLUSIVE, "no run learned"
+    elif row["median_censored_a"] and row["median_censored_b"]:
+        outcome, reason = INCONCLUSIVE, "both medians censored"
+    elif row["p_two_sided"] < alpha and row["rank_biserial"] > 0:
+        outcome, reason = SUPPORTED, ""
+    elif row["p_two_sided"] < alpha:
+        outcome, reason = NOT_SUPPORTED, "the opposite is significant"
+    else:
+        outcome, reason = NOT_SUPPORTED, "no significant difference"
+    return Verdict(
+        claim=row.get("claim", ""),
+        outcome=outcome,
+        reason=reason,
+        statistic=float(row["u"]),
+        p=float(row["p_two_sided"]),
+        effect=float(row["rank_biserial"]),
+        a=row["a"],
+        b=row["b"],
+        median_a=float(row["median_a"]),
+        median_b=float(row["median_b"]),
+        learned_a=float(row["learned_a"]),
+        learned_b=float(row["learned_b"]),
+        horizon=int(row["horizon"]),
+    )
 
 
 def claim_verdicts(table: pd.DataFrame) -> dict[str, str]:

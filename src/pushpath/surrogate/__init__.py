@@ -6,7 +6,7 @@ Importing this package registers the Gymnasium env ``pushpath/SurrogatePush-v0``
 from .env import ENV_ID, SurrogatePushEnv, register
 from .model import APPROXIMATORS, HAPTIC, INPUTS, VISUAL, Surrogate, fit_surrogate
 from .rbfn import RBFN, RBFNHyper, fit_rbfn
-from .simulator import RBFNPushTask, direction, push_params
+from .simulator import RBFNPushTask, push_params, unit_directions
 
 register()
 
@@ -21,7 +21,7 @@ __all__ = [
     "RBFNPushTask",
     "Surrogate",
     "SurrogatePushEnv",
-    "direction",
+    "unit_directions",
     "fit_rbfn",
     "fit_surrogate",
     "push_params",

@@ -42,7 +42,7 @@ import torch
 from .model import Surrogate
 
 
-def direction(theta: torch.Tensor, alpha: torch.Tensor) -> torch.Tensor:
+def unit_directions(theta: torch.Tensor, alpha: torch.Tensor) -> torch.Tensor:
     """Unit push directions ``(..., 3)`` of angles in rad: the scene's d(theta, alpha)."""
     return torch.stack(
         [
@@ -177,8 +177,8 @@ class RBFNPushTask:
         """Advance by ``P_max / H`` along ``d(actions)`` (rad; clipped to the measured range)."""
         actions = torch.maximum(torch.minimum(actions, self.action_high), self.action_low)
         theta, alpha = torch.deg2rad(states[:, 0]), torch.deg2rad(states[:, 1])
-        displacement = states[:, 2:3] * direction(theta, alpha)
-        displacement = displacement + self.step_mm * direction(actions[:, 0], actions[:, 1])
+        displacement = states[:, 2:3] * unit_directions(theta, alpha)
+        displacement = displacement + self.step_mm * unit_directions(actions[:, 0], actions[:, 1])
         next_states = self.clip_state(push_params(displacement))
         return next_states, self.step_rewards(next_states)
 

@@ -28,9 +28,9 @@ import numpy as np
 import pandas as pd
 import torch
 
-from .agents import TrainingResult, mean_path
-from .scene import PushScene
-from .scene.geometry import direction, push_params
+from ..agents import TrainingResult, mean_path
+from ..scene import PushScene
+from ..scene.geometry import direction, push_params
 
 VISUAL = ("roll_deg", "pitch_deg", "yaw_deg")
 

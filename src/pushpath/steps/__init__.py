@@ -1,0 +1,1 @@
+"""One module per notebook: the computations a pipeline step runs and the figures it draws."""
