@@ -19,6 +19,7 @@ from pushpath.agents import (
     train_reinforce,
 )
 from pushpath.agents.enac import apply_update, enac_policy
+from pushpath.agents.learners import check_divergence
 from pushpath.agents.reinforce import reinforce_policy
 
 from .conftest import agent_config
@@ -174,3 +175,43 @@ def test_tidy_log_has_one_row_per_learner_and_episode(task, learners, tmp_path):
     assert (log.loc[log.condition == "visual_haptic", "haptic_term"] < 0).all()
     path = save_log(log, tmp_path / "logs" / "nac.csv")
     pd.testing.assert_frame_equal(pd.read_csv(path), log, check_dtype=False)
+
+
+def test_divergence_error_carries_learner_episode_and_quantity(task, learners):
+    poisoned = PoisonedTask(task, learner=1, n_learners=len(learners), episode=7)
+    with pytest.raises(DivergenceError) as caught:
+        run("reinforce", poisoned, learners)
+    error = caught.value
+    assert (error.learner, error.seed, error.condition, error.episode) == (1, 4, "visual", 7)
+    assert error.quantity == "return" and error.bound is None
+    assert error.reason == "return nan"
+
+
+def test_parameter_divergence_names_its_bound(task, learners):
+    with pytest.raises(DivergenceError) as caught:
+        train_enac(task, agent_config("nac", max_param_norm=1e-3), learners)
+    error = caught.value
+    assert (error.quantity, error.bound, error.episode) == ("parameter norm", 1e-3, 25)
+    assert error.value > 1e-3
+    assert error.reason.endswith("after the update (bound max_param_norm=0.001)")
+
+
+def test_a_non_finite_eligibility_is_divergence_not_a_singular_fisher(learners):
+    eligibility = torch.zeros(len(learners), 5, 3, dtype=torch.float64)
+    eligibility[2, 3, 1] = float("inf")
+    returns = torch.zeros(len(learners), 5, dtype=torch.float64)
+    params = torch.zeros(len(learners), 3, dtype=torch.float64)
+    with pytest.raises(DivergenceError) as caught:
+        check_divergence(learners, 11, returns, params, 10.0, eligibility)
+    error = caught.value
+    assert (error.learner, error.episode, error.quantity) == (2, 14, "eligibility")
+    assert error.seed == learners.seeds[2] and error.condition == learners.conditions[2]
+    check_divergence(learners, 11, returns, params, 10.0, torch.zeros_like(eligibility))
+
+
+def test_singular_fisher_error_carries_learner_and_episodes(task, learners):
+    with pytest.raises(SingularFisherError) as caught:
+        train_enac(task, agent_config("nac", ridge=0.0, batch_size=5), learners)
+    error = caught.value
+    assert (error.seed, error.episode, error.last_episode) == (3, 1, 5)
+    assert error.matrix == "Fisher matrix F" and "agent.ridge" in error.reason

@@ -8,13 +8,16 @@ import pytest
 from scipy import stats
 
 from pushpath.metrics import (
+    Verdict,
     censor_at,
+    claim_rows,
     claim_verdicts,
     comparison_table,
     log_rank,
     mann_whitney,
     median_ci,
     median_difference_ci,
+    verdict,
 )
 
 
@@ -141,3 +144,56 @@ def test_opposite_and_inconclusive_verdicts():
     row = comparison_table(never, n_resamples=999).iloc[0]
     assert row["horizon"] == 1000  # REINFORCE's longer budget does not make it 'slower'
     assert row["verdict"].startswith("inconclusive (no run learned")
+
+
+NUMBERS = {
+    "claim": "NAC faster than REINFORCE",
+    "a": "nac",
+    "b": "reinforce",
+    "u": 12.0,
+    "p_two_sided": 0.0123,
+    "rank_biserial": 0.5,
+    "median_a": 218.5,
+    "median_b": 1000.0,
+    "learned_a": 1.0,
+    "learned_b": 0.25,
+    "median_censored_a": False,
+    "median_censored_b": True,
+    "horizon": 1000,
+}
+
+
+def test_a_verdict_is_a_typed_object_rendered_only_for_display():
+    supported = verdict(NUMBERS)
+    assert (supported.claim, supported.outcome, supported.reason) == (
+        "NAC faster than REINFORCE",
+        "supported",
+        "",
+    )
+    assert (supported.statistic, supported.p, supported.effect) == (12.0, 0.0123, 0.5)
+    assert supported.label() == "supported"
+    assert supported.text() == (
+        "supported (p=0.0123, nac median 218 vs reinforce median 1000, r=+0.50, "
+        "learned 100% vs 25%)"
+    )
+    opposite = verdict({**NUMBERS, "rank_biserial": -0.5})
+    assert opposite.outcome == "not supported"
+    assert opposite.label() == "not supported: the opposite is significant"
+    flat = verdict({**NUMBERS, "p_two_sided": 0.5})
+    assert flat.label() == "not supported: no significant difference"
+    censored = verdict({**NUMBERS, "median_censored_a": True})
+    assert (censored.outcome, censored.label()) == ("inconclusive", "inconclusive")
+    assert censored.text().startswith("inconclusive (both medians censored at 1000: p=0.0123")
+    never = verdict({**NUMBERS, "learned_a": 0.0, "learned_b": 0.0})
+    assert never.text() == "inconclusive (no run learned in either group within 1000 episodes)"
+
+
+def test_claim_rows_carry_verdicts_and_the_table_their_text():
+    results = results_frame(
+        {("nac", "visual"): list(range(100, 250, 10)), ("reinforce", "visual"): [1000] * 15},
+        budget=1000,
+    )
+    rows = claim_rows(results, n_resamples=99)
+    table = comparison_table(results, n_resamples=99)
+    assert [row["verdict"].text() for row in rows] == list(table["verdict"])
+    assert all(isinstance(row["verdict"], Verdict) for row in rows)

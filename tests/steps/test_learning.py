@@ -1,0 +1,76 @@
+"""The learning step (notebooks 04, 05) on a small synthetic simulator."""
+
+from __future__ import annotations
+
+import json
+import types
+
+import pandas as pd
+import pytest
+
+from pushpath.config import ConfigError, ConfigFamily, load_config
+from pushpath.steps import learning
+
+from .conftest import SMOKE
+
+
+def test_curve_window_is_the_configured_one_capped_at_a_tenth_of_the_budget():
+    agent = types.SimpleNamespace(curve_window=50, max_episodes=2000)
+    assert learning.curve_window(agent) == 50
+    assert learning.curve_window(types.SimpleNamespace(curve_window=50, max_episodes=200)) == 20
+    assert learning.curve_window(types.SimpleNamespace(curve_window=50, max_episodes=5)) == 1
+
+
+def test_the_nac_window_is_one_batch_and_follows_m():
+    assert load_config(["agent=nac"]).agent.curve_window == 25
+    assert load_config(["agent=nac", "agent.batch_size=40"]).agent.curve_window == 40
+
+
+def test_sweep_values_start_with_the_table_value():
+    reinforce, nac = load_config([]).agent, load_config(["agent=nac"]).agent
+    rates = learning.EXTRA_RUNS["reinforce"].sweeps[0].values(reinforce)
+    updates, sizes = (sweep.values(nac) for sweep in learning.EXTRA_RUNS["nac"].sweeps)
+    assert rates == [0.005, 0.0005, 5e-05]
+    assert updates == ["standard", "literal"]
+    assert sizes == [15, 25, 50]
+
+
+def test_value_keys_as_the_metrics_name_them():
+    assert [learning.value_key(v) for v in (0.0005, 15, "literal")] == ["0.0005", "15", "literal"]
+
+
+@pytest.mark.parametrize("agent", ["reinforce", "nac"])
+def test_run_writes_every_file_and_the_figures_redraw_from_them(agent, results):
+    step = learning.run(ConfigFamily(SMOKE), results, agent)
+    report = learning.EXTRA_RUNS[agent]
+    root = results.root
+    for name in ("diverged", "final"):
+        assert (root / "tables" / f"{agent}_{name}.csv").is_file()
+    for sweep in report.sweeps:
+        table = pd.read_csv(root / "tables" / f"{agent}_{sweep.table}.csv")
+        assert (root / "tables" / f"{agent}_{sweep.prefix}_diverged.csv").is_file()
+        assert (root / "data" / f"{agent}_{sweep.prefix}_curves.csv").is_file()
+        # the table's own value reuses the main run: its row equals the main final table's
+        own = getattr(load_config([*SMOKE, f"agent={agent}"]).agent, sweep.field)
+        first = table[table[sweep.field] == own]
+        assert len(first) == 4  # two conditions x two metrics
+        main = step.final.set_index(["condition", "metric"])
+        for row in first.itertuples():
+            assert row.last_mean == pytest.approx(
+                main.loc[(row.condition, row.metric), "last_mean"]
+            )
+    metrics = json.loads((root / "metrics" / f"{agent}.json").read_text())
+    assert metrics == step.metrics
+    assert metrics["n_learners"] == 4 and metrics["n_diverged"] == 0
+    assert ("visual_fraction_saturated_units" in metrics) == report.diagnostic_metrics
+    assert len(step.findings) == 2 * 3  # per condition: return, visual outcome, norms
+    figures = learning.figures(results, agent)
+    expected = {f"{agent}_learning_curves", f"{agent}_paths"}
+    expected |= {f"{agent}_{s.table}" for s in report.sweeps}
+    expected |= {f"{agent}_param_norm"} if report.param_norm_figure else set()
+    assert set(figures) == expected
+
+
+def test_the_learning_step_trains_on_the_simulator_only(results):
+    with pytest.raises(ConfigError, match="drop the task= override"):
+        learning.run(ConfigFamily([*SMOKE, "task=lqr"]), results, "reinforce")
