@@ -65,7 +65,7 @@ STEPS: tuple[Step, ...] = (
         config_sections=("agent", "reward", "task", "rbfn", "profile", "seed", "n_seeds"),
         needs=("03",),
         agent="reinforce",
-        sources=("agents", "surrogate", "tasks"),
+        sources=("steps/learning.py", "agents", "surrogate", "tasks", "metrics/optimum.py"),
     ),
     Step(
         "05",
@@ -73,7 +73,7 @@ STEPS: tuple[Step, ...] = (
         config_sections=("agent", "reward", "task", "rbfn", "profile", "seed", "n_seeds"),
         needs=("03",),
         agent="nac",
-        sources=("agents", "surrogate", "tasks"),
+        sources=("steps/learning.py", "agents", "surrogate", "tasks", "metrics/optimum.py"),
     ),
     Step(
         "06",
@@ -92,8 +92,7 @@ STEPS: tuple[Step, ...] = (
         ),
         needs=("02", "03"),
         sources=(
-            "comparison.py",
-            "transfer.py",
+            "steps/comparison.py",
             "agents",
             "metrics",
             "baselines",
