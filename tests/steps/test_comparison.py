@@ -3,17 +3,22 @@ the tables notebook 06 shows (headline summary, sensitivity grid, verdict lines)
 
 from __future__ import annotations
 
+import io
+
+import matplotlib.pyplot as plt
 import pandas as pd
 import pytest
 
 from pushpath.config import ConfigError, ConfigFamily
 from pushpath.metrics.learned import episodes_before_learned
 from pushpath.metrics.stats import CLAIMS
+from pushpath.plotting import plot_episodes_before_learned
 from pushpath.steps.comparison import (
     comparison_metrics,
     condition_rewards,
     label,
     label_order,
+    labelled,
     run_ppo,
     sensitivity_table,
     summary_table,
@@ -174,3 +179,21 @@ def test_verdict_lines_and_metrics():
         "optimum_nominal_return": {"visual": 3.5},
         "transfer_achieved_r_stepV": {"nac": 1.5, "reinforce": 0.5},
     }
+
+
+def test_the_episodes_figure_is_byte_reproducible_from_its_file(tmp_path):
+    learned = learned_rows({("nac", "visual"): [2, 4, 10, 3], ("ppo", "visual"): [10, 10, 6]})
+    learned = labelled(learned)
+    path = tmp_path / "learned.csv"
+    learned.to_csv(path, index=False)
+
+    def png() -> bytes:
+        fig = plot_episodes_before_learned(
+            pd.read_csv(path), (250.0, 400.0), label_order(learned.label)
+        )
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format="png", metadata={"Software": None})
+        plt.close(fig)
+        return buffer.getvalue()
+
+    assert png() == png()
