@@ -3,7 +3,8 @@
 One module per algorithm (:mod:`.reinforce`, :mod:`.enac`), read top to
 bottom; the Gaussian policies in :mod:`.policies`; batched episodes with a
 generator per learner in :mod:`.rollout`; the learner batch, its tidy log and
-divergence checks in :mod:`.learners`; the Hydra training app in :mod:`.app`.
+divergence checks in :mod:`.learners`; the Hydra training app in :mod:`.app`; the agent
+registry (name -> config schema, policy, trainer) in :mod:`.registry`.
 """
 
 from .enac import NaturalGradient, SingularFisherError, enac_natural_gradient, train_enac

@@ -20,7 +20,7 @@ from ..tasks import return_weights
 from .policies import DTYPE, GaussianPolicy
 
 LOG_COLUMNS = {
-    "agent": "'reinforce' or 'nac'",
+    "agent": "the agent's registered name ('reinforce', 'nac', ...)",
     "condition": "reward condition ('visual', 'visual_haptic')",
     "seed": "the learner's seed (its torch.Generator's)",
     "learner": "index of the learner in its batch",
