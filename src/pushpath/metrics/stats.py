@@ -216,18 +216,13 @@ def claim_rows(
     return rows
 
 
-def comparison_table(
-    results: pd.DataFrame,
-    claims: Sequence[Claim] = CLAIMS,
-    seed: int = 0,
-    n_resamples: int = 9999,
-    alpha: float = ALPHA,
-) -> pd.DataFrame:
-    """:func:`claim_rows` as a table, the verdict rendered as text (:meth:`Verdict.text`).
+def comparison_table(results: pd.DataFrame, claims: Sequence[Claim] = CLAIMS, **options):
+    """:func:`claim_rows` (``options``: its ``seed``, ``n_resamples``, ``alpha``) as a
+    table, the verdict rendered as text (:meth:`Verdict.text`).
 
     Columns: claim, stratum, a, b, the numbers of :func:`compare`, verdict.
     """
-    rows = claim_rows(results, claims, seed, n_resamples, alpha)
+    rows = claim_rows(results, claims, **options)
     return pd.DataFrame([{**row, "verdict": row["verdict"].text()} for row in rows])
 
 
