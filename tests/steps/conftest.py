@@ -1,12 +1,16 @@
-"""Fixtures of the step tests: one tiny density push run shared by the density and RBFN steps."""
+"""Fixtures of the step tests: a tiny density push run (density and RBFN steps) and a
+synthetic RBFN simulator (learning and comparison steps)."""
 
 from __future__ import annotations
 
 import pytest
 
-from pushpath.config import load_config
+from pushpath.config import ConfigFamily, load_config
 from pushpath.results import Results
+from pushpath.surrogate import fit_surrogate
+from pushpath.surrogate.synthetic import PK_REF, synthetic_frame
 
+SMOKE = ["profile=smoke"]
 TINY_GRID = ["profile=smoke", "grid.lengths_mm=[4.0,10.0]", "grid.n_workers=1"]
 """The smoke grid (3 x 3 directions) at two lengths, pushed in this process."""
 
@@ -20,3 +24,22 @@ def density_run(tmp_path_factory):
     root = tmp_path_factory.mktemp("density")
     out = Results(root, root)
     return cfg, out, density.run(cfg, out, progress=False)
+
+
+@pytest.fixture(scope="session")
+def surrogate():
+    """A small RBFN simulator fitted on the synthetic push data (seconds, no physics)."""
+    return fit_surrogate(synthetic_frame(), PK_REF, load_config(SMOKE).rbfn)[0]
+
+
+@pytest.fixture(scope="session")
+def smoke_family():
+    return ConfigFamily(SMOKE)
+
+
+@pytest.fixture
+def results(tmp_path, surrogate):
+    """A results folder whose inputs hold the synthetic simulator (as notebook 03 writes it)."""
+    inputs = tmp_path / "inputs"
+    surrogate.save(inputs / "surrogate")
+    return Results.at(tmp_path / "run", inputs)

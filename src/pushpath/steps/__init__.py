@@ -8,7 +8,9 @@ every figure of the step only from the files ``run`` wrote under ``out.root``.
 - :mod:`.parameters`: notebook 00, the study's parameter tables beside the composed config;
 - :mod:`.evolution`: notebook 01, support models, push-and-roll, the hybrid model, objects;
 - :mod:`.density`: notebook 02, the density push experiment;
-- :mod:`.rbfn`: notebook 03, the RBFN simulator, its baselines and the reward scales.
+- :mod:`.rbfn`: notebook 03, the RBFN simulator, its baselines and the reward scales;
+- :mod:`.learning`: notebooks 04 (REINFORCE) and 05 (NAC), one module parameterised by agent;
+- :mod:`.comparison`: notebook 06, episodes before learned, the claims' tests, transfer.
 
 Import the step module you need (``from pushpath.steps import density``); this package
 imports none of them.

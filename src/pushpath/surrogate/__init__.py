@@ -6,7 +6,7 @@ Its Gymnasium env ``pushpath/SurrogatePush-v0`` is registered by ``import pushpa
 from .env import ENV_ID, SurrogatePushEnv, surrogate_folder
 from .model import APPROXIMATORS, HAPTIC, INPUTS, VISUAL, Surrogate, fit_surrogate
 from .rbfn import RBFN, RBFNHyper, fit_rbfn
-from .simulator import RBFNPushTask, direction, push_params
+from .simulator import RBFNPushTask, push_params, unit_directions
 
 __all__ = [
     "APPROXIMATORS",
@@ -19,7 +19,7 @@ __all__ = [
     "RBFNPushTask",
     "Surrogate",
     "SurrogatePushEnv",
-    "direction",
+    "unit_directions",
     "fit_rbfn",
     "fit_surrogate",
     "push_params",
