@@ -21,8 +21,6 @@ from .schema import (
 )
 from .variants import (
     ConfigFamily,
-    overrides_for_agent,
-    overrides_for_reward,
     variant_overrides,
 )
 
@@ -43,8 +41,6 @@ __all__ = [
     "config_hash",
     "doc_of",
     "load_config",
-    "overrides_for_agent",
-    "overrides_for_reward",
     "param",
     "to_validated",
     "validate",

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
-from .loader import compose_config, load_config
+from .loader import load_config
 from .schema import PushPathConfig
 
 GROUP_ALIASES = {"support": "scene/support", "obj": "scene/object"}
@@ -61,6 +61,14 @@ class ConfigFamily:
         self.cfg: PushPathConfig = load_config(self.overrides)
         self._composed: dict[tuple[str, ...], PushPathConfig] = {self.overrides: self.cfg}
 
+    def _selected(self, group: str) -> str | None:
+        """The option the user's config selected for a group (None: not a named group)."""
+        cfg, group = self.cfg, GROUP_ALIASES.get(group, group)
+        node = {"agent": cfg.agent, "reward": cfg.reward}.get(group)
+        if group.startswith("scene/"):
+            node = getattr(cfg.scene, group.removeprefix("scene/"), None)
+        return getattr(node, "name", None)
+
     def variant_overrides(
         self,
         choices: Mapping[str, str] = {},  # noqa: B006 (read only)
@@ -78,18 +86,10 @@ class ConfigFamily:
     ) -> PushPathConfig:
         """The composed config with group ``choices`` (``agent=``, ``reward=``, ``support=``,
         ``obj=``) and field ``values`` (``{"agent.learning_rate": 5e-4}``) replaced."""
+        if not values and all(self._selected(g) == o for g, o in choices.items()):
+            return self.cfg  # the user's own config: no compose
         key = tuple(self.variant_overrides(choices, values))
         if key not in self._composed:
             self._composed[key] = load_config(key)
         return self._composed[key]
 
-
-def overrides_for_agent(overrides: Sequence[str], agent: str) -> list[str]:
-    """The overrides of one agent's variant (:func:`variant_overrides`; composes once)."""
-    selected = compose_config(list(overrides)).agent.name
-    return variant_overrides(overrides, {"agent": agent}, selected_agent=selected)
-
-
-def overrides_for_reward(overrides: Sequence[str], reward: str) -> list[str]:
-    """The overrides of one reward condition's variant (:func:`variant_overrides`)."""
-    return variant_overrides(overrides, {"reward": reward})

@@ -20,7 +20,7 @@ class Step:
     """Numbers of the steps whose outputs this one reads."""
     agent: str | None = None
     """The agent the notebook trains (``reinforce``/``nac``): it composes
-    ``overrides_for_agent(overrides, agent)`` and so does the fingerprint."""
+    ``variant_overrides(overrides, {"agent": agent})`` and so does the fingerprint."""
     sources: tuple[str, ...] | None = None
     """Modules and subpackages of ``pushpath`` the notebook runs (with their dependencies);
     a change to them reruns the step. None: the whole package. SHARED_SOURCES always count."""
