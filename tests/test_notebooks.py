@@ -75,3 +75,16 @@ def test_parameters_notebook_full_profile_matches_study(tmp_path):
     table = pd.read_csv(tmp_path / "tables" / "parameters.csv")
     assert table.matches.all(), table[~table.matches]
     assert len(table) == 27
+
+
+def test_figures_redraw_from_the_data_byte_for_byte(smoke_results, tmp_path):
+    """``pushpath figures`` in this process draws what the notebooks' kernels drew: the
+    figures are a reproducible function of the data files (seeded jitter, no timestamps)."""
+    from pushpath.figures import redraw
+
+    results, _ = smoke_results
+    written = redraw(results, tmp_path, log=lambda _: None)
+    drawn = {p.stem for p in (results / "figures").glob("*.png")}
+    assert set(written) == drawn
+    for name, path in written.items():
+        assert path.read_bytes() == (results / "figures" / f"{name}.png").read_bytes(), name

@@ -52,6 +52,28 @@ def _check(args: argparse.Namespace) -> int:
     return 1 if drifts else 0
 
 
+def _figures(args: argparse.Namespace) -> int:
+    import time
+    from pathlib import Path
+
+    from .figures import redraw
+    from .runs import COMMITTED_RESULTS, RUNS_DIR
+
+    source = Path(args.results or COMMITTED_RESULTS)
+    target = Path(args.out or RUNS_DIR / "figures")
+    start = time.perf_counter()
+    try:
+        written = redraw(source, target, only=args.only)
+    except (FileNotFoundError, KeyError, ValueError) as error:
+        print(f"pushpath figures: {error}", file=sys.stderr)
+        return 2
+    print(
+        f"pushpath figures: {len(written)} figures from {source} in "
+        f"{time.perf_counter() - start:.1f} s -> {target / 'figures'}"
+    )
+    return 0
+
+
 def _config(args: argparse.Namespace) -> int:
     from omegaconf import OmegaConf
 
@@ -130,6 +152,16 @@ def build_parser() -> argparse.ArgumentParser:
         help="Hydra overrides and flags, e.g. -m agent=reinforce,nac",
     )
     train.set_defaults(func=_train)
+
+    figures = sub.add_parser(
+        "figures", help="redraw every figure from the data files behind it (no recomputing)"
+    )
+    figures.add_argument("--only", metavar="NN", help="only step NN's figures")
+    figures.add_argument("--results", metavar="DIR", help="read from DIR (default: results/)")
+    figures.add_argument(
+        "--out", metavar="DIR", help="write DIR/figures/*.png (default: runs/figures/)"
+    )
+    figures.set_defaults(func=_figures)
 
     config = sub.add_parser("config", help="print the composed, validated config")
     config.add_argument("overrides", nargs="*", help="Hydra overrides")

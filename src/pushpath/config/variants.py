@@ -92,4 +92,3 @@ class ConfigFamily:
         if key not in self._composed:
             self._composed[key] = load_config(key)
         return self._composed[key]
-

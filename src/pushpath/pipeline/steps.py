@@ -24,6 +24,9 @@ class Step:
     sources: tuple[str, ...] | None = None
     """Modules and subpackages of ``pushpath`` the notebook runs (with their dependencies);
     a change to them reruns the step. None: the whole package. SHARED_SOURCES always count."""
+    module: str | None = None
+    """The step module under ``pushpath.steps`` (``run`` and ``figures``); None for steps
+    outside the package (tests)."""
 
     @property
     def name(self) -> str:
@@ -39,18 +42,21 @@ STEPS: tuple[Step, ...] = (
         "00_parameters.ipynb",
         config_sections=("agent", "reward", "grid", "profile"),
         sources=("steps/__init__.py", "steps/parameters.py"),
+        module="parameters",
     ),
     Step(
         "01",
         "01_model_evolution.ipynb",
         config_sections=("scene", "sensors", "evolution"),
         sources=("steps/__init__.py", "steps/evolution.py", "scene"),
+        module="evolution",
     ),
     Step(
         "02",
         "02_density_push.ipynb",
         config_sections=("scene", "sensors", "grid"),
         sources=("steps/__init__.py", "steps/density.py", "scene", "density"),
+        module="density",
     ),
     Step(
         "03",
@@ -64,6 +70,7 @@ STEPS: tuple[Step, ...] = (
             "surrogate",
             "tasks",
         ),
+        module="rbfn",
     ),
     Step(
         "04",
@@ -71,7 +78,15 @@ STEPS: tuple[Step, ...] = (
         config_sections=("agent", "reward", "task", "rbfn", "profile", "seed", "n_seeds"),
         needs=("03",),
         agent="reinforce",
-        sources=("steps/learning.py", "agents", "surrogate", "tasks", "metrics/optimum.py"),
+        sources=(
+            "steps/__init__.py",
+            "steps/learning.py",
+            "agents",
+            "surrogate",
+            "tasks",
+            "metrics",
+        ),
+        module="learning",
     ),
     Step(
         "05",
@@ -79,7 +94,15 @@ STEPS: tuple[Step, ...] = (
         config_sections=("agent", "reward", "task", "rbfn", "profile", "seed", "n_seeds"),
         needs=("03",),
         agent="nac",
-        sources=("steps/learning.py", "agents", "surrogate", "tasks", "metrics/optimum.py"),
+        sources=(
+            "steps/__init__.py",
+            "steps/learning.py",
+            "agents",
+            "surrogate",
+            "tasks",
+            "metrics",
+        ),
+        module="learning",
     ),
     Step(
         "06",
@@ -98,6 +121,7 @@ STEPS: tuple[Step, ...] = (
         ),
         needs=("02", "03"),
         sources=(
+            "steps/__init__.py",
             "steps/comparison.py",
             "agents",
             "metrics",
@@ -107,6 +131,7 @@ STEPS: tuple[Step, ...] = (
             "scene",
             "density",
         ),
+        module="comparison",
     ),
 )
 
