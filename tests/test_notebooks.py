@@ -88,3 +88,23 @@ def test_figures_redraw_from_the_data_byte_for_byte(smoke_results, tmp_path):
     assert set(written) == drawn
     for name, path in written.items():
         assert path.read_bytes() == (results / "figures" / f"{name}.png").read_bytes(), name
+
+
+def test_no_table_cell_holds_a_newline(smoke_results):
+    results, _ = smoke_results
+    for path in [*results.glob("tables/*.csv"), *results.glob("data/*.csv")]:
+        frame = pd.read_csv(path)
+        text = frame.select_dtypes(include="object")
+        assert not text.apply(lambda col: col.astype(str).str.contains("\n")).any().any(), path
+
+
+def test_the_comparison_writes_the_push_animation(smoke_results):
+    from PIL import Image
+
+    from pushpath.config import load_config
+
+    results, _ = smoke_results
+    cfg = load_config(["profile=smoke"]).animation
+    with Image.open(results / "figures" / "push_animation.gif") as gif:
+        assert gif.n_frames == cfg.frames
+        assert gif.size == (2 * cfg.width_px, cfg.height_px)  # learned path | straight push

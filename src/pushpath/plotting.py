@@ -143,6 +143,7 @@ def plot_episodes_before_learned(
     ax.legend(
         unique.values(), unique.keys(), fontsize=8, loc="center left", bbox_to_anchor=(0.0, 0.62)
     )
+    ax.set_xticks(range(len(order)), [name.replace(" ", "\n", 1) for name in order])
     ax.set_xlabel("")
     ax.set_ylabel("episodes before learned")
     return fig

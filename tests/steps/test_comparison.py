@@ -148,12 +148,12 @@ def test_sensitivity_table_gives_each_grid_point_its_verdict_label():
 
 
 def test_labels_and_their_order():
-    assert label("nac", "visual_haptic") == "NAC\nvisual-haptic"
-    assert label("ppo", "visual") == "PPO\nvisual"
-    assert label_order(["PPO\nvisual", "NAC\nvisual", "REINFORCE\nvisual-haptic"]) == [
-        "REINFORCE\nvisual-haptic",
-        "NAC\nvisual",
-        "PPO\nvisual",
+    assert label("nac", "visual_haptic") == "NAC visual-haptic"
+    assert label("ppo", "visual") == "PPO visual"
+    assert label_order(["PPO visual", "NAC visual", "REINFORCE visual-haptic"]) == [
+        "REINFORCE visual-haptic",
+        "NAC visual",
+        "PPO visual",
     ]
 
 

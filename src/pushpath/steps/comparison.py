@@ -14,10 +14,10 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import matplotlib.pyplot as plt
 import pandas as pd
-import seaborn as sns
 
 from .. import plotting
 from ..agents import Learners, TrainingResult
@@ -33,9 +33,10 @@ from ..metrics.learned import (
 )
 from ..metrics.optimum import Optimum, cem_optimum, single_thread
 from ..metrics.stats import CLAIMS, Claim, claim_rows, comparison_table
-from ..metrics.transfer import transfer_table
+from ..metrics.transfer import best_straight_push, learned_directions, transfer_table
 from ..results import Results
 from ..scene import PushScene
+from ..scene.animation import record_path, side_by_side, write_gif
 from ..study import EPISODES_BEFORE_LEARNED_RANGE
 from ..surrogate import RBFNPushTask, Surrogate
 
@@ -55,9 +56,10 @@ TRANSFER_MEANS = [
 
 
 def label(agent: str, condition: str) -> str:
-    """How figures name a condition: ``'NAC\\nvisual-haptic'`` (the registry's label)."""
+    """How tables and figures name a condition: ``'NAC visual-haptic'`` (the registry's
+    label; one line, so CSV cells hold no newline)."""
     name = "PPO" if agent == BASELINE else (agent_spec(agent).label or agent)
-    return f"{name}\n{condition.replace('_', '-')}"
+    return f"{name} {condition.replace('_', '-')}"
 
 
 def labelled(table: pd.DataFrame) -> pd.DataFrame:
@@ -237,6 +239,46 @@ def transfer(cfg: PushPathConfig, comparison: Comparison, frame: pd.DataFrame) -
     return labelled(pd.concat(tables, ignore_index=True))
 
 
+ANIMATION = "push_animation"
+"""``figures/push_animation.gif``: the best transferred learned path beside the best
+straight push of the grid, in the physics scene."""
+
+
+def animate(
+    cfg: PushPathConfig,
+    comparison: Comparison,
+    transferred: pd.DataFrame,
+    frame: pd.DataFrame,
+    out: Results,
+) -> Path:
+    """Render the learned path that achieved the most in physics and the grid's best
+    straight push from the animation camera, side by side (:mod:`pushpath.scene.animation`)."""
+    best = transferred.loc[transferred.achieved_r_stepV.idxmax()]
+    result, task = comparison.results[best.agent], comparison.tasks[best.agent]
+    directions, _ = learned_directions(task, result.policy, result.params[[int(best.learner)]])
+    straight = best_straight_push(frame, task.desired.numpy())
+    with PushScene(cfg.scene, cfg.sensors) as scene:
+        clips = [
+            record_path(
+                scene,
+                [tuple(d) for d in directions[0]],
+                task.step_mm,
+                cfg.animation,
+                f"{best.label} (seed {int(best.seed)})",
+            ),
+            record_path(
+                scene,
+                [(straight["theta_deg"], straight["alpha_deg"])],
+                straight["length_mm"],
+                cfg.animation,
+                f"straight push ({straight['theta_deg']:g}, {straight['alpha_deg']:g}) deg",
+            ),
+        ]
+    return write_gif(
+        side_by_side(clips, cfg.animation), out.root / "figures" / f"{ANIMATION}.gif", cfg.animation
+    )
+
+
 def verdict_lines(tests: pd.DataFrame, transferred: pd.DataFrame) -> list[str]:
     """The verdicts in words: per claim, each stratum's and the pooled; and the physics gain
     of the learned paths over the best straight push (deg)."""
@@ -325,6 +367,7 @@ def run(
     out.table(sensitivity, "comparison_sensitivity")
     transferred = transfer(cfg, comparison, frame)
     out.table(transferred, "comparison_transfer")
+    animate(cfg, comparison, transferred, frame, out)
     values = comparison_metrics(summary, optima, transferred)
     out.metrics(values, "comparison")
     return ComparisonStep(
@@ -380,18 +423,28 @@ def figures(out: Results) -> dict[str, plt.Figure]:
 
 def plot_transfer(transferred: pd.DataFrame) -> plt.Figure:
     """Achieved (pybullet) against predicted (RBFN) r_stepV per learned path, the diagonal,
-    and the best straight push of the grid."""
-    fig, ax = plt.subplots(figsize=(5.5, 4.5), layout="constrained")
-    sns.scatterplot(
-        data=transferred, x="predicted_r_stepV", y="achieved_r_stepV", hue="label", ax=ax
-    )
+    and the best straight push of the grid. Conditions of one agent often learn the same
+    path: colour is the agent, the marker the condition, and the points are open so that
+    one does not hide the other."""
+    fig, ax = plt.subplots(figsize=(6.0, 4.5), layout="constrained")
+    for (agent, condition), part in transferred.groupby(["agent", "condition"], sort=False):
+        ax.scatter(
+            part.predicted_r_stepV,
+            part.achieved_r_stepV,
+            s=70 if condition == "visual" else 28,
+            marker="o" if condition == "visual" else "D",
+            facecolors="none",
+            edgecolors=f"C{sorted(set(transferred.agent)).index(agent)}",
+            linewidths=1.3,
+            label=label(agent, condition),
+        )
     low = min(transferred.predicted_r_stepV.min(), transferred.achieved_r_stepV.min())
     high = max(
         transferred.predicted_r_stepV.max(),
         transferred.achieved_r_stepV.max(),
         transferred.straight_r_stepV.max(),
     )
-    ax.plot([low, high], [low, high], color="grey", lw=0.8)
+    ax.plot([low, high], [low, high], color="grey", lw=0.8, label="y = x (achieved = predicted)")
     ax.axhline(
         transferred.straight_r_stepV.iloc[0],
         color="goldenrod",
