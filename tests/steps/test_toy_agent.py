@@ -79,7 +79,7 @@ def test_the_comparison_trains_and_tests_the_toy_agent(toy, surrogate):
     claim = Claim("NAC faster than the toy", "agent", "nac", "toy", "condition")
     tests = comparison_table(learned, claims=[claim])
     assert list(tests.stratum) == ["condition=visual", "condition=visual_haptic", "all"]
-    assert comparison.label("toy", "visual") == "Toy\nvisual"
+    assert comparison.label("toy", "visual") == "Toy visual"
 
 
 def test_the_learning_step_runs_the_toy_agent(toy, results):

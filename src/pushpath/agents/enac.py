@@ -42,10 +42,10 @@ import torch
 from tqdm.auto import tqdm
 
 from ..tasks import BatchedTask
-from .learners import EpisodeLog, Learners, TrainingResult, check_divergence
-from .policies import DTYPE, GaussianPolicy, RBFGaussianPolicy
-from .reinforce import check_dimensions
-from .rollout import EpisodeNoise, rollout
+from .learners import Learners, TrainingResult, check_divergence
+from .policies import GaussianPolicy, RBFGaussianPolicy
+from .rollout import rollout
+from .start import TrainingStart
 
 
 class SingularFisherError(ArithmeticError):
@@ -164,16 +164,9 @@ def train_enac(
     which starts at ``W = 0``. Raises :class:`DivergenceError` naming seed and
     episode, :class:`SingularFisherError` if a solve is not positive definite.
     """
-    check_dimensions(task, cfg)
-    policy = policy or enac_policy(task, cfg)
-    generators = learners.generators()
-    if initial_params is None:
-        initial_params = torch.stack([policy.initial_params(g) for g in generators])
-    params = initial_params.clone().to(DTYPE)
-    noise = EpisodeNoise(generators, task)
-    n, k = len(learners), learners.reward_weights
-    nominal_start = task.reset(torch.zeros(n, task.state_dim, dtype=DTYPE)).unsqueeze(1)
-    log = EpisodeLog(n, cfg.max_episodes, task.action_dim)
+    start = TrainingStart.of(task, cfg, learners, policy, enac_policy, initial_params)
+    policy, initial_params, params = start.policy, start.initial_params, start.params
+    noise, k, nominal_start, log = start.noise, start.reward_weights, start.nominal_start, start.log
 
     done, update = 0, 0
     with tqdm(total=cfg.max_episodes, desc="eNAC", disable=not progress) as bar:

@@ -28,9 +28,10 @@ import torch
 from tqdm.auto import tqdm
 
 from ..tasks import BatchedTask
-from .learners import EpisodeLog, Learners, TrainingResult, check_divergence
+from .learners import Learners, TrainingResult, check_divergence
 from .policies import DTYPE, GaussianPolicy, MLPGaussianPolicy
-from .rollout import EpisodeNoise, rollout
+from .rollout import rollout
+from .start import TrainingStart
 
 
 def reinforce_policy(task: BatchedTask, cfg) -> MLPGaussianPolicy:
@@ -53,18 +54,6 @@ def reinforce_gradient(
     return (returns - baseline.unsqueeze(1)).unsqueeze(-1) * eligibility
 
 
-def check_dimensions(task: BatchedTask, cfg) -> None:
-    """The agent's table must describe the task it trains on."""
-    pairs = {
-        "state_dim": task.state_dim,
-        "action_dim": task.action_dim,
-        "horizon": task.horizon,
-    }
-    for key, value in pairs.items():
-        if getattr(cfg, key) != value:
-            raise ValueError(f"agent.{key}={getattr(cfg, key)} but the task has {key}={value}")
-
-
 def train_reinforce(
     task: BatchedTask,
     cfg,
@@ -81,17 +70,10 @@ def train_reinforce(
     own draw (:meth:`GaussianPolicy.initial_params` from its generator, before
     any episode noise). Raises :class:`DivergenceError` naming seed and episode.
     """
-    check_dimensions(task, cfg)
-    policy = policy or reinforce_policy(task, cfg)
-    generators = learners.generators()
-    if initial_params is None:
-        initial_params = torch.stack([policy.initial_params(g) for g in generators])
-    params = initial_params.clone().to(DTYPE)
-    noise = EpisodeNoise(generators, task)
-    n, k = len(learners), learners.reward_weights
-    nominal_start = task.reset(torch.zeros(n, task.state_dim, dtype=DTYPE)).unsqueeze(1)
-    log = EpisodeLog(n, cfg.max_episodes, task.action_dim)
-    baseline = torch.zeros(n, dtype=DTYPE)
+    start = TrainingStart.of(task, cfg, learners, policy, reinforce_policy, initial_params)
+    policy, initial_params, params = start.policy, start.initial_params, start.params
+    noise, k, nominal_start, log = start.noise, start.reward_weights, start.nominal_start, start.log
+    baseline = torch.zeros(len(learners), dtype=DTYPE)
 
     for j in tqdm(range(1, cfg.max_episodes + 1), desc="REINFORCE", disable=not progress):
         initial_noise, action_noise = noise.next(1)

@@ -36,6 +36,27 @@ class Step:
 SHARED_SOURCES = ("__init__.py", "config", "files.py", "results.py", "plotting.py", "study.py")
 """Parts of ``pushpath`` every step depends on."""
 
+
+def _learning_step(number: str, agent: str) -> Step:
+    """Steps 04 and 05: one agent trained on the RBFN simulator (``steps/learning.py``)."""
+    return Step(
+        number,
+        f"{number}_{agent}.ipynb",
+        config_sections=("agent", "reward", "task", "rbfn", "profile", "seed", "n_seeds"),
+        needs=("03",),
+        agent=agent,
+        sources=(
+            "steps/__init__.py",
+            "steps/learning.py",
+            "agents",
+            "surrogate",
+            "tasks",
+            "metrics",
+        ),
+        module="learning",
+    )
+
+
 STEPS: tuple[Step, ...] = (
     Step(
         "00",
@@ -72,38 +93,7 @@ STEPS: tuple[Step, ...] = (
         ),
         module="rbfn",
     ),
-    Step(
-        "04",
-        "04_reinforce.ipynb",
-        config_sections=("agent", "reward", "task", "rbfn", "profile", "seed", "n_seeds"),
-        needs=("03",),
-        agent="reinforce",
-        sources=(
-            "steps/__init__.py",
-            "steps/learning.py",
-            "agents",
-            "surrogate",
-            "tasks",
-            "metrics",
-        ),
-        module="learning",
-    ),
-    Step(
-        "05",
-        "05_nac.ipynb",
-        config_sections=("agent", "reward", "task", "rbfn", "profile", "seed", "n_seeds"),
-        needs=("03",),
-        agent="nac",
-        sources=(
-            "steps/__init__.py",
-            "steps/learning.py",
-            "agents",
-            "surrogate",
-            "tasks",
-            "metrics",
-        ),
-        module="learning",
-    ),
+    *(_learning_step(number, agent) for number, agent in (("04", "reinforce"), ("05", "nac"))),
     Step(
         "06",
         "06_comparison.ipynb",
@@ -115,6 +105,7 @@ STEPS: tuple[Step, ...] = (
             "agent",
             "metrics",
             "ppo",
+            "animation",
             "profile",
             "seed",
             "n_seeds",

@@ -1,7 +1,8 @@
 """Push paths as an animation: frames from an outside camera, written as a GIF.
 
 A push runs exactly as :meth:`PushScene.push_path` runs it (the scene's ``step(n)`` is
-taken one step at a time, which gives the same physics); every few steps the
+taken one step at a time, :func:`~pushpath.scene.evolution.recording_steps`, which gives
+the same physics); every few steps the
 scene is rendered with pybullet's TinyRenderer from the :class:`AnimationConfig`
 camera. Panels of several pushes are laid side by side with a caption each, and
 written as a looping GIF with Pillow (no timestamps: the same pushes give the same
@@ -12,8 +13,7 @@ from __future__ import annotations
 
 import io
 import math
-from collections.abc import Callable, Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -23,6 +23,7 @@ import pybullet as p
 
 from ..config.animation import AnimationConfig
 from ..files import write_bytes_atomic
+from .evolution import recording_steps
 from .world import PushScene
 
 
@@ -69,28 +70,6 @@ class AnimationCamera:
         return np.ascontiguousarray(np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4)[:, :, :3])
 
 
-@contextmanager
-def every_n_steps(scene: PushScene, n: int, callback: Callable[[], None]) -> Iterator[None]:
-    """Within the block, ``scene.step(k)`` runs k single steps and calls ``callback`` after
-    every ``n``-th step (counted across calls)."""
-    original = scene.step
-    count = 0
-
-    def step(k: int = 1) -> None:
-        nonlocal count
-        for _ in range(k):
-            original(1)
-            count += 1
-            if count % n == 0:
-                callback()
-
-    scene.step = step  # an instance attribute shadows the method until deleted
-    try:
-        yield
-    finally:
-        del scene.step
-
-
 def _steps_of_path(scene: PushScene, directions_deg: Sequence[tuple[float, float]], step_mm):
     """Simulation steps a path takes (the moves at the push speed, then the settling)."""
     physics = scene.cfg.physics
@@ -111,7 +90,12 @@ def record_path(
     scene.reset()
     frames = [camera.render()]
     every = max(1, _steps_of_path(scene, directions_deg, step_mm) // (cfg.frames - 1))
-    with every_n_steps(scene, every, lambda: frames.append(camera.render())):
+
+    def record(_, step: int) -> None:
+        if step % every == 0:
+            frames.append(camera.render())
+
+    with recording_steps(scene, record):  # single steps: the same physics as push_path's
         result = scene.push_path(directions_deg, step_mm)
     frames = frames[: cfg.frames]
     return Clip(caption, frames, float(result.true_rotvec_deg[2]))
