@@ -41,6 +41,7 @@ def redraw(results_dir: Path, out_dir: Path, only: str | None = None, log=print)
             raise KeyError(f"step {step.number} ({step.name}) draws no figures")
         start = time.perf_counter()
         with matplotlib.rc_context():  # a step's theme (seaborn) does not leak into the next
+            matplotlib.rcdefaults()  # each step from matplotlib's defaults, as a fresh kernel
             for name, fig in _draw(step, source).items():
                 written[name] = target.figure(fig, name)
                 plt.close(fig)
