@@ -38,3 +38,28 @@ def test_option_lists_hide_the_internal_schemas():
         compose_config(["profile=bogus"])
     message = str(error.value)
     assert "options for profile= are full, smoke" in message and "schema" not in message
+
+
+def test_train_names_the_refit_for_a_damaged_simulator_in_one_line(tmp_path):
+    from pushpath.config import load_config
+    from pushpath.surrogate import fit_surrogate
+    from pushpath.surrogate.synthetic import PK_REF, synthetic_frame
+
+    simulator = tmp_path / "surrogate"
+    fit_surrogate(synthetic_frame(), PK_REF, load_config(["profile=smoke"]).rbfn)[0].save(simulator)
+    weights = simulator / "rbfn.pt"
+    weights.write_bytes(weights.read_bytes()[:1000])  # truncated
+    run_dir = tmp_path / "run"
+    with pytest.raises(SystemExit) as stop:
+        main(
+            [
+                "train",
+                "profile=smoke",
+                f"task.surrogate_dir={simulator}",
+                f"hydra.run.dir={run_dir}",
+            ]
+        )
+    message = str(stop.value.code)
+    assert message.startswith("pushpath train: ") and "\n" not in message
+    assert "pushpath reproduce --only 03 --force" in message and "weights_only" not in message
+    assert not run_dir.exists()  # no empty run folder left behind

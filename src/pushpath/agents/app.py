@@ -37,7 +37,7 @@ from ..config.store import register
 from ..files import write_csv_atomic, write_json_atomic, write_text_atomic
 from ..tasks import BatchedTask
 from ..tasks.lqr import LinearQuadraticTask
-from .learners import Learners, TrainingResult, save_log
+from .learners import DivergenceError, Learners, TrainingResult, save_log
 from .registry import agent_spec
 
 LOG_NAME = "learning_log.csv"
@@ -135,7 +135,16 @@ def _job_overrides() -> list[str]:
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    path = run(cfg)
+    try:
+        path = run(cfg)
+    except (ConfigError, FileNotFoundError, ValueError, DivergenceError) as error:
+        # a damaged simulator, a missing one, a diverging learner: one line, no traceback,
+        # and no run folder left behind with nothing in it
+        if HydraConfig.initialized():
+            folder = Path(HydraConfig.get().runtime.output_dir)
+            if folder.is_dir() and not any(folder.iterdir()):
+                folder.rmdir()
+        raise SystemExit(f"pushpath train: {error}") from None
     print(f"pushpath train: wrote {path}")
 
 
