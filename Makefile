@@ -32,7 +32,7 @@ $(STAMP): environment.lock pyproject.toml
 # No OVERRIDES (and no RUN): the canonical run, which writes results/ and then compares it
 # with the committed record. With OVERRIDES: a run folder under runs/, results/ untouched.
 reproduce: $(STAMP)
-	$(BIN)/pushpath reproduce $(if $(FORCE),--force) $(if $(RUN),--run $(RUN)) $(OVERRIDES)
+	$(BIN)/pushpath reproduce $(if $(filter 1 yes true,$(FORCE)),--force) $(if $(RUN),--run $(RUN)) $(OVERRIDES)
 
 # pytest exits 5 when it collected no test: make fails on any non-zero exit, so that fails too.
 test: $(STAMP)

@@ -23,14 +23,14 @@ defaults:
 seed: 0
 n_seeds: 30  # DESIGN.md: many seeds, 30 by default
 
-# Training runs (pushpath train): each run its own timestamped folder under the repo's runs/
+# Training runs (pushpath train): each run its own folder (time and process id) under runs/
 # (ignored by git), whatever the current directory. Hydra writes no .hydra/ provenance at
 # the start (a failed run would leave it beside nothing); the app writes config.yaml,
 # overrides.yaml and run.json only with a finished log.
 hydra:
   output_subdir: null
   run:
-    dir: ${repo_root:}/runs/train/${agent.name}_${reward.name}/${now:%Y-%m-%d_%H-%M-%S}
+    dir: ${repo_root:}/runs/train/${agent.name}_${reward.name}/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
   sweep:
-    dir: ${repo_root:}/runs/train/sweep/${now:%Y-%m-%d_%H-%M-%S}
+    dir: ${repo_root:}/runs/train/sweep/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
     subdir: ${agent.name}_${reward.name}

@@ -28,6 +28,12 @@ def test_train_rejects_a_bad_override_in_one_line(capsys, overrides, named):
     assert err.startswith("pushpath train: ") and named in err and "\n" not in err
 
 
+def test_a_syntax_error_is_one_line(capsys):
+    assert main(["train", "seed=[1"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "cannot parse the overrides" in err and "\n" not in err
+
+
 def test_train_jobs_expand_sweeps_and_skip_hydra_flags():
     jobs = train_jobs(["-m", "agent=reinforce,nac", "reward=visual", "hydra/launcher=joblib"])
     assert jobs == [["agent=reinforce", "reward=visual"], ["agent=nac", "reward=visual"]]

@@ -31,8 +31,18 @@ def test_open_run_states_its_overrides_and_refuses_another_run(isolated_run_fold
     assert runs.open_run(["agent.sigma=0.3"], name="mine") == folder  # same run: reused
     with pytest.raises(ValueError, match="pick another name"):
         runs.open_run(["agent.sigma=0.5"], name="mine")
-    with pytest.raises(ValueError, match="letters, digits"):
-        runs.open_run([], name="../escape")
+    for bad in ("../escape", "..", ".", "train", "figures", ""):
+        with pytest.raises(ValueError, match="run name|not directly inside"):
+            runs.open_run([], name=bad or "a/b")
+
+
+def test_the_doc_examples_hold():
+    import doctest
+
+    import pushpath.config.variants as variants
+
+    for module in (runs, variants):
+        assert doctest.testmod(module).failed == 0, module.__name__
 
 
 def test_a_notebook_run_by_hand_writes_its_own_folder_and_reads_the_record():
@@ -93,10 +103,12 @@ def test_failure_and_interrupt_leave_no_staging_and_stale_staging_is_removed(rec
     project, committed = record
     stale = committed / ".staging" / "00-999999999"
     stale.mkdir(parents=True)
-    live = committed / ".staging" / f"00-{os.getpid()}-other"  # not a pid: removed too
+    other = committed / ".staging" / f"00-{os.getpid()}-other"  # not a pid: removed too
+    other.mkdir()
+    live = committed / ".staging" / f"01-{os.getppid()}"  # a live process's run: kept
     live.mkdir()
 
-    def interrupted(step, overrides, notebooks_dir, staging, results_dir):
+    def interrupted(step, overrides, notebooks_dir, staging, results_dir, failed_dir):
         (staging / "tables").mkdir(parents=True)
         (staging / "tables" / "half.csv").write_text("x\n")
         raise KeyboardInterrupt
@@ -104,9 +116,16 @@ def test_failure_and_interrupt_leave_no_staging_and_stale_staging_is_removed(rec
     monkeypatch.setattr(runner, "_execute", interrupted)
     with pytest.raises(KeyboardInterrupt):
         reproduce([], **project)
-    assert not stale.exists() and not live.exists()
-    assert not any((committed / ".staging").iterdir())
+    assert not stale.exists() and not other.exists()
+    assert live.exists()
+    assert sorted((committed / ".staging").iterdir()) == [live]
     assert not (committed / "tables" / "half.csv").exists()
+
+
+def test_overrides_never_write_the_record_even_when_asked(record):
+    project, committed = record
+    with pytest.raises(PipelineError, match="only the canonical run"):
+        reproduce(["agent.sigma=0.3"], results_dir=committed, **project)
 
 
 def test_a_failed_notebook_is_kept_outside_the_results(tmp_path, record):

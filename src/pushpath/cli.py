@@ -8,6 +8,13 @@ import sys
 from .config import ConfigError, compose_config, to_validated
 
 MAX_DRIFTS_SHOWN = 20
+HYDRA_OWN_FLAGS = {
+    *("--help", "-h", "--hydra-help", "--cfg", "-c", "--info", "--resolve", "--package", "-p"),
+    *("--config-name", "-cn", "--config-path", "-cp", "--config-dir", "-cd"),
+    *("--experimental-rerun", "--shell-completion", "-sc"),
+}
+"""Hydra flags that print instead of running, take a value, or pick another config: with
+them, Hydra checks the command line itself."""
 
 
 def _reproduce(args: argparse.Namespace) -> int:
@@ -103,14 +110,15 @@ def train_jobs(overrides: list[str]) -> list[list[str]]:
     try:
         parsed = OverridesParser.create().parse_overrides(strings)
     except Exception as error:  # Hydra's OverrideParseException and its grammar errors
-        raise ConfigError(f"cannot parse the overrides {strings}: {error}") from None
+        first = str(error).strip().splitlines()[0]
+        raise ConfigError(f"cannot parse the overrides {strings}: {first}") from None
     return [list(job) for batch in BasicSweeper.split_arguments(parsed, None) for job in batch]
 
 
 def _train(args: argparse.Namespace) -> int:
     from .agents import app
 
-    if not {"--help", "-h", "--hydra-help", "--cfg", "-c", "--info"} & set(args.overrides):
+    if not HYDRA_OWN_FLAGS & set(args.overrides):
         try:
             for job in train_jobs(args.overrides):
                 to_validated(compose_config(job))  # every job, before any trains

@@ -26,15 +26,17 @@ RUNS_DIR = REPO_ROOT / "runs"
 LOCAL_CACHE = REPO_ROOT / ".cache" / "pipeline"
 """This machine's skip cache for the canonical run (ignored by git)."""
 RUN_FILE = "run.json"
+RESERVED = ("train", "figures")
+"""Folders of runs/ that ``pushpath train`` and ``pushpath figures`` write."""
 
 
 def run_name(overrides: Sequence[str], prefix: str = "") -> str:
     """A readable, stable folder name for a run under ``overrides``.
 
     >>> run_name(["profile=smoke"])
-    'profile-smoke-4b3e5a'
+    'profile-smoke-2a4981'
     >>> run_name([], prefix="manual")
-    'manual-defaults-4f53cd'
+    'manual-defaults-e3b0c4'
     """
     text = " ".join(overrides)
     slug = re.sub(r"[^A-Za-z0-9.]+", "-", text).strip("-")[:60] or "defaults"
@@ -53,9 +55,16 @@ def _git_commit() -> str:
 
 def open_run(overrides: Sequence[str], name: str | None = None, prefix: str = "") -> Path:
     """Create (or reuse) ``runs/<name>/`` and write its ``run.json`` (overrides, commit, time)."""
-    if name is not None and not re.fullmatch(r"[A-Za-z0-9._=-]+", name):
-        raise ValueError(f"run name {name!r}: use letters, digits and . _ = - only")
+    if name is not None and (
+        not re.fullmatch(r"[A-Za-z0-9._=-]+", name) or set(name) == {"."} or name in RESERVED
+    ):
+        raise ValueError(
+            f"run name {name!r}: use letters, digits and . _ = - (not only dots), and not "
+            f"{' or '.join(sorted(RESERVED))}"
+        )
     folder = RUNS_DIR / (name or run_name(overrides, prefix))
+    if folder.resolve().parent != RUNS_DIR.resolve():
+        raise ValueError(f"run folder {folder} is not directly inside {RUNS_DIR}")
     folder.mkdir(parents=True, exist_ok=True)
     record = folder / RUN_FILE
     previous = json.loads(record.read_text()) if record.is_file() else {}

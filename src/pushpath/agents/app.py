@@ -35,6 +35,7 @@ from omegaconf import DictConfig, OmegaConf
 from ..config import CONF_DIR, REPO_ROOT, ConfigError, PushPathConfig, config_hash, to_validated
 from ..config.store import register
 from ..files import write_csv_atomic, write_json_atomic, write_text_atomic
+from ..surrogate.model import SurrogateFileError
 from ..tasks import BatchedTask
 from ..tasks.lqr import LinearQuadraticTask
 from .learners import DivergenceError, Learners, TrainingResult, save_log
@@ -137,13 +138,14 @@ def _job_overrides() -> list[str]:
 def main(cfg: DictConfig) -> None:
     try:
         path = run(cfg)
-    except (ConfigError, FileNotFoundError, ValueError, DivergenceError) as error:
+    except (ConfigError, FileNotFoundError, SurrogateFileError, DivergenceError) as error:
         # a damaged simulator, a missing one, a diverging learner: one line, no traceback,
         # and no run folder left behind with nothing in it
         if HydraConfig.initialized():
             folder = Path(HydraConfig.get().runtime.output_dir)
-            if folder.is_dir() and not any(folder.iterdir()):
-                folder.rmdir()
+            for empty in (folder, folder.parent):  # the run's folder, then its agent_reward one
+                if empty.is_dir() and not any(empty.iterdir()):
+                    empty.rmdir()
         raise SystemExit(f"pushpath train: {error}") from None
     print(f"pushpath train: wrote {path}")
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 from hydra.core.config_store import ConfigStore
 from omegaconf import OmegaConf
 
@@ -12,10 +14,12 @@ ROOT_SCHEMA = "pushpath_schema"
 
 def register() -> None:
     """Store the root schema and every group's schema (idempotent); register the
-    ``${repo_root:}`` resolver (the repo's folder, whatever the current directory)."""
+    ``${repo_root:}`` (the repo's folder, whatever the current directory) and ``${pid:}``
+    resolvers."""
     from .loader import REPO_ROOT
 
     OmegaConf.register_new_resolver("repo_root", lambda: str(REPO_ROOT), replace=True)
+    OmegaConf.register_new_resolver("pid", os.getpid, replace=True)
     store = ConfigStore.instance()
     store.store(name=ROOT_SCHEMA, node=PushPathConfig)
     for group, name, node in GROUP_SCHEMAS:

@@ -123,7 +123,12 @@ def _committed_match(step: Step, prints: dict) -> Manifest | None:
 
 
 def _execute(
-    step: Step, overrides: list[str], notebooks_dir: Path, staging: Path, results_dir: Path
+    step: Step,
+    overrides: list[str],
+    notebooks_dir: Path,
+    staging: Path,
+    results_dir: Path,
+    failed_dir: Path,
 ) -> None:
     import papermill
     from papermill.exceptions import PapermillExecutionError
@@ -146,12 +151,13 @@ def _execute(
             log_output=False,
         )
     except PapermillExecutionError as error:
-        kept = FAILED_DIR / step.notebook
+        kept = failed_dir / step.notebook
         kept.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(executed, kept)
         raise PipelineError(
             f"step {step.number} ({step.notebook}) failed in cell {error.exec_count} "
-            f"with {error.ename}: {error.evalue} (cell source and traceback: {kept}; "
+            f"with {error.ename}: {' '.join(str(error.evalue).split())} (cell source and "
+            f"traceback: {kept}; "
             f"earlier results are untouched)"
         ) from None
 
@@ -217,6 +223,11 @@ class Target:
             results_dir = open_run(overrides, name=run)
         results_dir = Path(results_dir)
         canonical = results_dir.resolve() == COMMITTED_RESULTS.resolve()
+        if canonical and overrides:
+            raise PipelineError(
+                f"only the canonical run (no overrides) writes {COMMITTED_RESULTS}; "
+                "drop results_dir to write a run folder under runs/"
+            )
         cache = LOCAL_CACHE / "results" if canonical else results_dir / MANIFEST_DIR
         return cls(results_dir, cache, canonical)
 
@@ -303,7 +314,8 @@ def _run_step(step: Step, overrides: list[str], notebooks_dir: Path, results_dir
     staging = results_dir / STAGING_DIR / f"{step.number}-{os.getpid()}"
     shutil.rmtree(staging, ignore_errors=True)
     try:
-        _execute(step, overrides, notebooks_dir, staging, results_dir)
+        failed = FAILED_DIR if results_dir == COMMITTED_RESULTS else results_dir / "failed"
+        _execute(step, overrides, notebooks_dir, staging, results_dir, failed)
         return _promote(staging, results_dir)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
