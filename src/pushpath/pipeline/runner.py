@@ -214,6 +214,11 @@ class Target:
     cache_dir: Path
     canonical: bool
 
+    @property
+    def failed_dir(self) -> Path:
+        """Where executed copies of failed notebooks are kept (outside the results)."""
+        return FAILED_DIR if self.canonical else self.results_dir / "failed"
+
     @classmethod
     def of(cls, overrides: list[str], results_dir: Path | None, run: str | None) -> Target:
         """The committed record for the canonical run (no overrides), else a run folder."""
@@ -286,7 +291,7 @@ def reproduce(
             log(f"{head}: same inputs as the committed record, copied from results/")
         else:
             log(f"{head}: running ...")
-            outputs, status = _run_step(step, overrides, notebooks_dir, results_dir), "ran"
+            outputs, status = _run_step(step, overrides, notebooks_dir, target), "ran"
             wall_s = time.perf_counter() - start
         for relative in set(previous.outputs if previous else ()) - set(outputs):
             (results_dir / relative).unlink(missing_ok=True)  # no longer written by the step
@@ -308,14 +313,14 @@ def reproduce(
     return outcomes
 
 
-def _run_step(step: Step, overrides: list[str], notebooks_dir: Path, results_dir: Path):
+def _run_step(step: Step, overrides: list[str], notebooks_dir: Path, target: Target):
     """Execute the step's notebook into staging, then promote its outputs; staging is
     removed whatever happens (a failure, Ctrl-C)."""
+    results_dir = target.results_dir
     staging = results_dir / STAGING_DIR / f"{step.number}-{os.getpid()}"
     shutil.rmtree(staging, ignore_errors=True)
     try:
-        failed = FAILED_DIR if results_dir == COMMITTED_RESULTS else results_dir / "failed"
-        _execute(step, overrides, notebooks_dir, staging, results_dir, failed)
+        _execute(step, overrides, notebooks_dir, staging, results_dir, target.failed_dir)
         return _promote(staging, results_dir)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
