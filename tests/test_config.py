@@ -5,9 +5,11 @@ from __future__ import annotations
 import dataclasses
 import typing
 
+import numpy as np
+import pandas as pd
 import pytest
 
-from pushpath.config import ConfigError, load_config
+from pushpath.config import REPO_ROOT, ConfigError, load_config
 from pushpath.config.schema import GROUP_SCHEMAS, PushPathConfig
 from pushpath.study import AGENT_TABLES
 
@@ -55,7 +57,17 @@ def test_reward_weights(reward, k):
     cfg = load_config([f"reward={reward}"])
     assert cfg.reward.k == k
     assert cfg.reward.end_factor == 10.0
-    assert cfg.reward.desired_rotation == [0.0, 0.0, 1.0]
+    assert cfg.reward.desired_rotation == [0.0, 0.0, -1.0]  # the main lobe (next test)
+    assert cfg.reward.visual_unit == "rad"
+
+
+def test_the_default_task_is_the_lobe_of_the_datas_largest_rotation():
+    """The committed density grid (notebook 02) rotates the box most about -z: the default
+    desired rotation points there, and the other lobe is far smaller."""
+    frame = pd.read_csv(REPO_ROOT / "results" / "data" / "density_push.csv")
+    desired = np.array(load_config().reward.desired_rotation)
+    along = frame[["roll_deg", "pitch_deg", "yaw_deg"]].to_numpy() @ desired
+    assert along.max() > 3.0 * (-along).max()  # main lobe ~6.2 deg, the other ~1.2 deg
 
 
 def test_density_grid_is_the_studys_405_pushes():

@@ -6,6 +6,10 @@ learned_threshold: 0.9  # DESIGN.md default
 window: 20  # decided here (DESIGN.md leaves it to config): 20 episodes smooths sigma-noise, short vs 250-400
 eval_episodes: 1000  # decided here: Monte Carlo error of R_init ~ std/32
 eval_seed: 0
+# The primary criterion (issue 11): the task outcome r_stepV(x_H) of the noise-free policy
+# mean, evaluated on a fixed schedule (evaluations are not training episodes).
+eval_every: 25  # decided here: eNAC's batch m, so every evaluation sees a fresh policy; 40 in 1000
+eval_keep: 2  # decided here: learned = at the threshold and for the next 2 evaluations (50 episodes)
 cem_population: 256  # decided here: batched on the task, ~10x the 24 dimensions
 cem_elite_fraction: 0.1  # decided here: 26 elites, a common CEM choice
 cem_iterations: 200  # decided here: within 0.5% of the LQR optimum's range (tests/metrics); < 1 s

@@ -98,8 +98,8 @@ def test_first_and_last_and_summary():
 
 
 def test_diverging_learners_are_reported_and_the_others_unchanged(task):
-    calm = types.SimpleNamespace(name="calm", k=[1.0, 0.0], end_factor=10.0)
-    wild = types.SimpleNamespace(name="wild", k=[1e6, 0.0], end_factor=10.0)
+    calm = types.SimpleNamespace(name="calm", k=[1.0, 0.0], end_factor=10.0, visual_unit="deg")
+    wild = types.SimpleNamespace(name="wild", k=[1e6, 0.0], end_factor=10.0, visual_unit="deg")
     learners = Learners.grid([3, 4], [calm, wild])
     cfg = agent_config("reinforce", max_episodes=30, max_param_norm=50.0)
     result, diverged = train_reporting_divergence(train_reinforce, task, cfg, learners)

@@ -69,7 +69,8 @@ import sys
 from pushpath.agents import Learners, train_enac, train_reinforce
 from pushpath.config import load_config
 from pushpath.tasks.lqr import LinearQuadraticTask
-rewards = [load_config([f"reward={{n}}"]).reward for n in ("visual", "visual_haptic")]
+unit = "reward.visual_unit=deg"
+rewards = [load_config([f"reward={{n}}", unit]).reward for n in ("visual", "visual_haptic")]
 learners = Learners.grid([3, 4], rewards)
 runs = (("reinforce", train_reinforce, {reinforce}), ("nac", train_enac, {nac}))
 for agent, train, episodes in runs:

@@ -18,7 +18,9 @@ def cfg():
 
 @pytest.fixture(scope="session")
 def rewards():
-    return [load_config([f"reward={name}"]).reward for name in ("visual", "visual_haptic")]
+    # r_stepV in the return as the tasks give it (the LQR's rewards have no degrees to convert)
+    unit = "reward.visual_unit=deg"
+    return [load_config([f"reward={name}", unit]).reward for name in ("visual", "visual_haptic")]
 
 
 @pytest.fixture(scope="session")
@@ -67,4 +69,5 @@ def surrogate():
 def rbfn_task(surrogate, cfg):
     from pushpath.surrogate import RBFNPushTask
 
-    return RBFNPushTask.from_config(surrogate, cfg)
+    # the synthetic response's lobe is positive yaw (tests/surrogate's known surface)
+    return RBFNPushTask.from_config(surrogate, load_config(["reward.desired_rotation=[0,0,1]"]))

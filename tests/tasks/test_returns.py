@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import math
+from types import SimpleNamespace
+
 import pytest
 import torch
 
 from pushpath.config import load_config
-from pushpath.tasks import StudyReturn
+from pushpath.tasks import StudyReturn, return_weights
 
 DTYPE = torch.float64
 GAMMA, END_FACTOR = 0.5, 10.0
@@ -57,7 +60,25 @@ def test_one_condition_per_learner_broadcasts_over_episodes():
 
 
 def test_from_config_reads_the_reward_and_the_agents_discount():
-    cfg = load_config(["reward=visual_haptic"])
+    cfg = load_config(["reward=visual_haptic", "reward.visual_unit=deg"])
     study_return = StudyReturn.from_config(cfg)
     assert torch.equal(study_return.k, torch.tensor([1.0, 0.01], dtype=DTYPE))
     assert (study_return.gamma, study_return.end_factor) == (0.8, 10.0)
+
+
+def test_rad_scales_only_the_visual_terms_by_pi_over_180():
+    rad = StudyReturn.from_config(load_config(["reward=visual_haptic"]))  # the default unit
+    deg = StudyReturn.from_config(load_config(["reward=visual_haptic", "reward.visual_unit=deg"]))
+    assert rad.k[1] == deg.k[1] == 0.01  # haptic in PDC counts in both readings
+    assert rad.k[0] == math.pi / 180 and rad.end_factor == 10.0 * math.pi / 180
+    rewards = torch.tensor([[2.0, -30.0], [4.0, -10.0], [6.0, -5.0]], dtype=DTYPE)  # (H, 2), deg
+    terms_rad, terms_deg = rad.terms(rewards), deg.terms(rewards)
+    assert torch.isclose(terms_rad.visual, torch.deg2rad(terms_deg.visual))
+    assert torch.isclose(terms_rad.end, torch.deg2rad(terms_deg.end))
+    assert torch.equal(terms_rad.haptic, terms_deg.haptic)
+
+
+def test_an_unknown_visual_unit_is_named():
+    reward = SimpleNamespace(k=[1.0, 0.0], end_factor=10.0, visual_unit="grad")
+    with pytest.raises(ValueError, match="visual_unit='grad'"):
+        return_weights(reward)

@@ -13,8 +13,10 @@ how the slide's ``<.>`` must be read for its ``Q`` to be right, see below)
     b     = Q (r_bar - phi^T F^-1 g)               baseline
     g_n   = F^-1 (g - phi b)                       natural gradient
 
-and update ``theta += alpha g_n`` (``update: standard``) or, the slide's literal
-form, ``theta = (1 - alpha/n) theta + (alpha/n) g_n`` (``update: literal``) with
+and update ``theta += alpha g_n`` (``update: standard``, the slides'), ``theta += alpha
+g_n / ||g_n||`` (``update: scale_free``: a step of length alpha whatever the return's
+scale; ``g_n`` is proportional to the return's unit, so the standard step is not) or,
+the slide's literal form, ``theta = (1 - alpha/n) theta + (alpha/n) g_n`` (``update: literal``) with
 ``n`` the 1-based index of the update (the slide leaves ``n`` undefined; as
 Algorithm 1's ``1/j``, it makes ``theta`` a damped running average of the
 ``g_n``: a parameter set to a gradient, the dimensional oddity DESIGN.md notes).
@@ -136,16 +138,19 @@ def enac_natural_gradient(
 def apply_update(
     params: torch.Tensor, natural: torch.Tensor, learning_rate: float, update: int, rule: str
 ) -> torch.Tensor:
-    """``theta += alpha g_n`` ('standard') or ``(1 - alpha/n) theta + (alpha/n) g_n`` ('literal').
-
-    ``n`` = ``update``, the 1-based index of this update.
+    """``theta += alpha g_n`` ('standard'), ``theta += alpha g_n / ||g_n||`` ('scale_free',
+    per learner; a zero ``g_n`` leaves theta) or ``(1 - alpha/n) theta + (alpha/n) g_n``
+    ('literal'). ``params``, ``natural`` ``(L, P)``; ``n`` = ``update``, the 1-based index.
     """
     if rule == "standard":
         return params + learning_rate * natural
+    if rule == "scale_free":
+        norm = torch.linalg.vector_norm(natural, dim=1, keepdim=True)
+        return params + learning_rate * natural / torch.where(norm > 0, norm, 1.0)
     if rule == "literal":
         step = learning_rate / update
         return (1.0 - step) * params + step * natural
-    raise ValueError(f"agent.update={rule!r}: expected 'standard' or 'literal'")
+    raise ValueError(f"agent.update={rule!r}: expected 'standard', 'scale_free' or 'literal'")
 
 
 def train_enac(

@@ -16,6 +16,7 @@ import pandas as pd
 import torch
 
 from ..files import write_csv_atomic
+from ..tasks.returns import return_weights
 from .policies import DTYPE, GaussianPolicy
 
 LOG_COLUMNS = {
@@ -92,19 +93,23 @@ class Learners:
 
     @classmethod
     def grid(cls, seeds: Sequence[int], rewards: Sequence) -> Learners:
-        """Every seed under every reward condition (``RewardConfig``-like: name, k, end_factor).
+        """Every seed under every reward condition (``RewardConfig``-like: name, k, end_factor,
+        visual_unit; ``k`` and ``end_factor`` in the unit, :func:`~pushpath.tasks.return_weights`).
 
         Condition-major: the learners of ``rewards[0]`` first. All conditions
-        must share ``end_factor``.
+        must share ``end_factor`` (in the return's unit).
         """
-        factors = {float(r.end_factor) for r in rewards}
+        weights = [return_weights(r) for r in rewards]
+        factors = {end_factor for _, end_factor in weights}
         if len(factors) != 1:
-            raise ValueError(f"reward conditions must share end_factor, got {sorted(factors)}")
+            raise ValueError(
+                f"reward conditions must share end_factor and visual_unit, got {sorted(factors)}"
+            )
         seeds = [int(s) for s in seeds]
         return cls(
             seeds=tuple(seeds * len(rewards)),
             conditions=tuple(r.name for r in rewards for _ in seeds),
-            reward_weights=torch.tensor([list(r.k) for r in rewards for _ in seeds], dtype=DTYPE),
+            reward_weights=torch.tensor([k for k, _ in weights for _ in seeds], dtype=DTYPE),
             end_factor=factors.pop(),
         )
 

@@ -151,12 +151,12 @@ def train_ppo(
 ) -> PPOResult:
     """Train one PPO learner per seed for ``ppo_cfg.max_episodes`` episodes on ``task``.
 
-    ``reward``: a :class:`~pushpath.config.RewardConfig` (name, k, end_factor);
+    ``reward``: a :class:`~pushpath.config.RewardConfig` (name, k, end_factor, visual_unit);
     ``gamma``: the study's discount inside the return (the agents' 0.8), not PPO's;
     ``ppo_cfg``: a :class:`~pushpath.config.comparison.PPOConfig`. Learner ``i`` has
     seed ``seeds[i]``. R_init uses ``eval_episodes`` episodes with ``eval_seed``.
     """
-    study_return = StudyReturn(list(reward.k), gamma, reward.end_factor)
+    study_return = StudyReturn.of_reward(reward, gamma)
     logs, references, models = [], [], []
     with single_thread():
         for learner, seed in enumerate(seeds):

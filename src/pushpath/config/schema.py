@@ -121,6 +121,10 @@ class RewardConfig:
         "desired rotation direction V_r' (roll, pitch, yaw), normalised to a unit vector",
         length=3,
     )
+    visual_unit: str = param(
+        "unit of r_stepV inside the return: 'rad' (the slides' axis) or 'deg'",
+        choices=("rad", "deg"),
+    )
 
     def check(self, prefix: str) -> None:
         if math.hypot(*self.desired_rotation) == 0.0:
@@ -168,8 +172,9 @@ class NACConfig:
     horizon: int = param("steps in one episode n_step", ge=1)
     max_episodes: int = param("maximum episode number n_ep", ge=1)
     update: str = param(
-        "'standard': theta += alpha g_n; 'literal': (1 - alpha/n) theta + (alpha/n) g_n",
-        choices=("standard", "literal"),
+        "'standard': theta += alpha g_n; 'scale_free': theta += alpha g_n / ||g_n||; "
+        "'literal': (1 - alpha/n) theta + (alpha/n) g_n",
+        choices=("standard", "scale_free", "literal"),
     )
     batch_size: int = param("episodes m per eNAC batch (one natural-gradient update each)", ge=1)
     ridge: float = param("ridge lambda added to the mean Fisher <psi psi^T> in the solves", ge=0.0)
@@ -198,6 +203,16 @@ class MetricsConfig:
         "Monte Carlo episodes of an expected return (R_init; the optimum under start noise)", ge=1
     )
     eval_seed: int = param("seed of the Monte Carlo evaluation noise", ge=0)
+    eval_every: int = param(
+        "task-outcome criterion: the noise-free policy mean is evaluated after every this "
+        "many training episodes (and at 0)",
+        ge=1,
+    )
+    eval_keep: int = param(
+        "task-outcome criterion: learned at the first evaluation at the threshold that the "
+        "next eval_keep evaluations keep",
+        ge=0,
+    )
     cem_population: int = param("CEM: sequences sampled per iteration", ge=2)
     cem_elite_fraction: float = param("CEM: fraction of the population refitted to", gt=0.0, le=1.0)
     cem_iterations: int = param("CEM: iterations", ge=1)

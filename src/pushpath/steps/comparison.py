@@ -39,6 +39,7 @@ from ..scene import PushScene
 from ..scene.animation import record_path, side_by_side, write_gif
 from ..study import EPISODES_BEFORE_LEARNED_RANGE
 from ..surrogate import RBFNPushTask, Surrogate
+from ..tasks import return_weights
 
 AGENTS = ("reinforce", "nac")
 """The study's agents, in the order the tables and figures show them."""
@@ -121,9 +122,8 @@ def train_agents(
             task = tasks[agent] = RBFNPushTask.from_config(surrogate, cfg)
             if not optima:
                 for name, reward in rewards.items():
-                    optima[name] = cem_optimum(
-                        task, reward.k, cfg.agent.gamma, reward.end_factor, cfg.metrics
-                    )
+                    k, end_factor = return_weights(reward)
+                    optima[name] = cem_optimum(task, k, cfg.agent.gamma, end_factor, cfg.metrics)
             seeds = [cfg.seed + i for i in range(cfg.n_seeds)]
             learners = Learners.grid(seeds, list(rewards.values()))
             results[agent] = agent_spec(agent).train(task, cfg.agent, learners, progress)

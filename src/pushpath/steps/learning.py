@@ -93,7 +93,7 @@ def _rates(agent) -> list[float]:
 
 
 def _updates(agent) -> list[str]:
-    return [agent.update] + [u for u in ("standard", "literal") if u != agent.update]
+    return [agent.update] + [u for u in ("standard", "scale_free", "literal") if u != agent.update]
 
 
 def _batch_sizes(agent) -> list[int]:
@@ -142,7 +142,7 @@ EXTRA_RUNS: dict[str, Report] = {
                 "update",
                 "update_rule",
                 "update",
-                "Extra run: eNAC standard update against the slide's literal update",
+                "Extra runs: eNAC update rules (standard alpha g_n, scale-free, slide's literal)",
             ),
             Sweep(
                 "batch_size",

@@ -14,16 +14,44 @@ evaluation and the reports all read the return from here: its total
 (:meth:`StudyReturn.step_reward`, which sums over an episode to the total) and
 its three terms (:meth:`StudyReturn.terms`: visual intermediate, haptic
 intermediate, end).
+
+Units. The tasks hand out ``r_stepV`` in degrees (the AprilTag's and the RBFN's unit) and
+``r_stepH`` in PDC counts. A reward config's ``visual_unit`` says in which unit ``r_stepV``
+enters the return: ``'rad'`` (the slides' axis, the default) multiplies ``k_V`` and
+``end_factor`` by pi/180 (:func:`return_weights`); ``'deg'`` leaves them. Build a return
+from a reward config only through :meth:`StudyReturn.of_reward` (or
+:func:`return_weights`), so the unit is never forgotten.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
 import torch
 
 DTYPE = torch.float64
+
+VISUAL_UNITS = {"deg": 1.0, "rad": math.pi / 180.0}
+"""Factor from the tasks' r_stepV (deg) to each ``reward.visual_unit``."""
+
+
+def return_weights(reward: Any) -> tuple[list[float], float]:
+    """``(k, end_factor)`` of a reward config with ``r_stepV`` in ``reward.visual_unit``.
+
+    ``reward``: a :class:`~pushpath.config.RewardConfig` (``k``, ``end_factor``,
+    ``visual_unit``); for 'rad', ``[k_V, k_H] -> [k_V pi/180, k_H]`` and ``end_factor ->
+    end_factor pi/180`` (the haptic term is in PDC counts in either reading).
+    """
+    try:
+        scale = VISUAL_UNITS[reward.visual_unit]
+    except KeyError:
+        raise ValueError(
+            f"reward.visual_unit={reward.visual_unit!r}: use one of {sorted(VISUAL_UNITS)}"
+        ) from None
+    k_visual, k_haptic = (float(v) for v in reward.k)
+    return [scale * k_visual, k_haptic], scale * float(reward.end_factor)
 
 
 @dataclass(frozen=True)
@@ -61,8 +89,14 @@ class StudyReturn:
 
     @classmethod
     def from_config(cls, cfg: Any) -> StudyReturn:
-        """The return of a composed config: ``reward.k``, ``agent.gamma``, ``reward.end_factor``."""
-        return cls(list(cfg.reward.k), cfg.agent.gamma, cfg.reward.end_factor)
+        """The return of a composed config: its reward (:meth:`of_reward`) and ``agent.gamma``."""
+        return cls.of_reward(cfg.reward, cfg.agent.gamma)
+
+    @classmethod
+    def of_reward(cls, reward: Any, gamma: float) -> StudyReturn:
+        """The return of a reward config (:func:`return_weights`: its unit applied)."""
+        k, end_factor = return_weights(reward)
+        return cls(k, gamma, end_factor)
 
     def weights(self, horizon: int) -> torch.Tensor:
         """Discount of each step t = 1..H for the intermediate terms: ``(H,)``, last entry 0.
