@@ -14,10 +14,15 @@ from pushpath.metrics import (
     RESULT_COLUMNS,
     cem_optimum,
     episodes_before_learned,
+    first_kept,
     first_learned,
     normalised_curves,
+    normalised_outcomes,
+    outcome_curves,
     reference_returns,
+    task_outcome_learned,
     trailing_mean,
+    visual_outcome_optimum,
     visual_outcome_summary,
 )
 
@@ -143,3 +148,77 @@ def load_nac():
     from pushpath.config import load_config
 
     return load_config(["agent=nac"]).agent
+
+
+def evaluations_of(values_by_seed, agent="nac", condition="visual", every=25):
+    """An evaluations frame: seed -> visual outcomes at episodes 0, every, ..."""
+    rows = [
+        {
+            "agent": agent,
+            "condition": condition,
+            "seed": seed,
+            "episode": i * every,
+            "visual_outcome": v,
+        }
+        for seed, values in values_by_seed.items()
+        for i, v in enumerate(values)
+    ]
+    return pd.DataFrame(rows)
+
+
+def test_task_outcome_learned_needs_the_threshold_kept_for_eval_keep_evaluations():
+    # optimum 10, initial 0: normalised = value / 10
+    evaluations = evaluations_of(
+        {
+            0: [0, 9.5, 5, 9.2, 9.6, 9.9, 9.0],  # 25 is not kept; 75 is (75, 100, 125)
+            1: [0, 2, 4, 6, 8, 9.5, 9.5],  # reached at 125, only one later evaluation: censored
+            2: [2, 10, 10, 10, 10, 10, 10],  # initial 2: normalised (v - 2) / 8, learned at 25
+        }
+    )
+    table = task_outcome_learned(evaluations, 10.0, threshold=0.9, keep=2).set_index("seed")
+    assert table.loc[0, "episodes_before_learned"] == 75 and table.loc[0, "learned"]
+    assert table.loc[1, "episodes_before_learned"] == 150 and not table.loc[1, "learned"]
+    assert table.loc[2, "episodes_before_learned"] == 25
+    assert table.loc[0, "final_outcome"] == pytest.approx(0.9)
+    assert table.loc[1, "auc_outcome"] == pytest.approx(np.mean([0, 2, 4, 6, 8, 9.5, 9.5]) / 10)
+    assert table.loc[2, "initial_visual_outcome"] == 2.0
+    assert (table.budget == 150).all() and (table.optimum_visual_outcome == 10.0).all()
+
+
+def test_task_outcome_reads_final_and_auc_at_the_horizon():
+    evaluations = evaluations_of({0: [0, 5, 10, 10, 10]})
+    table = task_outcome_learned(evaluations, 10.0, threshold=0.9, keep=0, horizon=50)
+    assert table.final_outcome.item() == 1.0 and table.auc_outcome.item() == pytest.approx(0.5)
+    assert table.episodes_before_learned.item() == 50 and table.budget.item() == 100
+
+
+def test_first_kept_with_keep_zero_is_the_first_hit():
+    assert first_kept(np.array([0.1, 0.95, 0.2]), 0.9, 0) == 1
+    assert first_kept(np.array([0.1, 0.95, 0.2]), 0.9, 1) is None
+    assert first_kept(np.array([0.95]), 0.9, 1) is None
+
+
+def test_a_learner_at_the_optimum_from_the_start_is_refused():
+    with pytest.raises(ValueError, match="already at the optimum"):
+        normalised_outcomes(evaluations_of({0: [10.0, 10.0]}), 10.0)
+
+
+def test_a_learner_without_an_initial_evaluation_is_refused():
+    evaluations = evaluations_of({0: [1.0, 2.0]}).assign(episode=[25, 50])
+    with pytest.raises(ValueError, match="episode 0"):
+        normalised_outcomes(evaluations, 10.0)
+
+
+def test_outcome_curves_give_the_median_over_seeds():
+    curves = outcome_curves(evaluations_of({0: [0, 2], 1: [0, 4], 2: [0, 9]}), 10.0)
+    last = curves[curves.episode == 25].iloc[0]
+    assert last.n_seeds == 3 and last.normalised_median == pytest.approx(0.4)
+    assert last.visual_outcome_median == 4.0
+
+
+def test_the_visual_outcome_optimum_is_the_best_end_rotation(rbfn_task, cfg):
+    optimum = visual_outcome_optimum(rbfn_task, cfg.metrics)
+    assert optimum.nominal_return == pytest.approx(optimum.visual_outcome, abs=1e-12)
+    assert optimum.visual_outcome >= float(
+        rbfn_task.step_rewards(rbfn_task.reset(torch.zeros(1, 3, dtype=torch.float64)))[0, 0]
+    )

@@ -8,6 +8,7 @@ registry (name -> config schema, policy, trainer) in :mod:`.registry`.
 """
 
 from .enac import NaturalGradient, SingularFisherError, enac_natural_gradient, train_enac
+from .evaluation import EVALUATION_COLUMNS, evaluation_frame
 from .learners import (
     LOG_COLUMNS,
     DivergenceError,
@@ -26,6 +27,7 @@ from .reinforce import reinforce_gradient, train_reinforce
 from .rollout import EpisodeNoise, Episodes, evaluate, mean_path, rollout
 
 __all__ = [
+    "EVALUATION_COLUMNS",
     "LOG_COLUMNS",
     "DivergenceError",
     "EpisodeNoise",
@@ -40,6 +42,7 @@ __all__ = [
     "TrainingResult",
     "enac_natural_gradient",
     "evaluate",
+    "evaluation_frame",
     "mean_path",
     "rbf_centres",
     "reinforce_gradient",

@@ -44,6 +44,7 @@ import torch
 from tqdm.auto import tqdm
 
 from ..tasks import BatchedTask
+from .evaluation import Snapshots, snapshot_fields
 from .learners import Learners, TrainingResult, check_divergence
 from .policies import GaussianPolicy, RBFGaussianPolicy
 from .rollout import rollout
@@ -161,12 +162,14 @@ def train_enac(
     policy: GaussianPolicy | None = None,
     initial_params: torch.Tensor | None = None,
     progress: bool = False,
+    eval_every: int = 0,
 ) -> TrainingResult:
     """Train ``L`` independent eNAC learners together for ``cfg.max_episodes`` episodes.
 
     ``cfg`` is a :class:`~pushpath.config.NACConfig` (``batch_size`` = m,
     ``ridge``, ``update``). ``policy`` defaults to the table's RBF policy,
-    which starts at ``W = 0``. Raises :class:`DivergenceError` naming seed and
+    which starts at ``W = 0``. ``eval_every > 0`` keeps the parameters every that many
+    episodes (:mod:`.evaluation`). Raises :class:`DivergenceError` naming seed and
     episode, :class:`SingularFisherError` if a solve is not positive definite.
     """
     start = TrainingStart.of(task, cfg, learners, policy, enac_policy, initial_params)
@@ -174,6 +177,7 @@ def train_enac(
     noise, k, nominal_start, log = start.noise, start.reward_weights, start.nominal_start, start.log
 
     done, update = 0, 0
+    snapshots = Snapshots(eval_every, cfg.max_episodes, params)
     with tqdm(total=cfg.max_episodes, desc="eNAC", disable=not progress) as bar:
         while done < cfg.max_episodes:
             update += 1
@@ -207,10 +211,14 @@ def train_enac(
                 params,
                 policy.mean(params, nominal_start)[:, 0],
             )
-            params = apply_update(
-                params, natural.natural_gradient, cfg.learning_rate, update, cfg.update
+            before, params = (
+                params,
+                apply_update(
+                    params, natural.natural_gradient, cfg.learning_rate, update, cfg.update
+                ),
             )
             check_divergence(learners, done + 1, batch.returns, params, cfg.max_param_norm)
+            snapshots.advance(done, done + size, before, params)
             done += size
             bar.update(size)
 
@@ -221,4 +229,5 @@ def train_enac(
         initial_params=initial_params,
         params=params,
         log=log.frame("nac", learners),
+        **snapshot_fields(snapshots),
     )

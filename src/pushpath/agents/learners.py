@@ -138,6 +138,10 @@ class TrainingResult:
     initial_params: torch.Tensor  # (L, P)
     params: torch.Tensor  # (L, P) after the last update
     log: pd.DataFrame  # one row per learner and episode, LOG_COLUMNS
+    snapshot_episodes: tuple[int, ...] = ()
+    """Episodes of the parameter snapshots (trained with ``eval_every``; see .evaluation)."""
+    snapshots: torch.Tensor | None = None
+    """``(n, L, P)``: the parameters in force after each of ``snapshot_episodes``."""
 
     def learner(self, i: int) -> pd.DataFrame:
         """The log rows of learner ``i``."""

@@ -8,7 +8,8 @@ training app, notebooks 04/05, the comparison) looks the agent up here, so an
 unknown name is a :class:`~pushpath.config.ConfigError` listing the known ones.
 
 A trainer is ``train(task, cfg, learners, *, policy=None, initial_params=None,
-progress=False) -> TrainingResult`` (as :func:`~.reinforce.train_reinforce`).
+progress=False, eval_every=0) -> TrainingResult`` (as :func:`~.reinforce.train_reinforce`;
+``eval_every`` keeps parameter snapshots for the task-outcome criterion, :mod:`.evaluation`).
 """
 
 from __future__ import annotations

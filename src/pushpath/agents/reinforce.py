@@ -28,6 +28,7 @@ import torch
 from tqdm.auto import tqdm
 
 from ..tasks import BatchedTask
+from .evaluation import Snapshots, snapshot_fields
 from .learners import Learners, TrainingResult, check_divergence
 from .policies import DTYPE, GaussianPolicy, MLPGaussianPolicy
 from .rollout import rollout
@@ -62,18 +63,21 @@ def train_reinforce(
     policy: GaussianPolicy | None = None,
     initial_params: torch.Tensor | None = None,
     progress: bool = False,
+    eval_every: int = 0,
 ) -> TrainingResult:
     """Train ``L`` independent REINFORCE learners together for ``cfg.max_episodes`` episodes.
 
     ``cfg`` is a :class:`~pushpath.config.ReinforceConfig`. ``policy`` defaults
     to the table's MLP; ``initial_params (L, P)`` default to each learner's
     own draw (:meth:`GaussianPolicy.initial_params` from its generator, before
-    any episode noise). Raises :class:`DivergenceError` naming seed and episode.
+    any episode noise). ``eval_every > 0`` keeps the parameters every that many
+    episodes (:mod:`.evaluation`). Raises :class:`DivergenceError` naming seed and episode.
     """
     start = TrainingStart.of(task, cfg, learners, policy, reinforce_policy, initial_params)
     policy, initial_params, params = start.policy, start.initial_params, start.params
     noise, k, nominal_start, log = start.noise, start.reward_weights, start.nominal_start, start.log
     baseline = torch.zeros(len(learners), dtype=DTYPE)
+    snapshots = Snapshots(eval_every, cfg.max_episodes, params)
 
     for j in tqdm(range(1, cfg.max_episodes + 1), desc="REINFORCE", disable=not progress):
         initial_noise, action_noise = noise.next(1)
@@ -94,8 +98,9 @@ def train_reinforce(
             policy.mean(params, nominal_start)[:, 0],
         )
         gradient = reinforce_gradient(episode.returns, episode.eligibility, baseline)[:, 0]
-        params = params + cfg.learning_rate * gradient
+        before, params = params, params + cfg.learning_rate * gradient
         check_divergence(learners, j, episode.returns, params, cfg.max_param_norm)
+        snapshots.advance(j - 1, j, before, params)
 
     return TrainingResult(
         agent="reinforce",
@@ -104,4 +109,5 @@ def train_reinforce(
         initial_params=initial_params,
         params=params,
         log=log.frame("reinforce", learners),
+        **snapshot_fields(snapshots),
     )

@@ -1,20 +1,26 @@
 """The comparison's metrics: the offline optimum, 'episodes before learned', the statistics.
 
 - :mod:`.optimum`: open-loop CEM over the H-step direction sequence (R_opt);
-- :mod:`.learned`: the normalised return, the learned criterion, censoring;
+- :mod:`.learned`: the two criteria (the task outcome, primary; the normalised return),
+  censoring;
 - :mod:`.stats`: medians, bootstrap CIs, Mann-Whitney U, log-rank, verdicts.
 """
 
 from .learned import (
     KEYS,
     RESULT_COLUMNS,
+    TASK_OUTCOME_COLUMNS,
     episodes_before_learned,
+    first_kept,
     first_learned,
     normalised_curves,
+    normalised_outcomes,
     normalised_returns,
     optimum_return,
     optimum_table,
+    outcome_curves,
     reference_returns,
+    task_outcome_learned,
     trailing_mean,
     visual_outcome_summary,
 )
@@ -24,6 +30,7 @@ from .optimum import (
     noisy_sequence_return,
     sequence_returns,
     straight_push_returns,
+    visual_outcome_optimum,
 )
 from .stats import (
     CLAIMS,
@@ -54,7 +61,12 @@ __all__ = [
     "compare",
     "comparison_table",
     "episodes_before_learned",
+    "first_kept",
     "first_learned",
+    "normalised_outcomes",
+    "outcome_curves",
+    "task_outcome_learned",
+    "TASK_OUTCOME_COLUMNS",
     "normalised_curves",
     "log_rank",
     "mann_whitney",
@@ -67,6 +79,7 @@ __all__ = [
     "reference_returns",
     "sequence_returns",
     "straight_push_returns",
+    "visual_outcome_optimum",
     "trailing_mean",
     "Verdict",
     "verdict",

@@ -1,4 +1,10 @@
-"""'Episodes before learned': the study's learning-speed criterion, stated and computed.
+"""'Episodes before learned': the two criteria, stated and computed.
+
+The primary criterion (issue 11) is the task itself, :func:`task_outcome_learned`: the
+visual outcome r_stepV(x_H) of the noise-free policy mean on a fixed evaluation schedule
+(:mod:`pushpath.agents.evaluation`), normalised between the initial policy mean and the
+CEM optimum of the visual outcome, one yardstick for every agent and reward condition.
+The study's return-based criterion below is the secondary one.
 
 For every learner (one agent, reward condition and seed) of a tidy learning
 log (:data:`pushpath.agents.LOG_COLUMNS`):
@@ -260,3 +266,114 @@ def optimum_table(optima: Mapping[str, Optimum]) -> pd.DataFrame:
             }
         )
     return pd.DataFrame(rows)
+
+
+TASK_OUTCOME_COLUMNS = {
+    "agent": "the learner's agent",
+    "condition": "reward condition",
+    "seed": "the learner's seed",
+    "episodes_before_learned": "training episodes before the first evaluation at the "
+    "threshold that the next eval_keep evaluations keep; the budget when never (censored)",
+    "learned": "False: censored at the budget",
+    "budget": "training episodes of the learner (its last evaluation)",
+    "final_outcome": "normalised task outcome of the evaluation at the horizon",
+    "auc_outcome": "mean normalised task outcome over the evaluations up to the horizon",
+    "initial_visual_outcome": "r_stepV(x_H) of the initial policy mean (deg)",
+    "final_visual_outcome": "r_stepV(x_H) of the policy mean at the horizon (deg)",
+    "optimum_visual_outcome": "the CEM optimum of r_stepV(x_H) on the simulator (deg)",
+}
+"""The primary criterion's per-learner table (:func:`task_outcome_learned`)."""
+
+
+def normalised_outcomes(evaluations: pd.DataFrame, optimum_outcome: float) -> pd.DataFrame:
+    """The evaluations with ``normalised = (v - v_0) / (v_opt - v_0)`` per learner.
+
+    ``v`` is an evaluation's ``visual_outcome`` (deg), ``v_0`` the learner's evaluation at
+    episode 0 (its initial policy mean), ``v_opt`` = ``optimum_outcome``, the offline optimum
+    of r_stepV(x_H) on the same simulator: one yardstick for every agent and both reward
+    conditions. ValueError for a learner without an episode-0 evaluation or already at the
+    optimum.
+    """
+    frame = evaluations.sort_values([*KEYS, "episode"]).reset_index(drop=True)
+    first = frame.groupby(KEYS, sort=False)["episode"].transform("min")
+    if (first != 0).any():
+        row = frame[first != 0].iloc[0]
+        raise ValueError(f"learner {dict(row[KEYS])} has no evaluation at episode 0")
+    initial = frame.groupby(KEYS, sort=False)["visual_outcome"].transform("first")
+    gap = optimum_outcome - initial
+    if (gap <= 0).any():
+        row = frame[gap <= 0].iloc[0]
+        raise ValueError(
+            f"the initial policy of learner {dict(row[KEYS])} is already at the optimum "
+            f"({row['visual_outcome']:.4g} >= {optimum_outcome:.4g} deg): the criterion is "
+            "undefined"
+        )
+    return frame.assign(
+        initial_visual_outcome=initial, normalised=(frame["visual_outcome"] - initial) / gap
+    )
+
+
+def first_kept(normalised: np.ndarray, threshold: float, keep: int) -> int | None:
+    """Index of the first value ``>= threshold`` that the next ``keep`` values keep, or None.
+
+    A hit closer than ``keep`` evaluations to the end cannot be confirmed: None.
+    """
+    above = np.asarray(normalised) >= threshold
+    if len(above) <= keep:
+        return None
+    windows = np.lib.stride_tricks.sliding_window_view(above, keep + 1).all(-1)
+    hits = np.flatnonzero(windows)
+    return int(hits[0]) if hits.size else None
+
+
+def task_outcome_learned(
+    evaluations: pd.DataFrame,
+    optimum_outcome: float,
+    threshold: float,
+    keep: int,
+    horizon: int | None = None,
+) -> pd.DataFrame:
+    """The primary criterion, one row per learner (columns :data:`TASK_OUTCOME_COLUMNS`).
+
+    ``evaluations``: the frame of :mod:`pushpath.agents.evaluation` (any agents; episodes
+    0, every, ..., budget). Learned at the first evaluation whose normalised outcome
+    (:func:`normalised_outcomes`) is at ``threshold`` and stays there for the next ``keep``
+    evaluations; ``episodes_before_learned`` is its episode, else the budget (censored).
+    ``final_outcome`` and ``auc_outcome`` are read at ``horizon`` (default: each learner's
+    budget): give the common budget when agents with other budgets are compared.
+    """
+    frame = normalised_outcomes(evaluations, optimum_outcome)
+    rows = []
+    for key, runs in frame.groupby(KEYS, sort=True):
+        episodes, normalised = runs["episode"].to_numpy(), runs["normalised"].to_numpy()
+        budget = int(episodes[-1])
+        hit = first_kept(normalised, threshold, keep)
+        upto = episodes <= (budget if horizon is None else horizon)
+        rows.append(
+            {
+                **dict(zip(KEYS, key, strict=True)),
+                "episodes_before_learned": budget if hit is None else int(episodes[hit]),
+                "learned": hit is not None,
+                "budget": budget,
+                "final_outcome": float(normalised[upto][-1]),
+                "auc_outcome": float(normalised[upto].mean()),
+                "initial_visual_outcome": float(runs["initial_visual_outcome"].iloc[0]),
+                "final_visual_outcome": float(runs["visual_outcome"].to_numpy()[upto][-1]),
+                "optimum_visual_outcome": float(optimum_outcome),
+            }
+        )
+    return pd.DataFrame(rows, columns=list(TASK_OUTCOME_COLUMNS))
+
+
+def outcome_curves(evaluations: pd.DataFrame, optimum_outcome: float) -> pd.DataFrame:
+    """Per agent, condition and evaluation episode: median and quartiles over seeds of the
+    normalised task outcome and of r_stepV(x_H) (deg). Columns: agent, condition, episode,
+    n_seeds, ``normalised_median/_q25/_q75``, ``visual_outcome_median/_q25/_q75``."""
+    frame = normalised_outcomes(evaluations, optimum_outcome)
+    grouped = frame.groupby(["agent", "condition", "episode"], sort=True)
+    out = grouped["seed"].nunique().rename("n_seeds").to_frame()
+    for signal in ("normalised", "visual_outcome"):
+        out[f"{signal}_median"] = grouped[signal].median()
+        out[f"{signal}_q25"] = grouped[signal].quantile(0.25)
+        out[f"{signal}_q75"] = grouped[signal].quantile(0.75)
+    return out.reset_index()

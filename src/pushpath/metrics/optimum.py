@@ -215,3 +215,12 @@ def straight_push_returns(
         task, actions, torch.as_tensor(reward_weights), gamma, end_factor
     )
     return returns
+
+
+def visual_outcome_optimum(task: BatchedTask, cfg) -> Optimum:
+    """CEM's best open-loop sequence for the task outcome alone, r_stepV(x_H) (deg).
+
+    The study's return with ``k = [0, 0]`` and ``end_factor = 1`` is exactly r_stepV(x_H)
+    (any gamma): the task-outcome criterion's optimum, the same for both reward conditions.
+    """
+    return cem_optimum(task, [0.0, 0.0], 1.0, 1.0, cfg)
