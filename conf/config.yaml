@@ -10,6 +10,7 @@ defaults:
   - grid: study
   - rbfn: default
   - reward: visual
+  - lobe: main  # after reward: sets reward.desired_rotation for every condition
   - agent: reinforce
   - task: rbfn
   - train: default

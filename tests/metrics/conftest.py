@@ -70,4 +70,4 @@ def rbfn_task(surrogate, cfg):
     from pushpath.surrogate import RBFNPushTask
 
     # the synthetic response's lobe is positive yaw (tests/surrogate's known surface)
-    return RBFNPushTask.from_config(surrogate, load_config(["reward.desired_rotation=[0,0,1]"]))
+    return RBFNPushTask.from_config(surrogate, load_config(["lobe=minor"]))

@@ -117,6 +117,10 @@ class RewardConfig:
     name: str = param("reward condition", choices=("visual", "visual_haptic"))
     k: list[float] = param("weights [visual, haptic] of the step rewards", ge=0.0, length=2)
     end_factor: float = param("r_end = end_factor * r_stepV(x_H)", ge=0.0)
+    lobe: str = param(
+        "which lobe desired_rotation names (set with it by the lobe group)",
+        choices=("main", "minor"),
+    )
     desired_rotation: list[float] = param(
         "desired rotation direction V_r' (roll, pitch, yaw), normalised to a unit vector",
         length=3,
