@@ -10,6 +10,7 @@ eval_seed: 0
 # mean, evaluated on a fixed schedule (evaluations are not training episodes).
 eval_every: 25  # decided here: eNAC's batch m, so every evaluation sees a fresh policy; 40 in 1000
 eval_keep: 2  # decided here: learned = at the threshold and for the next 2 evaluations (50 episodes)
+outcome_horizon: 1000  # eNAC's, PPO's and CMA-ES's budget (REINFORCE has 2000): one horizon for all
 cem_population: 256  # decided here: batched on the task, ~10x the 24 dimensions
 cem_elite_fraction: 0.1  # decided here: 26 elites, a common CEM choice
 cem_iterations: 200  # decided here: within 0.5% of the LQR optimum's range (tests/metrics); < 1 s

@@ -11,6 +11,8 @@ agent:
   max_episodes: 20
 metrics:
   eval_episodes: 100
+  eval_every: 5
+  outcome_horizon: 20
   cem_population: 64
   cem_iterations: 100
 ppo:

@@ -217,6 +217,11 @@ class MetricsConfig:
         "next eval_keep evaluations keep",
         ge=0,
     )
+    outcome_horizon: int = param(
+        "episodes at which the final and area-under-curve task outcomes are read (the "
+        "compared agents' common budget)",
+        ge=1,
+    )
     cem_population: int = param("CEM: sequences sampled per iteration", ge=2)
     cem_elite_fraction: float = param("CEM: fraction of the population refitted to", gt=0.0, le=1.0)
     cem_iterations: int = param("CEM: iterations", ge=1)

@@ -1,0 +1,77 @@
+"""The sweep's Hydra app: one job is one cell (:func:`~pushpath.readings.cell.run_cell`).
+
+A multirun over :data:`~pushpath.readings.GRID` is the whole sweep, on any Hydra
+launcher (``pushpath sweep`` builds the command)::
+
+    python -m pushpath.readings.app -m +arm=nac_standard,nac_scale_free \\
+        reward.visual_unit=rad,deg lobe=main,minor hydra/launcher=joblib
+    ... hydra/launcher=slurm            # conf/hydra/launcher/slurm.yaml
+
+Each job writes to its folder: ``learned.csv`` (:data:`~.cell.LEARNED_COLUMNS`),
+``evaluations.csv.gz`` (the task outcome of every evaluation) and, last, ``cell.json``
+(the cell, its overrides, seconds, the config's sha256): a job folder without
+``cell.json`` is not finished and :func:`~pushpath.readings.report.collect` refuses it.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig
+
+from ..config import CONF_DIR, ConfigError, ConfigFamily, config_hash
+from ..config.store import register
+from ..files import write_csv_atomic, write_json_atomic
+from ..surrogate import Surrogate
+from ..surrogate.env import surrogate_folder
+from ..surrogate.model import SurrogateFileError
+from .cell import run_cell
+
+LEARNED_NAME = "learned.csv"
+EVALUATIONS_NAME = "evaluations.csv.gz"
+CELL_NAME = "cell.json"
+
+register()  # the structured schemas must be in Hydra's ConfigStore before @hydra.main composes
+
+
+def run_job(overrides: list[str], folder: Path) -> Path:
+    """Run the cell of ``overrides`` and write its files to ``folder``; returns cell.json."""
+    family = ConfigFamily(overrides)
+    start = time.perf_counter()
+    cell = run_cell(family, Surrogate.load(surrogate_folder(family.cfg)))
+    seconds = time.perf_counter() - start
+    folder.mkdir(parents=True, exist_ok=True)
+    write_csv_atomic(folder / LEARNED_NAME, cell.learned)
+    write_csv_atomic(folder / EVALUATIONS_NAME, cell.evaluations)
+    return write_json_atomic(
+        folder / CELL_NAME,
+        {
+            "arm": cell.arm,
+            "visual_unit": family.cfg.reward.visual_unit,
+            "lobe": family.cfg.reward.lobe,
+            "overrides": list(overrides),
+            "n_seeds": family.cfg.n_seeds,
+            "n_diverged": len(cell.diverged),
+            "visual_optimum_deg": cell.visual_optimum.visual_outcome,
+            "seconds": round(seconds, 1),
+            "config_sha256": config_hash(family.cfg),
+        },
+    )
+
+
+@hydra.main(config_path=str(CONF_DIR), config_name="readings", version_base="1.3")
+def main(cfg: DictConfig) -> None:
+    overrides = list(HydraConfig.get().overrides.task)  # before ConfigFamily composes anew
+    folder = Path(HydraConfig.get().runtime.output_dir)
+    try:
+        path = run_job(overrides, folder)
+    except (ConfigError, FileNotFoundError, SurrogateFileError) as error:
+        raise SystemExit(f"pushpath sweep: {error}") from None
+    print(f"pushpath sweep: wrote {path}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,165 @@
+"""One cell of the sweep: one agent arm, both reward conditions, one reading of the task.
+
+:func:`run_cell` trains ``n_seeds`` learners of the config's agent under both reward
+conditions in one batch (the study's table, with the config's open settings: the return's
+``reward.visual_unit``, the task's ``lobe``, the arm's agent setting), keeps evaluation
+snapshots (``metrics.eval_every``), and measures both criteria per learner:
+
+- ``task_outcome`` (primary): :func:`~pushpath.metrics.learned.task_outcome_learned`
+  against the CEM optimum of r_stepV(x_H) on the simulator;
+- ``return`` (the study's): :func:`~pushpath.metrics.learned.episodes_before_learned`
+  against each condition's CEM optimum of the return (in the reading's unit).
+
+A learner that diverges (:class:`~pushpath.agents.DivergenceError`) is kept as never
+learned (censored at its budget, ``diverged=True``), never dropped. ``final_outcome`` and
+``auc_outcome`` (the task outcome, normalised) are read at ``horizon`` (the common budget
+of the compared agents) in the rows of both criteria.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import pandas as pd
+
+from ..agents import TrainingResult, evaluation_frame
+from ..agents.curves import train_reporting_divergence
+from ..agents.learners import Learners
+from ..agents.registry import agent_spec
+from ..config import ConfigError, ConfigFamily
+from ..metrics.learned import (
+    KEYS,
+    episodes_before_learned,
+    reference_returns,
+    task_outcome_learned,
+)
+from ..metrics.optimum import Optimum, cem_optimum, single_thread, visual_outcome_optimum
+from ..surrogate import RBFNPushTask, Surrogate
+from ..tasks import return_weights
+from . import ARMS
+
+CONDITIONS = ("visual", "visual_haptic")
+CELL_COLUMNS = ["arm", "agent", "visual_unit", "lobe", "criterion"]
+LEARNED_COLUMNS = [
+    *CELL_COLUMNS,
+    "condition",
+    "seed",
+    "episodes_before_learned",
+    "learned",
+    "budget",
+    "diverged",
+    "final_outcome",
+    "auc_outcome",
+]
+"""One row per cell, criterion and learner."""
+
+
+def arm_of(cfg) -> str:
+    """The name of the arm (:data:`~pushpath.readings.ARMS`) a composed config trains;
+    a ConfigError when its agent setting is none of them."""
+    for name, (agent, field, value) in ARMS.items():
+        if cfg.agent.name == agent and getattr(cfg.agent, field) == value:
+            return name
+    raise ConfigError(
+        f"agent {cfg.agent.name} with its settings is none of the sweep's arms "
+        f"({', '.join(ARMS)}): choose one with +arm=<name>"
+    )
+
+
+@dataclass
+class Cell:
+    """What one cell trained and measured."""
+
+    arm: str
+    result: TrainingResult | None
+    """The learners that did not diverge (None if all did)."""
+    diverged: pd.DataFrame
+    evaluations: pd.DataFrame
+    """:mod:`pushpath.agents.evaluation`'s frame of the learners that did not diverge."""
+    learned: pd.DataFrame
+    """:data:`LEARNED_COLUMNS`."""
+    references: pd.DataFrame
+    """R_init, R_opt per learner (the return criterion's)."""
+    return_optima: dict[str, Optimum]
+    visual_optimum: Optimum
+    task: RBFNPushTask
+
+
+def run_cell(family: ConfigFamily, surrogate: Surrogate) -> Cell:
+    """Train the family's agent under both conditions and measure both criteria."""
+    with single_thread():  # small batched tensors: one thread is faster and bit-reproducible
+        return _run_cell(family, surrogate)
+
+
+def _run_cell(family: ConfigFamily, surrogate: Surrogate) -> Cell:
+    cfg, metrics = family.cfg, family.cfg.metrics
+    arm = arm_of(cfg)
+    rewards = [family.variant(reward=name).reward for name in CONDITIONS]
+    task = RBFNPushTask.from_config(surrogate, cfg)
+    learners = Learners.grid([cfg.seed + i for i in range(cfg.n_seeds)], rewards)
+    result, diverged = train_reporting_divergence(
+        agent_spec(cfg.agent.name).train, task, cfg.agent, learners, eval_every=metrics.eval_every
+    )
+    visual = visual_outcome_optimum(task, metrics)
+    optima = {}
+    for reward in rewards:
+        k, end_factor = return_weights(reward)
+        optima[reward.name] = cem_optimum(task, k, cfg.agent.gamma, end_factor, metrics)
+    frames, evaluations, references = [], pd.DataFrame(), pd.DataFrame()
+    if result is not None:
+        evaluations = evaluation_frame(result, task)
+        outcome = task_outcome_learned(
+            evaluations,
+            visual.visual_outcome,
+            metrics.learned_threshold,
+            metrics.eval_keep,
+            horizon=metrics.outcome_horizon,
+        )
+        references = reference_returns(result, task, optima, cfg.agent.gamma, metrics)
+        by_return = episodes_before_learned(
+            result.log, references, metrics.learned_threshold, metrics.window
+        )
+        aggregates = outcome[[*KEYS, "final_outcome", "auc_outcome"]]
+        frames += [
+            outcome.assign(criterion="task_outcome"),
+            by_return.merge(aggregates, on=KEYS).assign(criterion="return"),
+        ]
+    frames += [_censored(diverged, cfg, criterion) for criterion in ("task_outcome", "return")]
+    learned = pd.concat([f for f in frames if not f.empty], ignore_index=True)
+    learned = learned.assign(
+        arm=arm,
+        agent=cfg.agent.name,
+        visual_unit=cfg.reward.visual_unit,
+        lobe=cfg.reward.lobe,
+        diverged=learned.get("diverged", False),
+    )
+    learned["diverged"] = learned["diverged"].fillna(False).astype(bool)
+    learned = learned[LEARNED_COLUMNS].sort_values(["criterion", "condition", "seed"])
+    return Cell(
+        arm=arm,
+        result=result,
+        diverged=diverged,
+        evaluations=evaluations,
+        learned=learned.reset_index(drop=True),
+        references=references,
+        return_optima=optima,
+        visual_optimum=visual,
+        task=task,
+    )
+
+
+def _censored(diverged: pd.DataFrame, cfg, criterion: str) -> pd.DataFrame:
+    """Diverged learners as rows that never learned (censored at the budget, no outcome)."""
+    return pd.DataFrame(
+        {
+            "criterion": criterion,
+            "condition": diverged["condition"],
+            "seed": diverged["seed"],
+            "episodes_before_learned": cfg.agent.max_episodes,
+            "learned": False,
+            "budget": cfg.agent.max_episodes,
+            "diverged": True,
+            "final_outcome": float("nan"),
+            "auc_outcome": float("nan"),
+        }
+    )

@@ -1,0 +1,72 @@
+"""The sweep: a 2x2 corner of the Hydra multirun equals the cells computed in-process."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pandas as pd
+import pytest
+
+from pushpath.config import ConfigError, load_config
+from pushpath.readings import ARMS, grid_overrides
+from pushpath.readings.cell import LEARNED_COLUMNS, arm_of
+from pushpath.readings.report import IncompleteSweepError, collect, readings, run_in_process
+
+CORNER = {"+arm": ["nac_standard", "nac_scale_free"], "reward.visual_unit": ["rad", "deg"]}
+BASE = ["profile=smoke", "lobe=main"]
+
+
+@pytest.fixture(scope="module")
+def multirun(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("sweep")
+    command = [sys.executable, "-m", "pushpath.readings.app", "-m", *BASE]
+    command += [*grid_overrides(CORNER), f"hydra.sweep.dir={folder}"]
+    subprocess.run(command, check=True, timeout=900, capture_output=True)
+    return folder
+
+
+def test_a_corner_of_the_multirun_equals_the_in_process_run(multirun):
+    there = collect(multirun).drop(columns=["job", "seconds"])
+    here = run_in_process(CORNER, BASE)
+    key = ["arm", "visual_unit", "criterion", "condition", "seed"]
+    there, here = (f.sort_values(key, ignore_index=True) for f in (there, here))
+    assert list(here.columns) == LEARNED_COLUMNS and len(here) == 2 * 2 * 2 * 2 * 2
+    pd.testing.assert_frame_equal(there[LEARNED_COLUMNS], here, check_dtype=False)
+    assert set(here.arm) == set(CORNER["+arm"]) and set(here.visual_unit) == {"rad", "deg"}
+
+
+def test_an_unfinished_job_is_named(multirun, tmp_path):
+    (tmp_path / "0").mkdir()
+    with pytest.raises(IncompleteSweepError, match="job.s. 0 did not finish"):
+        collect(tmp_path)
+    with pytest.raises(FileNotFoundError, match="pushpath sweep"):
+        collect(tmp_path / "missing")
+
+
+def test_every_arm_composes_to_its_agent_setting():
+    for name, (agent, field, value) in ARMS.items():
+        cfg = load_config([f"+arm={name}"])
+        assert (cfg.agent.name, getattr(cfg.agent, field)) == (agent, value)
+        assert arm_of(cfg) == name
+    with pytest.raises(ConfigError, match=r"\+arm=<name>"):
+        arm_of(load_config(["agent=nac", "agent.update=literal"]))
+
+
+def test_readings_join_one_nac_and_one_reinforce_arm():
+    rows = [
+        {
+            "arm": arm,
+            "agent": ARMS[arm][0],
+            "visual_unit": "rad",
+            "lobe": "main",
+            "criterion": "return",
+            "seed": 0,
+        }
+        for arm in ARMS
+    ]
+    found = list(readings(pd.DataFrame(rows)))
+    assert len(found) == 4
+    reading, part = found[0]
+    assert set(reading) == {"visual_unit", "lobe", "nac_update", "reinforce_lr", "criterion"}
+    assert sorted(part.agent) == ["nac", "reinforce"]
