@@ -13,6 +13,8 @@ metrics:
   eval_episodes: 100
   cem_population: 64
   cem_iterations: 100
+  straight_sweep_step_deg: 30.0
+  straight_max_pushes: 20
 ppo:
   n_seeds: 1
   max_episodes: 20

@@ -235,6 +235,25 @@ class MetricsConfig:
         "(at most n_seeds)",
         ge=0,
     )
+    straight_sweep_step_deg: float = param(
+        "best continuous straight push: spacing of the physics sweep over the grid's "
+        "(theta, alpha) bounds at P_max, deg",
+        gt=0.0,
+    )
+    straight_initial_step_deg: float = param(
+        "best continuous straight push: edge of Nelder-Mead's initial simplex, deg", gt=0.0
+    )
+    straight_max_pushes: int = param(
+        "best continuous straight push: cap on Nelder-Mead's physics pushes per start", ge=1
+    )
+    straight_xatol_deg: float = param(
+        "best continuous straight push: Nelder-Mead's tolerance in theta and alpha, deg "
+        "(it stops when this and straight_fatol_deg both hold)",
+        gt=0.0,
+    )
+    straight_fatol_deg: float = param(
+        "best continuous straight push: Nelder-Mead's tolerance in r_stepV, deg", gt=0.0
+    )
 
 
 @dataclass
