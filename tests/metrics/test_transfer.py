@@ -284,3 +284,26 @@ def test_transfer_summary_and_metrics_of_a_known_table():
     assert values["achieved_minus_end_straight"] == pytest.approx(
         {"nac/visual": -0.35, "nac/visual_haptic": -1.0}
     )
+
+
+def test_the_figure_redraws_from_the_tables_files(tmp_path):
+    import matplotlib.pyplot as plt
+
+    from pushpath.metrics.transfer_figure import plot_straight_pushes
+
+    settings = dataclasses.replace(load_config(["profile=smoke"]).metrics, straight_max_pushes=5)
+    evaluations = search_straight_push(known_response, BOX, (15.0, -15.0), settings)
+    table = small_table().assign(
+        same_end_r_stepV=[6.8, 6.8, 5.5], sim_theta_deg=[40.0, 41.0, 30.0], sim_alpha_deg=-4.0
+    )
+    table.to_csv(tmp_path / "transfer.csv", index=False)
+    evaluations.to_csv(tmp_path / "search.csv", index=False)
+    fig = plot_straight_pushes(
+        pd.read_csv(tmp_path / "transfer.csv"), pd.read_csv(tmp_path / "search.csv")
+    )
+    paths, search = fig.axes[:2]
+    assert len(paths.lines) == 3 + 2  # one line per learned path, the two best straight pushes
+    np.testing.assert_array_equal(paths.lines[0].get_ydata(), [6.5, 6.8, 7.0])
+    assert paths.lines[-2].get_ydata()[0] == best_push(evaluations)["r_stepV"]
+    assert sum(len(c.get_offsets()) for c in search.collections) == len(evaluations) + 3 + 2
+    plt.close(fig)
