@@ -73,39 +73,46 @@ def plot_straight_pushes(transferred: pd.DataFrame, evaluations: pd.DataFrame) -
 
     swept = evaluations[evaluations.stage == SWEEP]
     refined = evaluations[evaluations.stage != SWEEP]
-    low, high = evaluations.r_stepV.min(), evaluations.r_stepV.max()
-    style = {"c": None, "cmap": "viridis", "vmin": low, "vmax": high}
+    scale = {
+        "cmap": "viridis",
+        "vmin": evaluations.r_stepV.min(),
+        "vmax": evaluations.r_stepV.max(),
+    }
     shown = search.scatter(
-        swept.theta_deg, swept.alpha_deg, s=14, marker="s", **{**style, "c": swept.r_stepV}
+        swept.theta_deg, swept.alpha_deg, c=swept.r_stepV, s=14, marker="s", **scale
     )
     search.scatter(
         refined.theta_deg,
         refined.alpha_deg,
+        c=refined.r_stepV,
         s=10,
         edgecolors="white",
         linewidths=0.3,
         label="Nelder-Mead pushes",
-        **{**style, "c": refined.r_stepV},
+        **scale,
     )
-    search.scatter(
-        transferred.sim_theta_deg,
-        transferred.sim_alpha_deg,
-        s=40,
-        facecolors="none",
-        edgecolors="red",
-        label="learned paths' end directions",
-    )
-    search.scatter(
-        first.straight_theta_deg,
-        first.straight_alpha_deg,
-        s=90,
-        marker="X",
-        color="goldenrod",
-        label="grid's best node",
-    )
-    search.scatter(
-        best["theta_deg"], best["alpha_deg"], s=160, marker="*", color="black", label="best found"
-    )
+    marks = [
+        (
+            transferred.sim_theta_deg,
+            transferred.sim_alpha_deg,
+            {"s": 40, "facecolors": "none", "edgecolors": "red"},
+            "learned paths' end directions",
+        ),
+        (
+            first.straight_theta_deg,
+            first.straight_alpha_deg,
+            {"s": 90, "marker": "X", "color": "goldenrod"},
+            "grid's best node",
+        ),
+        (
+            best["theta_deg"],
+            best["alpha_deg"],
+            {"s": 160, "marker": "*", "color": "black"},
+            "best found",
+        ),
+    ]
+    for theta, alpha, look, name in marks:
+        search.scatter(theta, alpha, label=name, **look)
     fig.colorbar(shown, ax=search, label="r_stepV at P_max (deg)")
     search.set_xlabel("theta (deg)")
     search.set_ylabel("alpha (deg)")
