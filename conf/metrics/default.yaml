@@ -22,7 +22,9 @@ sensitivity_windows: [10, 20, 50]
 n_transfer: 5  # decided here: pybullet runs about a second a path; 5 seeds x 4 conditions
 # The best continuous straight push at P_max in physics (issue 11, metrics/transfer.py), decided
 # here: pushes cost ~0.02 s, so a whole-box sweep 3x finer than the grid (625 pushes, ~13 s)
-# brackets every basin, then Nelder-Mead refines from the grid's and the sweep's best node.
+# brackets every basin, then Nelder-Mead refines from the grid's and the sweep's best node
+# (on the minor lobe the grid's node sits on the theta = -60 edge and stalls at 1.41 deg; from
+# the sweep's node it reaches 1.54 deg).
 straight_sweep_step_deg: 5.0
 straight_initial_step_deg: 7.5  # half the grid's 15 deg: the simplex spans a grid cell's basin
 straight_max_pushes: 150  # 3x what it needed from (45, 0) on the main lobe (~45 pushes)
