@@ -20,3 +20,7 @@ cem_seed: 0
 sensitivity_thresholds: [0.8, 0.9, 0.95]
 sensitivity_windows: [10, 20, 50]
 n_transfer: 5  # decided here: pybullet runs about a second a path; 5 seeds x 4 conditions
+# The claims' statistics (metrics/stats.py, survival.py, paired.py, aggregate.py):
+test_alpha: 0.05  # decided here: the conventional level, family-wise by Holm's correction
+confidence: 0.95  # decided here: 95% bootstrap CIs and Kaplan-Meier bands
+bootstrap_resamples: 9999  # decided here: scipy's default; ~1.2 s per reading of 10 claim tests (2 cores)

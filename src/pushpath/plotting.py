@@ -149,6 +149,29 @@ def plot_episodes_before_learned(
     return fig
 
 
+def plot_not_yet_learned(curves: pd.DataFrame, order: list[str]) -> plt.Figure:
+    """Kaplan-Meier curves of the share of learners not yet learned, one step curve and
+    confidence band per condition label, in ``order``.
+
+    ``curves``: :func:`pushpath.metrics.survival.not_yet_learned_curves` with a ``label``
+    column (one criterion); each curve holds its value from one episode to the next and
+    ends at its group's horizon.
+    """
+    fig, ax = plt.subplots(figsize=(8.5, 4.2), layout="constrained")
+    for i, name in enumerate(order):
+        part = curves[curves.label == name].sort_values("episode")
+        colour = f"C{i % 10}"
+        ax.step(part.episode, part.not_yet_learned, where="post", color=colour, lw=1.3, label=name)
+        ax.fill_between(
+            part.episode, part.low, part.high, step="post", color=colour, alpha=0.12, lw=0
+        )
+    ax.set_ylim(-0.02, 1.02)
+    ax.set_xlabel("training episodes")
+    ax.set_ylabel("share not yet learned (Kaplan-Meier)")
+    ax.legend(fontsize=8)
+    return fig
+
+
 def plot_median_curves(curves: pd.DataFrame, signal: str, ylabel: str) -> plt.Figure:
     """Median and inter-quartile band over seeds of ``signal`` per episode, one line per label."""
     fig, ax = plt.subplots(figsize=(8.5, 4.2), layout="constrained")

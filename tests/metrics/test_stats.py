@@ -1,4 +1,4 @@
-"""Statistics of the claims: hand-computed small cases, scipy itself, verdicts."""
+"""Statistics of the claims: hand-computed small cases, scipy itself, Holm, verdicts."""
 
 from __future__ import annotations
 
@@ -8,12 +8,12 @@ import pytest
 from scipy import stats
 
 from pushpath.metrics import (
+    ALL_CLAIMS,
     Verdict,
-    censor_at,
+    claim_family,
     claim_rows,
-    claim_verdicts,
     comparison_table,
-    log_rank,
+    holm,
     mann_whitney,
     median_ci,
     median_difference_ci,
@@ -57,27 +57,19 @@ def test_median_ci_is_seeded_and_matches_scipy():
     assert difference == -100.0 and dlow <= -100.0 <= dhigh
 
 
-def test_log_rank_matches_scipy_and_handles_no_events():
-    a, la = np.array([10.0, 20, 30, 40]), np.array([True, True, True, False])
-    b, lb = np.array([35.0, 40, 40, 40]), np.array([True, False, False, False])
-    expected = stats.logrank(
-        stats.CensoredData(uncensored=a[la], right=a[~la]),
-        stats.CensoredData(uncensored=b[lb], right=b[~lb]),
-    ).pvalue
-    assert log_rank(a, la, b, lb) == pytest.approx(expected)
-    assert np.isnan(log_rank(a, np.zeros(4, bool), b, np.zeros(4, bool)))
+def test_holm_by_hand():
+    # sorted: 0.005, 0.01, 0.03, 0.04 -> x4, x3, x2, x1 = 0.02, 0.03, 0.06, 0.04 -> running max
+    assert holm([0.01, 0.04, 0.03, 0.005]) == pytest.approx([0.03, 0.06, 0.06, 0.02])
+    # a test without a p (no run learned) is not in the family: m = 4, not 5
+    adjusted = holm([0.01, np.nan, 0.04, 0.03, 0.005])
+    assert np.isnan(adjusted[1])
+    assert adjusted[[0, 2, 3, 4]] == pytest.approx([0.03, 0.06, 0.06, 0.02])
+    assert list(holm([0.6, 0.7])) == [1.0, 1.0]  # capped at 1, monotone
+    assert list(holm([0.02])) == [0.02] and len(holm([])) == 0
 
 
-def test_censor_at_a_common_horizon():
-    results = pd.DataFrame(
-        dict(episodes_before_learned=[500, 1500, 2000], learned=[True, True, False], budget=2000)
-    )
-    out = censor_at(results, 1000)
-    assert list(out["episodes_before_learned"]) == [500, 1000, 1000]
-    assert list(out["learned"]) == [True, False, False]
-
-
-def results_frame(groups: dict[tuple[str, str], list[int]], budget: int) -> pd.DataFrame:
+def results_frame(groups: dict[tuple[str, str], list[int]], budget: int, **columns) -> pd.DataFrame:
+    """Learner rows; an episode count at or above the budget is censored there."""
     rows = []
     for (agent, condition), episodes in groups.items():
         for seed, e in enumerate(episodes):
@@ -89,53 +81,67 @@ def results_frame(groups: dict[tuple[str, str], list[int]], budget: int) -> pd.D
                     episodes_before_learned=min(e, budget),
                     learned=e < budget,
                     budget=budget,
+                    **columns,
                 )
             )
     return pd.DataFrame(rows)
 
 
-def test_comparison_table_and_verdicts():
-    fast = list(range(100, 250, 10))  # 15 seeds
-    slow = list(range(400, 550, 10))
+FAST = list(range(100, 250, 10))  # 15 seeds
+SLOW = list(range(400, 550, 10))
+
+
+def test_the_family_is_every_stratum_paired_for_conditions_and_holm_corrected():
     results = results_frame(
         {
-            ("nac", "visual"): fast,
-            ("nac", "visual_haptic"): fast,
-            ("reinforce", "visual"): slow,
-            ("reinforce", "visual_haptic"): slow,
+            ("nac", "visual"): FAST,
+            ("nac", "visual_haptic"): FAST,
+            ("reinforce", "visual"): SLOW,
+            ("reinforce", "visual_haptic"): SLOW,
         },
         budget=1000,
     )
-    table = comparison_table(results, n_resamples=999)
-    assert list(table["stratum"]) == [
-        "condition=visual",
-        "condition=visual_haptic",
-        "all",
-        "agent=nac",
-        "agent=reinforce",
-        "all",
-    ]
-    nac = table[(table["claim"] == "NAC faster than REINFORCE") & (table["stratum"] == "all")]
-    row = nac.iloc[0]
-    assert row["median_a"] == 170 and row["median_b"] == 470 and row["rank_biserial"] == 1.0
-    assert row["verdict"].startswith("supported (p=")
-    verdicts = claim_verdicts(table)
-    assert verdicts["NAC faster than REINFORCE"].startswith("supported")
-    assert verdicts["visual-haptic faster than visual-only"].startswith(
-        "not supported: no significant difference"
+    table = claim_family(results, n_resamples=999)
+    assert list(zip(table.claim, table.stratum, strict=True)) == [
+        ("NAC faster than REINFORCE", "condition=visual"),
+        ("NAC faster than REINFORCE", "condition=visual_haptic"),
+        ("visual-haptic faster than visual-only", "agent=nac"),
+        ("visual-haptic faster than visual-only", "agent=reinforce"),
+    ]  # no pooled stratum; PPO and CMA-ES claims skipped: no such learners
+    assert list(table.paired) == [False, False, True, True]
+    assert list(table.test) == ["log-rank", "log-rank", "sign test", "sign test"]
+    assert list(table.p_holm) == pytest.approx(holm(table.p))
+    nac = table.iloc[0]
+    assert (nac.median_a, nac.median_b, nac.median_difference) == (170, 470, -300)
+    assert nac.rank_biserial == 1.0 and nac.statistic > 0
+    assert nac.p == pytest.approx(
+        stats.logrank(stats.CensoredData(FAST), stats.CensoredData(SLOW)).pvalue
     )
+    assert list(table.verdict) == ["supported", "supported", "inconclusive", "inconclusive"]
+    # identical conditions: every pair ties, the exact sign test has nothing to count (p = 1)
+    haptic = table.iloc[2]
+    assert (haptic.n_pairs, haptic.wins_a, haptic.wins_b, haptic.ties) == (15, 0, 0, 15)
+    assert (haptic.p, haptic.reason, haptic.median_difference) == (
+        1.0,
+        "no significant difference",
+        0,
+    )
+
+
+def test_each_criterion_is_its_own_family():
+    task = results_frame({("nac", "visual"): FAST, ("reinforce", "visual"): SLOW}, 1000)
+    returns = results_frame({("nac", "visual"): SLOW, ("reinforce", "visual"): FAST}, 1000)
+    results = pd.concat([task.assign(criterion="task_outcome"), returns.assign(criterion="return")])
+    table = claim_family(results, n_resamples=99)
+    assert list(table.criterion) == ["task_outcome", "return"]
+    assert list(table.p_holm) == pytest.approx(table.p)  # a family of one test each
+    assert list(table.verdict) == ["supported", "contradicted"]
 
 
 def test_opposite_and_inconclusive_verdicts():
-    opposite = results_frame(
-        {
-            ("nac", "visual"): list(range(400, 550, 10)),
-            ("reinforce", "visual"): list(range(100, 250, 10)),
-        },
-        budget=1000,
-    )
+    opposite = results_frame({("nac", "visual"): SLOW, ("reinforce", "visual"): FAST}, 1000)
     row = comparison_table(opposite, n_resamples=999).iloc[0]
-    assert row["verdict"].startswith("not supported: the opposite is significant")
+    assert row["verdict"].startswith("contradicted (log-rank p=")
     never = results_frame(
         {("nac", "visual"): [1000] * 5, ("reinforce", "visual"): [2000] * 5}, budget=1000
     )
@@ -143,16 +149,40 @@ def test_opposite_and_inconclusive_verdicts():
     never["episodes_before_learned"] = never["budget"]
     row = comparison_table(never, n_resamples=999).iloc[0]
     assert row["horizon"] == 1000  # REINFORCE's longer budget does not make it 'slower'
-    assert row["verdict"].startswith("inconclusive (no run learned")
+    assert np.isnan(row["p"]) and np.isnan(row["p_holm"])
+    assert row["verdict"] == "inconclusive (no run learned in either group within 1000 episodes)"
+
+
+def test_a_run_learned_after_the_common_horizon_counts_as_censored():
+    # REINFORCE learns at 1500 (within its own 2000) in every seed, NAC at 900 in 3 of 10:
+    # at the common horizon of 1000 REINFORCE never learned, NAC is faster
+    results = pd.concat(
+        [
+            results_frame({("nac", "visual"): [900] * 3 + [1000] * 7}, 1000),
+            results_frame({("reinforce", "visual"): [1500] * 10}, 2000),
+        ]
+    )
+    row = claim_family(results, n_resamples=99).iloc[0]
+    assert (row.horizon, row.learned_a, row.learned_b) == (1000, 0.3, 0.0)
+    assert (row.median_a, row.median_b) == (1000, 1000)
+    assert row.median_censored_a and row.median_censored_b
+    # log-rank by hand: one event time (900), 20 at risk, 3 events, all in a (10 at risk):
+    # O - E = 3 - 1.5, V = 3 (1/2)(1/2)(20 - 3)/(20 - 1)
+    z = 1.5 / np.sqrt(3 * 0.25 * 17 / 19)
+    assert row.statistic == pytest.approx(z)
+    assert row.p == pytest.approx(2 * stats.norm.sf(z))  # 0.067: not significant
+    assert (row.verdict, row.reason) == ("inconclusive", "both medians censored")
 
 
 NUMBERS = {
     "claim": "NAC faster than REINFORCE",
     "a": "nac",
     "b": "reinforce",
-    "u": 12.0,
-    "p_two_sided": 0.0123,
-    "rank_biserial": 0.5,
+    "test": "log-rank",
+    "statistic": 2.5,
+    "p": 0.004,
+    "p_holm": 0.0123,
+    "effect": 0.5,
     "median_a": 218.5,
     "median_b": 1000.0,
     "learned_a": 1.0,
@@ -170,30 +200,58 @@ def test_a_verdict_is_a_typed_object_rendered_only_for_display():
         "supported",
         "",
     )
-    assert (supported.statistic, supported.p, supported.effect) == (12.0, 0.0123, 0.5)
+    assert (supported.test, supported.p, supported.p_holm, supported.effect) == (
+        "log-rank",
+        0.004,
+        0.0123,
+        0.5,
+    )
     assert supported.label() == "supported"
     assert supported.text() == (
-        "supported (p=0.0123, nac median 218 vs reinforce median 1000, r=+0.50, "
-        "learned 100% vs 25%)"
+        "supported (log-rank p=0.004, Holm p=0.0123, nac median 218 vs reinforce median 1000, "
+        "effect +0.50, learned 100% vs 25%)"
     )
-    opposite = verdict({**NUMBERS, "rank_biserial": -0.5})
-    assert opposite.outcome == "not supported"
-    assert opposite.label() == "not supported: the opposite is significant"
-    flat = verdict({**NUMBERS, "p_two_sided": 0.5})
-    assert flat.label() == "not supported: no significant difference"
-    censored = verdict({**NUMBERS, "median_censored_a": True})
-    assert (censored.outcome, censored.label()) == ("inconclusive", "inconclusive")
-    assert censored.text().startswith("inconclusive (both medians censored at 1000: p=0.0123")
-    never = verdict({**NUMBERS, "learned_a": 0.0, "learned_b": 0.0})
+    opposite = verdict({**NUMBERS, "statistic": -2.5})
+    assert (opposite.outcome, opposite.label()) == ("contradicted", "contradicted")
+    # Holm decides, not the raw p
+    flat = verdict({**NUMBERS, "p": 0.01, "p_holm": 0.06})
+    assert flat.label() == "inconclusive: no significant difference"
+    censored = verdict({**NUMBERS, "p_holm": 0.5, "median_censored_a": True})
+    assert censored.label() == "inconclusive: both medians censored"
+    assert censored.text().startswith(
+        "inconclusive: both medians censored (medians censored at 1000;"
+    )
+    shares = verdict({**NUMBERS, "median_censored_a": True})
+    assert (shares.outcome, shares.reason) == ("supported", "both medians censored")
+    never = verdict({**NUMBERS, "learned_a": 0.0, "learned_b": 0.0, "p": np.nan, "p_holm": np.nan})
+    assert never.label() == "inconclusive: no run learned"
     assert never.text() == "inconclusive (no run learned in either group within 1000 episodes)"
 
 
 def test_claim_rows_carry_verdicts_and_the_table_their_text():
     results = results_frame(
-        {("nac", "visual"): list(range(100, 250, 10)), ("reinforce", "visual"): [1000] * 15},
-        budget=1000,
+        {("nac", "visual"): FAST, ("reinforce", "visual"): [1000] * 15}, budget=1000
     )
     rows = claim_rows(results, n_resamples=99)
     table = comparison_table(results, n_resamples=99)
     assert [row["verdict"].text() for row in rows] == list(table["verdict"])
     assert all(isinstance(row["verdict"], Verdict) for row in rows)
+    assert list(claim_family(results, n_resamples=99).verdict) == [
+        r["verdict"].outcome for r in rows
+    ]
+
+
+def test_the_family_is_deterministic_and_seeded():
+    rng = np.random.default_rng(1)
+    groups = {
+        (agent, condition): list(rng.integers(50, 1200, 12))
+        for agent in ("nac", "reinforce", "ppo", "cmaes")
+        for condition in ("visual", "visual_haptic")
+    }
+    results = results_frame(groups, budget=1000)
+    first = claim_family(results, ALL_CLAIMS, seed=3, n_resamples=199)
+    pd.testing.assert_frame_equal(first, claim_family(results, ALL_CLAIMS, seed=3, n_resamples=199))
+    assert len(first) == 10  # 2 + 4 + 2 + 2 tests: one family
+    other = claim_family(results, ALL_CLAIMS, seed=4, n_resamples=199)
+    assert list(other.p) == list(first.p)  # the tests draw nothing
+    assert not np.array_equal(other.ci_low_a, first.ci_low_a)  # the bootstrap is seeded

@@ -78,7 +78,7 @@ def test_the_comparison_trains_and_tests_the_toy_agent(toy, surrogate):
     learned = episodes_before_learned(measured.log, measured.references, 0.9, 5)
     claim = Claim("NAC faster than the toy", "agent", "nac", "toy", "condition")
     tests = comparison_table(learned, claims=[claim])
-    assert list(tests.stratum) == ["condition=visual", "condition=visual_haptic", "all"]
+    assert list(tests.stratum) == ["condition=visual", "condition=visual_haptic"]
     assert comparison.label("toy", "visual") == "Toy visual"
 
 

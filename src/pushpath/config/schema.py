@@ -235,6 +235,15 @@ class MetricsConfig:
         "(at most n_seeds)",
         ge=0,
     )
+    test_alpha: float = param(
+        "claims: significance level of the Holm-adjusted p of each claim test", gt=0.0, lt=1.0
+    )
+    confidence: float = param(
+        "claims and aggregates: level of the bootstrap CIs and Kaplan-Meier bands", gt=0.0, lt=1.0
+    )
+    bootstrap_resamples: int = param(
+        "claims and aggregates: bootstrap resamples per CI (seeded by the run's seed)", ge=100
+    )
 
 
 @dataclass

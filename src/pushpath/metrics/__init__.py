@@ -2,9 +2,21 @@
 
 - :mod:`.optimum`: open-loop CEM over the H-step direction sequence (R_opt);
 - :mod:`.learned`: the normalised return, the learned criterion, censoring;
-- :mod:`.stats`: medians, bootstrap CIs, Mann-Whitney U, log-rank, verdicts.
+- :mod:`.survival`: censoring, Kaplan-Meier curves of "not yet learned", the log-rank test;
+- :mod:`.paired`: the paired (same seeds) sign test and median difference;
+- :mod:`.stats`: the claims, their family of tests with Holm's correction, verdicts;
+- :mod:`.aggregate`: interquartile mean and probability of improvement (Agarwal et al. 2021).
 """
 
+from .aggregate import (
+    aggregate_table,
+    improvement_table,
+    iqm,
+    iqm_ci,
+    iqm_table,
+    probability_of_improvement,
+    probability_of_improvement_ci,
+)
 from .learned import (
     KEYS,
     RESULT_COLUMNS,
@@ -25,47 +37,69 @@ from .optimum import (
     sequence_returns,
     straight_push_returns,
 )
+from .paired import pair_by_seed, pair_order, paired_median_difference_ci, sign_test
 from .stats import (
+    ALL_CLAIMS,
+    BASELINE_CLAIMS,
     CLAIMS,
     Claim,
     Verdict,
-    censor_at,
+    claim_family,
+    claim_groups,
     claim_rows,
-    claim_verdicts,
     compare,
     comparison_table,
-    log_rank,
+    holm,
     mann_whitney,
     median_ci,
     median_difference_ci,
     verdict,
 )
+from .survival import censor_at, censored_data, kaplan_meier, log_rank, not_yet_learned_curves
 
 __all__ = [
-    "CLAIMS",
-    "KEYS",
-    "RESULT_COLUMNS",
-    "Claim",
-    "Optimum",
+    "aggregate_table",
+    "ALL_CLAIMS",
+    "BASELINE_CLAIMS",
     "cem_optimum",
     "censor_at",
+    "censored_data",
+    "Claim",
+    "claim_family",
+    "claim_groups",
     "claim_rows",
-    "claim_verdicts",
+    "CLAIMS",
     "compare",
     "comparison_table",
     "episodes_before_learned",
     "first_learned",
-    "normalised_curves",
+    "holm",
+    "improvement_table",
+    "iqm",
+    "iqm_ci",
+    "iqm_table",
+    "kaplan_meier",
+    "KEYS",
     "log_rank",
     "mann_whitney",
     "median_ci",
     "median_difference_ci",
     "noisy_sequence_return",
+    "normalised_curves",
     "normalised_returns",
+    "not_yet_learned_curves",
+    "Optimum",
     "optimum_return",
     "optimum_table",
+    "pair_by_seed",
+    "pair_order",
+    "paired_median_difference_ci",
+    "probability_of_improvement",
+    "probability_of_improvement_ci",
     "reference_returns",
+    "RESULT_COLUMNS",
     "sequence_returns",
+    "sign_test",
     "straight_push_returns",
     "trailing_mean",
     "Verdict",

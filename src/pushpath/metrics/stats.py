@@ -1,33 +1,39 @@
-"""Statistics of the study's two claims on 'episodes before learned'.
+"""Statistics of the study's claims on 'episodes before learned': one family of tests per reading.
 
-The claims (slides, "Episode Number before Learned"): NAC learns faster than
-REINFORCE; visual-haptic rewards learn faster than visual-only. Each is a
-comparison of two groups of learners' ``episodes_before_learned`` (one row per
-learner, :func:`pushpath.metrics.learned.episodes_before_learned`), within each
-stratum (per reward condition, resp. per agent) and pooled.
+The claims (slides, "Episode Number before Learned"): NAC learns faster than REINFORCE;
+visual-haptic rewards learn faster than visual-only; and, for the baselines a user would
+pick instead, NAC faster than PPO and than CMA-ES. Each claim is a comparison of two groups
+of learners' ``episodes_before_learned`` (one row per learner,
+:func:`pushpath.metrics.learned.episodes_before_learned`) within each stratum (per reward
+condition for agents, per agent for conditions). Strata are not pooled: an agent's two
+conditions share seeds (pooling them would count each seed twice as if independent), and
+agents have different budgets.
 
 Censored runs (never learned within the budget):
 
-1. **A common horizon.** Both groups are censored at ``horizon = min`` of their
-   budgets (REINFORCE has 2000 episodes, eNAC 1000): a run that learned after
-   the horizon counts as censored at it. Otherwise the agent with the smaller
-   budget would win ties by construction.
-2. **Censored = the horizon** in the medians and in the Mann-Whitney U test: a
-   censored run ranks at (tied with) the slowest possible value. This is
-   conservative for "faster" (a censored run's true time is at least the
-   horizon) and makes the medians lower bounds when a group's median is
-   censored; the table flags that (``median_censored_*``).
-3. The **fraction learned** per group is reported, and the **log-rank test**
-   (``scipy.stats.logrank``, right-censored at the horizon), which uses the
-   censoring properly, as a second test.
+1. **A common horizon.** Both groups are censored at ``horizon = min`` of their budgets
+   (REINFORCE has 2000 episodes, the others 1000): a run that learned after the horizon
+   counts as censored at it (:func:`censor_at`). Otherwise the agent with the larger budget
+   would lose ties by construction.
+2. **The tests use the censoring.** Agents (different learners, unpaired): the **log-rank
+   test** (:func:`~pushpath.metrics.survival.log_rank`, right-censored) is the primary
+   test; Mann-Whitney U with censored runs at the horizon (tied with the slowest) and the
+   rank-biserial r are secondary columns. Conditions (same seeds, paired): the exact
+   **sign test** of :mod:`pushpath.metrics.paired` (learned beats censored, both censored
+   is a tie and dropped).
+3. **Medians**: censored runs enter at the horizon. Every censoring is at the common
+   horizon, so this sample median is the Kaplan-Meier median whenever more than half the
+   group learned; otherwise it is a lower bound, flagged ``median_censored_*``. Medians
+   have percentile-bootstrap CIs (:func:`scipy.stats.bootstrap`, seeded); the median
+   difference is ``median(a) - median(b)`` with independent resampling (unpaired) or the
+   median of the per-seed differences with seeds resampled jointly (paired).
+4. **Holm correction** (:func:`holm`) across the family: every claim test of one criterion
+   reading (all claims x strata of one ``criterion`` value of the learned table).
 
-Per comparison: medians with percentile-bootstrap 95% CIs
-(``scipy.stats.bootstrap``, seeded), a bootstrap CI of the median difference,
-Mann-Whitney U (``scipy.stats.mannwhitneyu``, two-sided; one-sided p for the
-claimed direction too) and the rank-biserial correlation
-``r = 1 - 2 U_a / (n_a n_b)`` with ``U_a`` the U of the claimed-faster group
-``a`` (pairs with ``a > b``, ties half): ``r = P(a < b) - P(a > b)``, positive
-when ``a`` is faster, in [-1, 1].
+Verdict per claim and stratum (:func:`verdict`): ``supported`` when the Holm-adjusted p of
+the primary test is below alpha in the claimed direction, ``contradicted`` when it is below
+alpha the other way, ``inconclusive`` otherwise, with the reason (``no run learned``,
+``both medians censored``, ``no significant difference``).
 """
 
 from __future__ import annotations
@@ -39,7 +45,12 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from .paired import pair_by_seed, paired_median_difference_ci, sign_test
+from .survival import censor_at, log_rank
+
 ALPHA = 0.05
+CONFIDENCE = 0.95
+N_RESAMPLES = 9999
 
 
 @dataclass(frozen=True)
@@ -50,26 +61,34 @@ class Claim:
     column: str  # 'agent' or 'condition'
     faster: str  # group a
     slower: str  # group b
-    stratum_by: str  # the other column: one comparison per value, and one pooled ('all')
+    stratum_by: str  # the other column: one comparison per value
+
+    @property
+    def paired(self) -> bool:
+        """Conditions are compared within an agent, whose two conditions share seeds and
+        noise: paired; agents are different learners: unpaired."""
+        return self.column == "condition"
 
 
 CLAIMS = (
     Claim("NAC faster than REINFORCE", "agent", "nac", "reinforce", "condition"),
     Claim("visual-haptic faster than visual-only", "condition", "visual_haptic", "visual", "agent"),
 )
-
-
-def censor_at(results: pd.DataFrame, horizon: int) -> pd.DataFrame:
-    """Results re-censored at a common ``horizon``: episodes ``min(e, horizon)``."""
-    out = results.copy()
-    late = out["episodes_before_learned"] > horizon
-    out["learned"] = out["learned"].astype(bool) & ~late
-    out["episodes_before_learned"] = out["episodes_before_learned"].clip(upper=horizon)
-    return out
+"""The study's two claims."""
+BASELINE_CLAIMS = (
+    Claim("NAC faster than PPO", "agent", "nac", "ppo", "condition"),
+    Claim("NAC faster than CMA-ES", "agent", "nac", "cmaes", "condition"),
+)
+"""NAC against the baselines a user would pick instead (issue 11)."""
+ALL_CLAIMS = (*CLAIMS, *BASELINE_CLAIMS)
+"""One reading's family of claims (claims whose groups are absent are skipped)."""
 
 
 def median_ci(
-    values: np.ndarray, confidence: float = 0.95, n_resamples: int = 9999, seed: int = 0
+    values: np.ndarray,
+    confidence: float = CONFIDENCE,
+    n_resamples: int = N_RESAMPLES,
+    seed: int = 0,
 ) -> tuple[float, float, float]:
     """Median and its percentile-bootstrap CI (seeded). Degenerate data: a zero-width CI."""
     values = np.asarray(values, dtype=float)
@@ -88,7 +107,11 @@ def median_ci(
 
 
 def median_difference_ci(
-    a: np.ndarray, b: np.ndarray, confidence: float = 0.95, n_resamples: int = 9999, seed: int = 0
+    a: np.ndarray,
+    b: np.ndarray,
+    confidence: float = CONFIDENCE,
+    n_resamples: int = N_RESAMPLES,
+    seed: int = 0,
 ) -> tuple[float, float, float]:
     """``median(a) - median(b)`` and its percentile-bootstrap CI (independent resampling)."""
     a, b = np.asarray(a, float), np.asarray(b, float)
@@ -128,123 +151,218 @@ def mann_whitney(a: np.ndarray, b: np.ndarray) -> dict[str, float]:
     }
 
 
-def log_rank(a: np.ndarray, learned_a: np.ndarray, b: np.ndarray, learned_b: np.ndarray) -> float:
-    """Two-sided log-rank p of episodes-to-learned, right-censored where not learned (NaN: no
-    event in either group)."""
-    learned_a, learned_b = np.asarray(learned_a, bool), np.asarray(learned_b, bool)
-    if not (learned_a.any() or learned_b.any()):
-        return float("nan")
+def holm(p_values: Sequence[float]) -> np.ndarray:
+    """Holm's step-down adjusted p-values (same order as given; NaN stays NaN, not counted).
 
-    def censored(values, learned):
-        values = np.asarray(values, float)
-        return stats.CensoredData(uncensored=values[learned], right=values[~learned])
-
-    result = stats.logrank(censored(a, learned_a), censored(b, learned_b))
-    return float(result.pvalue)
-
-
-def compare(
-    a: pd.DataFrame, b: pd.DataFrame, seed: int = 0, n_resamples: int = 9999
-) -> dict[str, float]:
-    """The numbers of one comparison of result rows ``a`` (claimed faster) and ``b``.
-
-    Both are censored at their common horizon first (module docstring).
+    With the ``m`` finite p sorted ascending, ``p_(i)`` becomes
+    ``max_{j <= i} min(1, (m - j + 1) p_(j))``; rejecting where adjusted p < alpha controls
+    the family-wise error rate at alpha.
     """
+    p = np.asarray(p_values, float)
+    adjusted = np.full_like(p, np.nan)
+    finite = np.flatnonzero(~np.isnan(p))
+    order = finite[np.argsort(p[finite], kind="stable")]
+    m = len(order)
+    scaled = np.minimum(1.0, (m - np.arange(m)) * p[order])
+    adjusted[order] = np.maximum.accumulate(scaled)
+    return adjusted
+
+
+def _groups(a: pd.DataFrame, b: pd.DataFrame):
+    """Episodes and learned flags of both groups, censored at their common horizon."""
     horizon = int(min(a["budget"].min(), b["budget"].min()))
     a, b = censor_at(a, horizon), censor_at(b, horizon)
-    ea, eb = (
-        a["episodes_before_learned"].to_numpy(float),
-        b["episodes_before_learned"].to_numpy(float),
-    )
-    la, lb = a["learned"].to_numpy(bool), b["learned"].to_numpy(bool)
-    median_a, low_a, high_a = median_ci(ea, n_resamples=n_resamples, seed=seed)
-    median_b, low_b, high_b = median_ci(eb, n_resamples=n_resamples, seed=seed + 1)
-    diff, diff_low, diff_high = median_difference_ci(ea, eb, n_resamples=n_resamples, seed=seed)
+    ea, eb = (g["episodes_before_learned"].to_numpy(float) for g in (a, b))
+    la, lb = (g["learned"].to_numpy(bool) for g in (a, b))
+    return horizon, ea, la, eb, lb
+
+
+def _medians(ea, la, eb, lb, confidence, n_resamples, seed) -> dict:
+    median_a, low_a, high_a = median_ci(ea, confidence, n_resamples, seed)
+    median_b, low_b, high_b = median_ci(eb, confidence, n_resamples, seed + 1)
     return {
-        "n_a": len(a),
-        "n_b": len(b),
-        "horizon": horizon,
+        "n_a": len(ea),
+        "n_b": len(eb),
         "learned_a": float(la.mean()),
         "learned_b": float(lb.mean()),
         "median_a": median_a,
         "ci_low_a": low_a,
         "ci_high_a": high_a,
-        "median_censored_a": bool(la.mean() <= 0.5),  # half or fewer: a lower bound
+        "median_censored_a": bool(la.mean() <= 0.5),  # half or fewer learned: a lower bound
         "median_b": median_b,
         "ci_low_b": low_b,
         "ci_high_b": high_b,
         "median_censored_b": bool(lb.mean() <= 0.5),
-        "median_difference": diff,
-        "difference_ci_low": diff_low,
-        "difference_ci_high": diff_high,
-        **mann_whitney(ea, eb),
-        "p_logrank": log_rank(ea, la, eb, lb),
     }
+
+
+def compare(
+    a: pd.DataFrame,
+    b: pd.DataFrame,
+    seed: int = 0,
+    n_resamples: int = N_RESAMPLES,
+    paired: bool = False,
+    confidence: float = CONFIDENCE,
+) -> dict:
+    """The numbers of one comparison of learner rows ``a`` (claimed faster) and ``b``.
+
+    Both are censored at their common horizon first. ``paired``: rows are matched by seed
+    (:func:`~pushpath.metrics.paired.pair_by_seed`, unmatched seeds dropped) and tested with
+    the sign test; else the log-rank test, with Mann-Whitney as secondary columns.
+    Keys: paired, test, horizon, n_a, n_b, learned_*, median_*, ci_low_*, ci_high_*,
+    median_censored_*, median_difference, difference_ci_low, difference_ci_high,
+    statistic (the primary test's, > 0 when ``a`` is faster: log-rank z, or
+    wins_a - wins_b), p (two-sided), effect (rank-biserial r, or the sign effect; + when
+    ``a`` is faster); unpaired also u, p_mann_whitney, rank_biserial; paired also
+    n_pairs, wins_a, wins_b, ties.
+    """
+    if paired:
+        a, b = pair_by_seed(a, b)
+    horizon, ea, la, eb, lb = _groups(a, b)
+    row = {"paired": paired, "horizon": horizon}
+    row.update(_medians(ea, la, eb, lb, confidence, n_resamples, seed))
+    if paired:
+        difference = paired_median_difference_ci(ea, eb, confidence, n_resamples, seed)
+        signs = sign_test(ea, la, eb, lb)
+        tests = {
+            "test": "sign test",
+            "statistic": float(signs["wins_a"] - signs["wins_b"]),
+            "p": signs["p"],
+            "effect": signs["sign_effect"],
+            **{key: signs[key] for key in ("n_pairs", "wins_a", "wins_b", "ties")},
+        }
+    else:
+        difference = median_difference_ci(ea, eb, confidence, n_resamples, seed)
+        z, p = log_rank(ea, la, eb, lb)
+        ranks = mann_whitney(ea, eb)
+        tests = {
+            "test": "log-rank",
+            "statistic": z,
+            "p": p,
+            "effect": ranks["rank_biserial"],
+            "u": ranks["u"],
+            "p_mann_whitney": ranks["p_two_sided"],
+            "rank_biserial": ranks["rank_biserial"],
+        }
+    row.update(
+        dict(
+            zip(
+                ["median_difference", "difference_ci_low", "difference_ci_high"],
+                difference,
+                strict=True,
+            )
+        )
+    )
+    row.update(tests)
+    return row
+
+
+def claim_groups(results: pd.DataFrame, claims: Sequence[Claim]):
+    """Each claim's comparisons: ``(claim, stratum, a_rows, b_rows)`` per value of its
+    ``stratum_by`` (sorted; ``stratum`` e.g. ``'condition=visual'``) where both groups have rows."""
+    for claim in claims:
+        for value in sorted(results[claim.stratum_by].unique()):
+            part = results[results[claim.stratum_by] == value]
+            a = part[part[claim.column] == claim.faster]
+            b = part[part[claim.column] == claim.slower]
+            if not (a.empty or b.empty):
+                yield claim, f"{claim.stratum_by}={value}", a, b
 
 
 def claim_rows(
     results: pd.DataFrame,
-    claims: Sequence[Claim] = CLAIMS,
+    claims: Sequence[Claim] = ALL_CLAIMS,
     seed: int = 0,
-    n_resamples: int = 9999,
+    n_resamples: int = N_RESAMPLES,
     alpha: float = ALPHA,
+    confidence: float = CONFIDENCE,
 ) -> list[dict]:
-    """One dict per claim and stratum (each value of ``stratum_by``, then 'all').
+    """One dict per (criterion,) claim and stratum (each value of ``stratum_by`` with both
+    groups present), Holm-corrected per criterion.
 
-    ``results``: one row per learner (agent, condition, seed,
-    episodes_before_learned, learned, budget), e.g. of several agents concatenated.
-    Keys: claim, stratum, a, b, the numbers of :func:`compare`, and ``verdict``, a
-    :class:`Verdict`.
+    ``results``: one row per learner (agent, condition, seed, episodes_before_learned,
+    learned, budget; optionally ``criterion``: each value is its own family), e.g. of
+    several agents concatenated. Keys: [criterion,] claim, stratum, a, b, the numbers of
+    :func:`compare`, p_holm, ``verdict`` (a :class:`Verdict`) and reason.
     """
+    readings = (
+        list(results.groupby("criterion", sort=False))
+        if "criterion" in results.columns
+        else [(None, results)]
+    )
     rows = []
-    for claim in claims:
-        strata = [
-            (f"{claim.stratum_by}={value}", results[claim.stratum_by] == value)
-            for value in sorted(results[claim.stratum_by].unique())
-        ]
-        strata.append(("all", pd.Series(True, index=results.index)))
-        for stratum, mask in strata:
-            part = results[mask]
-            a = part[part[claim.column] == claim.faster]
-            b = part[part[claim.column] == claim.slower]
-            if a.empty or b.empty:
-                continue
-            row = {"claim": claim.name, "stratum": stratum, "a": claim.faster, "b": claim.slower}
-            row.update(compare(a, b, seed=seed, n_resamples=n_resamples))
+    for criterion, reading in readings:
+        family = []
+        for claim, stratum, a, b in claim_groups(reading, claims):
+            row = {} if criterion is None else {"criterion": criterion}
+            row.update(claim=claim.name, stratum=stratum, a=claim.faster, b=claim.slower)
+            row.update(compare(a, b, seed, n_resamples, claim.paired, confidence))
+            family.append(row)
+        for row, adjusted in zip(family, holm([row["p"] for row in family]), strict=True):
+            row["p_holm"] = float(adjusted)
             row["verdict"] = verdict(row, alpha)
-            rows.append(row)
+            row["reason"] = row["verdict"].reason
+        rows += family
     return rows
 
 
-def comparison_table(results: pd.DataFrame, claims: Sequence[Claim] = CLAIMS, **options):
-    """:func:`claim_rows` (``options``: its ``seed``, ``n_resamples``, ``alpha``) as a
-    table, the verdict rendered as text (:meth:`Verdict.text`).
-
-    Columns: claim, stratum, a, b, the numbers of :func:`compare`, verdict.
-    """
+def claim_family(
+    results: pd.DataFrame, claims: Sequence[Claim] = ALL_CLAIMS, **options
+) -> pd.DataFrame:
+    """:func:`claim_rows` (``options``: its seed, n_resamples, alpha, confidence) as a table,
+    the verdict as its outcome ('supported', 'contradicted', 'inconclusive') beside its
+    reason. Columns: [criterion,] claim, stratum, a, b, paired, test, n_a, n_b, horizon,
+    learned_a/b, median_a/b with ci_low/ci_high and median_censored, median_difference with
+    its CI, statistic, p, p_holm, verdict, reason, effect, then the secondary columns."""
     rows = claim_rows(results, claims, **options)
-    return pd.DataFrame([{**row, "verdict": row["verdict"].text()} for row in rows])
+    return _table(rows, lambda v: v.outcome)
 
 
-SUPPORTED, NOT_SUPPORTED, INCONCLUSIVE = "supported", "not supported", "inconclusive"
+def comparison_table(
+    results: pd.DataFrame, claims: Sequence[Claim] = ALL_CLAIMS, **options
+) -> pd.DataFrame:
+    """:func:`claim_family`'s table with the verdict rendered with its numbers
+    (:meth:`Verdict.text`), as the notebook shows it."""
+    return _table(claim_rows(results, claims, **options), Verdict.text)
+
+
+COLUMNS = [
+    *["criterion", "claim", "stratum", "a", "b", "paired", "test", "n_a", "n_b", "horizon"],
+    *["learned_a", "learned_b", "median_a", "ci_low_a", "ci_high_a", "median_censored_a"],
+    *["median_b", "ci_low_b", "ci_high_b", "median_censored_b"],
+    *["median_difference", "difference_ci_low", "difference_ci_high"],
+    *["statistic", "p", "p_holm", "verdict", "reason", "effect"],
+    *["u", "p_mann_whitney", "rank_biserial", "n_pairs", "wins_a", "wins_b", "ties"],
+]
+"""The claim table's columns in order (secondary last; a table has those its rows have)."""
+
+
+def _table(rows: list[dict], render) -> pd.DataFrame:
+    table = pd.DataFrame([{**row, "verdict": render(row["verdict"])} for row in rows])
+    return table[[c for c in COLUMNS if c in table.columns]]
+
+
+SUPPORTED, CONTRADICTED, INCONCLUSIVE = "supported", "contradicted", "inconclusive"
 
 
 @dataclass(frozen=True)
 class Verdict:
     """The verdict on the claim 'a is faster than b', with the numbers it rests on.
 
-    ``outcome``: ``'supported'``, ``'not supported'`` or ``'inconclusive'``; ``reason``
-    says why when it is not plain support (``'the opposite is significant'``, ``'no
-    significant difference'``, ``'no run learned'``, ``'both medians censored'``);
-    ``statistic`` is Mann-Whitney's U of ``a``, ``p`` its two-sided p, ``effect`` the
-    rank-biserial r (+: a faster). Text only for display: :meth:`label`, :meth:`text`.
+    ``outcome``: ``'supported'``, ``'contradicted'`` or ``'inconclusive'``; ``reason`` says
+    why it is inconclusive (``'no run learned'``, ``'both medians censored'``, ``'no
+    significant difference'``), or, for a significant result, ``'both medians censored'``
+    when it rests on the shares learned only (else empty). ``test`` is the primary test, ``p``
+    its two-sided p, ``p_holm`` Holm-adjusted across the family, ``effect`` the rank-biserial
+    r or the sign effect (+: a faster). Text only for display: :meth:`label`, :meth:`text`.
     """
 
     claim: str
     outcome: str
     reason: str
-    statistic: float
+    test: str
     p: float
+    p_holm: float
     effect: float
     a: str
     b: str
@@ -255,52 +373,55 @@ class Verdict:
     horizon: int
 
     def label(self) -> str:
-        """The outcome in words, without the numbers: e.g. ``'not supported: no significant
-        difference'`` (inconclusive verdicts give their reason with the numbers)."""
-        if self.outcome == NOT_SUPPORTED:
+        """The outcome in words, without the numbers: ``'supported'``, ``'contradicted'`` or
+        e.g. ``'inconclusive: no significant difference'``."""
+        if self.outcome == INCONCLUSIVE:
             return f"{self.outcome}: {self.reason}"
         return self.outcome
 
     def text(self) -> str:
         """The verdict with its numbers, as the tables show it."""
-        numbers = (
-            f"p={self.p:.3g}, {self.a} median {self.median_a:.0f} vs "
-            f"{self.b} median {self.median_b:.0f}, r={self.effect:+.2f}, "
-            f"learned {self.learned_a:.0%} vs {self.learned_b:.0%}"
-        )
         if self.reason == "no run learned":
             return f"{self.outcome} (no run learned in either group within {self.horizon} episodes)"
-        if self.reason == "both medians censored":
-            return f"{self.outcome} (both medians censored at {self.horizon}: {numbers})"
-        return f"{self.label()} ({numbers})"
+        censored = f"medians censored at {self.horizon}; " if self.reason else ""
+        return (
+            f"{self.label()} ({censored}{self.test} p={self.p:.3g}, Holm p={self.p_holm:.3g}, "
+            f"{self.a} median {self.median_a:.0f} vs {self.b} median {self.median_b:.0f}, "
+            f"effect {self.effect:+.2f}, learned {self.learned_a:.0%} vs {self.learned_b:.0%})"
+        )
 
 
 def verdict(row, alpha: float = ALPHA) -> Verdict:
-    """The verdict on 'a is faster than b' from one comparison's numbers (a mapping).
+    """The verdict on 'a is faster than b' from one comparison's numbers (a mapping with the
+    keys of :func:`compare` and p_holm).
 
-    - ``inconclusive``: no run learned in either group, or both medians censored
-      (fewer than half learned in each group: the test mostly compares ties at the horizon);
-    - ``supported``: two-sided Mann-Whitney p < alpha and r > 0 (a needs fewer episodes);
-    - ``not supported``: p >= alpha (no significant difference), or significant the
-      other way (said so).
+    - ``inconclusive, no run learned``: no learner of either group learned (no test);
+    - ``supported``: Holm p < alpha and the primary statistic says a is faster;
+    - ``contradicted``: Holm p < alpha and it says b is faster;
+    - ``inconclusive``: Holm p >= alpha; reason ``both medians censored`` when half or fewer
+      learned in each group (the medians say nothing), else ``no significant difference``.
+
+    A significant result with both medians censored stays supported / contradicted (the
+    log-rank and sign tests use the censoring: the shares learned differ), its reason
+    ``both medians censored`` says so.
     """
+    both_censored = bool(row["median_censored_a"] and row["median_censored_b"])
     if row["learned_a"] == 0 and row["learned_b"] == 0:
         outcome, reason = INCONCLUSIVE, "no run learned"
-    elif row["median_censored_a"] and row["median_censored_b"]:
-        outcome, reason = INCONCLUSIVE, "both medians censored"
-    elif row["p_two_sided"] < alpha and row["rank_biserial"] > 0:
-        outcome, reason = SUPPORTED, ""
-    elif row["p_two_sided"] < alpha:
-        outcome, reason = NOT_SUPPORTED, "the opposite is significant"
+    elif row["p_holm"] < alpha and row["statistic"] != 0:
+        outcome = SUPPORTED if row["statistic"] > 0 else CONTRADICTED
+        reason = "both medians censored" if both_censored else ""
     else:
-        outcome, reason = NOT_SUPPORTED, "no significant difference"
+        outcome = INCONCLUSIVE
+        reason = "both medians censored" if both_censored else "no significant difference"
     return Verdict(
         claim=row.get("claim", ""),
         outcome=outcome,
         reason=reason,
-        statistic=float(row["u"]),
-        p=float(row["p_two_sided"]),
-        effect=float(row["rank_biserial"]),
+        test=row["test"],
+        p=float(row["p"]),
+        p_holm=float(row["p_holm"]),
+        effect=float(row["effect"]),
         a=row["a"],
         b=row["b"],
         median_a=float(row["median_a"]),
@@ -309,9 +430,3 @@ def verdict(row, alpha: float = ALPHA) -> Verdict:
         learned_b=float(row["learned_b"]),
         horizon=int(row["horizon"]),
     )
-
-
-def claim_verdicts(table: pd.DataFrame) -> dict[str, str]:
-    """The headline verdict of each claim: its pooled ('all') comparison."""
-    pooled = table[table["stratum"] == "all"]
-    return dict(zip(pooled["claim"], pooled["verdict"], strict=True))
