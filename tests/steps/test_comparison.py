@@ -132,7 +132,7 @@ def test_sensitivity_table_gives_each_grid_point_its_verdict_label():
     table = sensitivity_table(
         pd.DataFrame(log), pd.DataFrame(refs), [0.9, 0.95], [1, 2], claims=CLAIMS[:1]
     )
-    assert len(table) == 2 * 2 * 3  # grid points x (two strata and pooled)
+    assert len(table) == 2 * 2 * 2  # grid points x two strata (conditions are not pooled)
     assert list(table.columns) == [
         "threshold",
         "window",
@@ -144,7 +144,7 @@ def test_sensitivity_table_gives_each_grid_point_its_verdict_label():
     ]
     window_1 = table[table.window == 1]
     assert set(window_1.median_a) == {2.0} and set(window_1.median_b) == {5.0}
-    assert set(table[table.stratum == "all"].verdict) == {"supported"}  # p < 0.05, r = +1
+    assert set(table.verdict) == {"supported"}  # log-rank p ~ 1e-3, Holm over the 2 strata
 
 
 def test_labels_and_their_order():
