@@ -51,29 +51,15 @@ def test_kaplan_meier_edge_cases():
 
 
 def learned_table() -> pd.DataFrame:
-    rows = [
-        dict(
-            agent="reinforce",
-            condition="visual",
-            seed=s,
-            episodes_before_learned=e,
-            learned=e < 2000,
-            budget=2000,
-        )
-        for s, e in enumerate([300, 1500, 2000, 2000])
-    ]
-    rows += [
-        dict(
-            agent="nac",
-            condition="visual",
-            seed=s,
-            episodes_before_learned=e,
-            learned=e < 1000,
-            budget=1000,
-        )
-        for s, e in enumerate([200, 250, 1000, 400])
-    ]
-    return pd.DataFrame(rows)
+    groups = {"reinforce": (2000, [300, 1500, 2000, 2000]), "nac": (1000, [200, 250, 1000, 400])}
+    return pd.DataFrame(
+        [
+            dict(agent=agent, condition="visual", seed=seed, budget=budget)
+            | dict(episodes_before_learned=e, learned=e < budget)
+            for agent, (budget, episodes) in groups.items()
+            for seed, e in enumerate(episodes)
+        ]
+    )
 
 
 def test_curves_per_group_censored_at_a_common_horizon():

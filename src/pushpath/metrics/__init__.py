@@ -2,6 +2,7 @@
 
 - :mod:`.optimum`: open-loop CEM over the H-step direction sequence (R_opt);
 - :mod:`.learned`: the normalised return, the learned criterion, censoring;
+- :mod:`.bootstrap`: the seeded percentile-bootstrap CI every statistic uses;
 - :mod:`.survival`: censoring, Kaplan-Meier curves of "not yet learned", the log-rank test;
 - :mod:`.paired`: the paired (same seeds) sign test and median difference;
 - :mod:`.stats`: the claims, their family of tests with Holm's correction, verdicts;
@@ -17,6 +18,7 @@ from .aggregate import (
     probability_of_improvement,
     probability_of_improvement_ci,
 )
+from .bootstrap import percentile_ci
 from .learned import (
     KEYS,
     RESULT_COLUMNS,
@@ -92,6 +94,7 @@ __all__ = [
     "optimum_return",
     "optimum_table",
     "pair_by_seed",
+    "percentile_ci",
     "pair_order",
     "paired_median_difference_ci",
     "probability_of_improvement",

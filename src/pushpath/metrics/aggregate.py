@@ -26,13 +26,12 @@ import numpy as np
 import pandas as pd
 from scipy import stats as sps
 
+from .bootstrap import CONFIDENCE, N_RESAMPLES, percentile_ci
 from .learned import KEYS
 from .paired import pair_by_seed
-from .stats import ALL_CLAIMS, CONFIDENCE, N_RESAMPLES, Claim, claim_groups
+from .stats import ALL_CLAIMS, Claim, claim_groups
 
 MEASURES = ("final_outcome", "auc_outcome")
-BATCH = 1000
-"""Bootstrap resamples evaluated at once (bounds the all-pairs arrays' memory)."""
 
 
 def iqm(values: np.ndarray, axis: int = -1) -> np.ndarray:
@@ -52,27 +51,6 @@ def probability_of_improvement(
     return score.mean(axis=(-2, -1) if not paired else -1)
 
 
-def _bootstrap_ci(samples, statistic, paired, confidence, n_resamples, seed):
-    """``(estimate, low, high)``: the statistic and its percentile-bootstrap CI (seeded); a
-    zero-width CI when every value is the same (no resample differs)."""
-    estimate = float(statistic(*samples, axis=-1))
-    flat = np.concatenate(samples)
-    if min(len(s) for s in samples) < 2 or np.all(flat == flat[0]):
-        return estimate, estimate, estimate
-    result = sps.bootstrap(
-        samples,
-        statistic,
-        paired=paired,
-        vectorized=True,
-        confidence_level=confidence,
-        n_resamples=n_resamples,
-        batch=BATCH,
-        method="percentile",
-        rng=np.random.default_rng(seed),
-    )
-    return estimate, float(result.confidence_interval.low), float(result.confidence_interval.high)
-
-
 def iqm_ci(
     values: np.ndarray,
     confidence: float = CONFIDENCE,
@@ -80,7 +58,7 @@ def iqm_ci(
     seed: int = 0,
 ) -> tuple[float, float, float]:
     """IQM of ``values`` and its percentile-bootstrap CI."""
-    return _bootstrap_ci((np.asarray(values, float),), iqm, False, confidence, n_resamples, seed)
+    return percentile_ci((values,), iqm, False, confidence, n_resamples, seed)
 
 
 def probability_of_improvement_ci(
@@ -97,8 +75,7 @@ def probability_of_improvement_ci(
     def statistic(a, b, axis):
         return probability_of_improvement(a, b, paired, axis)
 
-    samples = (np.asarray(x, float), np.asarray(y, float))
-    return _bootstrap_ci(samples, statistic, paired, confidence, n_resamples, seed)
+    return percentile_ci((x, y), statistic, paired, confidence, n_resamples, seed)
 
 
 def per_learner(learned: pd.DataFrame, measures: Sequence[str] = MEASURES) -> pd.DataFrame:

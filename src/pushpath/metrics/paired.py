@@ -26,6 +26,8 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from .bootstrap import CONFIDENCE, N_RESAMPLES, percentile_ci
+
 
 def pair_by_seed(a: pd.DataFrame, b: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The rows of ``a`` and ``b`` whose seed is in both, in the same (sorted) seed order.
@@ -81,30 +83,17 @@ def sign_test(
     }
 
 
+def _median_of_differences(x, y, axis):
+    return np.median(x - y, axis=axis)
+
+
 def paired_median_difference_ci(
-    a: np.ndarray, b: np.ndarray, confidence: float = 0.95, n_resamples: int = 9999, seed: int = 0
+    a: np.ndarray,
+    b: np.ndarray,
+    confidence: float = CONFIDENCE,
+    n_resamples: int = N_RESAMPLES,
+    seed: int = 0,
 ) -> tuple[float, float, float]:
-    """``median(a - b)`` over pairs and its percentile-bootstrap CI, seeds resampled jointly.
-
-    Degenerate data (fewer than 2 pairs, or all differences equal): a zero-width CI.
-    """
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    differences = a - b
-    median = float(np.median(differences))
-    if len(differences) < 2 or np.all(differences == differences[0]):
-        return median, median, median
-
-    def statistic(x, y, axis):
-        return np.median(x - y, axis=axis)
-
-    result = stats.bootstrap(
-        (a, b),
-        statistic,
-        paired=True,
-        vectorized=True,
-        confidence_level=confidence,
-        n_resamples=n_resamples,
-        method="percentile",
-        rng=np.random.default_rng(seed),
-    )
-    return median, float(result.confidence_interval.low), float(result.confidence_interval.high)
+    """``median(a - b)`` over pairs and its percentile-bootstrap CI, seeds resampled jointly
+    (``paired=True``). Constant differences: a zero-width CI."""
+    return percentile_ci((a, b), _median_of_differences, True, confidence, n_resamples, seed)

@@ -45,12 +45,11 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from .bootstrap import CONFIDENCE, N_RESAMPLES, percentile_ci
 from .paired import pair_by_seed, paired_median_difference_ci, sign_test
 from .survival import censor_at, log_rank
 
 ALPHA = 0.05
-CONFIDENCE = 0.95
-N_RESAMPLES = 9999
 
 
 @dataclass(frozen=True)
@@ -90,20 +89,12 @@ def median_ci(
     n_resamples: int = N_RESAMPLES,
     seed: int = 0,
 ) -> tuple[float, float, float]:
-    """Median and its percentile-bootstrap CI (seeded). Degenerate data: a zero-width CI."""
-    values = np.asarray(values, dtype=float)
-    median = float(np.median(values))
-    if len(values) < 2 or np.all(values == values[0]):
-        return median, median, median
-    result = stats.bootstrap(
-        (values,),
-        np.median,
-        confidence_level=confidence,
-        n_resamples=n_resamples,
-        method="percentile",
-        rng=np.random.default_rng(seed),
-    )
-    return median, float(result.confidence_interval.low), float(result.confidence_interval.high)
+    """Median and its percentile-bootstrap CI (seeded). Constant data: a zero-width CI."""
+    return percentile_ci((values,), np.median, False, confidence, n_resamples, seed)
+
+
+def _median_difference(x, y, axis):
+    return np.median(x, axis=axis) - np.median(y, axis=axis)
 
 
 def median_difference_ci(
@@ -114,24 +105,7 @@ def median_difference_ci(
     seed: int = 0,
 ) -> tuple[float, float, float]:
     """``median(a) - median(b)`` and its percentile-bootstrap CI (independent resampling)."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    difference = float(np.median(a) - np.median(b))
-    if len(a) < 2 or len(b) < 2 or np.all(np.concatenate([a, b]) == a[0]):
-        return difference, difference, difference
-
-    def statistic(x, y, axis):
-        return np.median(x, axis=axis) - np.median(y, axis=axis)
-
-    result = stats.bootstrap(
-        (a, b),
-        statistic,
-        confidence_level=confidence,
-        n_resamples=n_resamples,
-        method="percentile",
-        vectorized=True,
-        rng=np.random.default_rng(seed),
-    )
-    return difference, float(result.confidence_interval.low), float(result.confidence_interval.high)
+    return percentile_ci((a, b), _median_difference, False, confidence, n_resamples, seed)
 
 
 def mann_whitney(a: np.ndarray, b: np.ndarray) -> dict[str, float]:
