@@ -23,4 +23,4 @@ n_transfer: 5  # decided here: pybullet runs about a second a path; 5 seeds x 4 
 # The claims' statistics (metrics/stats.py, survival.py, paired.py, aggregate.py):
 test_alpha: 0.05  # decided here: the conventional level, family-wise by Holm's correction
 confidence: 0.95  # decided here: 95% bootstrap CIs and Kaplan-Meier bands
-bootstrap_resamples: 9999  # decided here: scipy's default; ~1.2 s per reading of 10 claim tests (2 cores)
+bootstrap_resamples: 9999  # decided here: scipy's default; ~3 s per reading of 4 agents x 30 seeds (benchmarks)

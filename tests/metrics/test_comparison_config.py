@@ -15,10 +15,20 @@ def test_metrics_and_ppo_compose():
     smoke = load_config(["profile=smoke"])
     assert smoke.ppo.max_episodes == smoke.agent.max_episodes
     assert smoke.metrics.cem_iterations < cfg.metrics.cem_iterations
+    assert (cfg.metrics.test_alpha, cfg.metrics.confidence) == (0.05, 0.95)
+    assert cfg.metrics.bootstrap_resamples == 9999
 
 
 @pytest.mark.parametrize(
-    "override", ["metrics.cem_elite_fraction=0", "ppo.gamma=1.5", "ppo.rollout_episodes=0"]
+    "override",
+    [
+        "metrics.cem_elite_fraction=0",
+        "ppo.gamma=1.5",
+        "ppo.rollout_episodes=0",
+        "metrics.test_alpha=1",
+        "metrics.confidence=0",
+        "metrics.bootstrap_resamples=10",
+    ],
 )
 def test_out_of_range_is_rejected(override):
     with pytest.raises(ConfigError):
