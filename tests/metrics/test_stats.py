@@ -216,6 +216,7 @@ def test_a_verdict_is_a_typed_object_rendered_only_for_display():
     # Holm decides, not the raw p
     flat = verdict({**NUMBERS, "p": 0.01, "p_holm": 0.06})
     assert flat.label() == "inconclusive: no significant difference"
+    assert flat.text().startswith("inconclusive: no significant difference (log-rank p=0.01,")
     censored = verdict({**NUMBERS, "p_holm": 0.5, "median_censored_a": True})
     assert censored.label() == "inconclusive: both medians censored"
     assert censored.text().startswith(

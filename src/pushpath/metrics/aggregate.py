@@ -151,4 +151,5 @@ def aggregate_table(
     improvements = improvement_table(learned, claims, **options).assign(statistic="P(a > b)")
     columns = ["statistic", "measure", "agent", "condition", "n", "claim", "stratum", "a", "b"]
     columns += ["paired", "n_a", "n_b", "estimate", "low", "high"]
-    return pd.concat([iqms, improvements], ignore_index=True).reindex(columns=columns)
+    table = pd.concat([iqms, improvements], ignore_index=True).reindex(columns=columns)
+    return table.astype({"n": "Int64", "n_a": "Int64", "n_b": "Int64"})

@@ -313,7 +313,8 @@ COLUMNS = [
 
 def _table(rows: list[dict], render) -> pd.DataFrame:
     table = pd.DataFrame([{**row, "verdict": render(row["verdict"])} for row in rows])
-    return table[[c for c in COLUMNS if c in table.columns]]
+    counts = {c: "Int64" for c in ("n_pairs", "wins_a", "wins_b", "ties") if c in table.columns}
+    return table[[c for c in COLUMNS if c in table.columns]].astype(counts)
 
 
 SUPPORTED, CONTRADICTED, INCONCLUSIVE = "supported", "contradicted", "inconclusive"
@@ -357,7 +358,11 @@ class Verdict:
         """The verdict with its numbers, as the tables show it."""
         if self.reason == "no run learned":
             return f"{self.outcome} (no run learned in either group within {self.horizon} episodes)"
-        censored = f"medians censored at {self.horizon}; " if self.reason else ""
+        censored = (
+            f"medians censored at {self.horizon}; "
+            if self.reason == "both medians censored"
+            else ""
+        )
         return (
             f"{self.label()} ({censored}{self.test} p={self.p:.3g}, Holm p={self.p_holm:.3g}, "
             f"{self.a} median {self.median_a:.0f} vs {self.b} median {self.median_b:.0f}, "
