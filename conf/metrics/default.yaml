@@ -31,3 +31,7 @@ straight_initial_step_deg: 7.5  # half the grid's 15 deg: the simplex spans a gr
 straight_max_pushes: 150  # 3x what it needed from (45, 0) on the main lobe (~45 pushes)
 straight_xatol_deg: 0.05  # a fifth of the AprilTag error's 0.23 deg
 straight_fatol_deg: 0.001  # far below every difference the transfer table reports (0.01 deg)
+# The claims' statistics (metrics/stats.py, survival.py, paired.py, aggregate.py):
+test_alpha: 0.05  # decided here: the conventional level, family-wise by Holm's correction
+confidence: 0.95  # decided here: 95% bootstrap CIs and Kaplan-Meier bands
+bootstrap_resamples: 9999  # decided here: scipy's default; ~3 s per reading of 4 agents x 30 seeds (benchmarks)
