@@ -16,6 +16,7 @@ defaults:
   - metrics: default
   - evolution: default
   - ppo: default
+  - blackbox: default
   - animation: default
   - profile: full  # last: a profile resizes what the groups above set
   - override hydra/job_logging: stdout  # no log file: a run folder holds only finished results

@@ -17,6 +17,8 @@ ppo:
   n_seeds: 1
   max_episodes: 20
   rollout_episodes: 16
+blackbox:
+  max_episodes: 20  # the agents' smoke budget: one generation of 13 and a partial one
 rbfn:
   centre_counts: [16, 32]
   betas: [1.0, 2.0]

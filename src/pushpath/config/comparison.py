@@ -1,9 +1,13 @@
-"""Schema of the comparison's modern baseline: PPO (stable-baselines3) on the RBFN simulator.
+"""Schemas of the comparison's baselines: PPO (stable-baselines3) and a black-box optimiser.
 
 Group ``ppo`` (values in ``conf/ppo/default.yaml``). The values are SB3's
 defaults except the rollout length ``n_steps = rollout_episodes * H``, which
 is sized to whole episodes of the study's budget (see
 :mod:`pushpath.baselines.ppo`).
+
+Group ``blackbox`` (``conf/blackbox/default.yaml``): CMA-ES (the ``cma``
+package) over the open-loop direction sequence (see
+:mod:`pushpath.baselines.blackbox`).
 """
 
 from __future__ import annotations
@@ -35,4 +39,18 @@ class PPOConfig:
     ent_coef: float = param("entropy bonus coefficient", ge=0.0)
 
 
-GROUP_SCHEMAS = [("ppo", "schema", PPOConfig)]
+@dataclass
+class BlackboxConfig:
+    """CMA-ES over the H-step open-loop direction sequence, in [-1, 1]^(H A) coordinates."""
+
+    max_episodes: int = param(
+        "episode budget: every candidate sequence is one training episode", ge=1
+    )
+    sigma0: float = param(
+        "CMA-ES initial step size, in the normalised coordinates ([-1, 1] = the action box)",
+        gt=0.0,
+    )
+    popsize: int = param("candidates per generation; 0 = cma's default 4 + 3 ln(H A)", ge=0)
+
+
+GROUP_SCHEMAS = [("ppo", "schema", PPOConfig), ("blackbox", "schema", BlackboxConfig)]

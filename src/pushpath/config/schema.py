@@ -17,7 +17,7 @@ from omegaconf import MISSING
 from .animation import GROUP_SCHEMAS as ANIMATION_SCHEMAS
 from .animation import AnimationConfig
 from .comparison import GROUP_SCHEMAS as COMPARISON_SCHEMAS
-from .comparison import PPOConfig
+from .comparison import BlackboxConfig, PPOConfig
 from .evolution import GROUP_SCHEMAS as EVOLUTION_SCHEMAS
 from .evolution import EvolutionConfig
 from .fields import ConfigError, param
@@ -261,6 +261,7 @@ class PushPathConfig:
     task: Any = MISSING  # RBFNTaskConfig | LQRTaskConfig, chosen by the task group
     train: TrainConfig = MISSING
     ppo: PPOConfig = MISSING
+    blackbox: BlackboxConfig = MISSING
     profile: ProfileConfig = MISSING
     animation: AnimationConfig = MISSING
 

@@ -22,6 +22,7 @@ from .optimum import (
     Optimum,
     cem_optimum,
     noisy_sequence_return,
+    open_loop_rollout,
     sequence_returns,
     straight_push_returns,
 )
@@ -62,6 +63,7 @@ __all__ = [
     "median_difference_ci",
     "noisy_sequence_return",
     "normalised_returns",
+    "open_loop_rollout",
     "optimum_return",
     "optimum_table",
     "reference_returns",

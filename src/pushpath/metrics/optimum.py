@@ -91,19 +91,29 @@ def sequence_returns(
     ``reward_weights`` ``k`` ``(2,)``; ``initial_noise`` ``(N, S)`` standard normal
     (default zeros: the nominal start).
     """
-    n = actions.shape[0]
+    states, step_rewards = open_loop_rollout(task, actions, initial_noise)
+    k = torch.as_tensor(reward_weights, dtype=DTYPE).expand(actions.shape[0], 2)
+    returns = StudyReturn(k, gamma, end_factor).total(step_rewards)
+    return returns, states, step_rewards
+
+
+def open_loop_rollout(
+    task: BatchedTask, actions: torch.Tensor, initial_noise: torch.Tensor | None = None
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """States ``(N, H+1, S)`` and step rewards ``(N, H, 2)`` of open-loop sequences.
+
+    ``actions`` ``(N, H, A)`` (the task clips them); ``initial_noise`` ``(N, S)``
+    standard normal (default zeros: the nominal start).
+    """
     if initial_noise is None:
-        initial_noise = torch.zeros(n, task.state_dim, dtype=DTYPE)
+        initial_noise = torch.zeros(actions.shape[0], task.state_dim, dtype=DTYPE)
     state = task.reset(initial_noise)
     states, rewards = [state], []
     for t in range(task.horizon):
         state, reward = task.step(state, actions[:, t])
         states.append(state)
         rewards.append(reward)
-    step_rewards = torch.stack(rewards, dim=1)
-    k = torch.as_tensor(reward_weights, dtype=DTYPE).expand(n, 2)
-    returns = StudyReturn(k, gamma, end_factor).total(step_rewards)
-    return returns, torch.stack(states, 1), step_rewards
+    return torch.stack(states, 1), torch.stack(rewards, dim=1)
 
 
 def noisy_sequence_return(
