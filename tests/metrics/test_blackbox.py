@@ -11,6 +11,7 @@ import torch
 
 from pushpath.agents import LOG_COLUMNS
 from pushpath.baselines import train_cmaes
+from pushpath.baselines.blackbox import make_strategy, sequence_actions
 from pushpath.config import ConfigError, load_config
 from pushpath.metrics import open_loop_rollout
 from pushpath.tasks import StudyReturn
@@ -81,16 +82,24 @@ def test_every_candidate_is_one_logged_episode_and_the_budget_is_exact(run):
     assert np.isfinite(log[NUMERIC].to_numpy(dtype=float)).all()
 
 
-def test_the_logged_return_is_the_study_return_of_its_outcomes(run, rewards):
-    """The visual condition's return is sum_t gamma^(H-t) k_V r_stepV + end r_stepV(x_H)."""
-    log = run.log
-    rows = log[log["condition"] == "visual_haptic"]
+def test_the_first_generation_replays_from_the_learner_s_own_streams(
+    run, rbfn_task, rewards, smoke
+):
+    """Generation 1 of learner (visual_haptic, seed 1): cma's first ask from its own generator,
+    each candidate from a start with the seed's torch noise, scored by the study's return."""
+    strategy = make_strategy(rbfn_task, smoke.blackbox, 1)
+    points = np.asarray(strategy.ask())
+    generator = torch.Generator().manual_seed(1)
+    noise = torch.randn(POPSIZE, rbfn_task.state_dim, generator=generator, dtype=torch.float64)
+    _, step_rewards = open_loop_rollout(rbfn_task, sequence_actions(rbfn_task, points), noise)
     study = StudyReturn.of_reward(rewards["visual_haptic"], GAMMA)
-    # return - haptic term - end term = the intermediate visual term: k_V-scaled, not degrees
-    end = study.end_factor * rows["visual_outcome"]
-    visual_term = rows["return"] - rows["haptic_term"] - end
-    assert study.k[0] == pytest.approx(np.pi / 180)  # the default reward unit is rad
-    assert visual_term.abs().max() < 12 * study.k[0] * rows["visual_outcome"].abs().max() + 1e-9
+    log = run.log
+    rows = log[(log["condition"] == "visual_haptic") & (log["seed"] == 1) & (log["update"] == 1)]
+    np.testing.assert_allclose(rows["return"], study.total(step_rewards), rtol=1e-12)
+    np.testing.assert_allclose(rows["haptic_term"], study.terms(step_rewards).haptic, rtol=1e-12)
+    np.testing.assert_array_equal(rows["visual_outcome"], step_rewards[:, -1, 0])
+    np.testing.assert_array_equal(rows["haptic_outcome"], step_rewards[:, -1, 1])
+    assert study.k[0] == pytest.approx(np.pi / 180)  # the default unit, rad, is applied
 
 
 def test_evaluations_follow_the_schedule_with_the_mean_in_force(run, rbfn_task):
@@ -224,3 +233,13 @@ def test_cmaes_gets_near_the_known_lqr_optimum_and_beats_random_search(lqr, lqr_
     assert (gaps >= 0).all()  # nothing beats the exact optimum
     assert (gaps < 0.2).all()
     assert float(gaps.max()) < 0.5 * min(random_gaps)
+
+
+def test_the_visual_return_s_unit_does_not_change_the_search(rbfn_task, rewards, smoke, run):
+    """CMA-ES uses only the ranks of the returns: rad and deg (a factor pi/180) search alike."""
+    in_deg = dataclasses.replace(rewards["visual"], visual_unit="deg")
+    deg = train(rbfn_task, {"visual": in_deg}, smoke).log
+    rad = run.log[run.log["condition"] == "visual"].reset_index(drop=True)
+    columns = ["episode", "update", "visual_outcome", "param_norm", "mean_action_0"]
+    pd.testing.assert_frame_equal(deg[columns], rad[columns])
+    np.testing.assert_allclose(rad["return"], deg["return"] * np.pi / 180, rtol=1e-12)

@@ -21,6 +21,10 @@ The last generation may be partial: its first ``max_episodes mod popsize``
 candidates are run and logged but NOT told (cma adapts on whole generations),
 so the final distribution is the last whole generation's. cma's own stopping
 rules are not consulted: the budget alone ends a run, as for the agents.
+cma uses only the ranks of the returns, so a positive rescaling of the return
+(``visual_unit`` rad vs deg on the visual condition) leaves the search unchanged
+(tested); on the visual-haptic condition the unit changes the weight of the
+haptic term, and so the optimum.
 
 Independence. Each learner's cma samples with its own ``numpy.random.Generator``
 (seeded with the learner's seed, passed as cma's ``randn`` option, with cma's
@@ -125,7 +129,9 @@ def initial_distribution_return(
     ``sigma0``, cma's bound transform, its generator seeded with ``seed``), each
     from a start with the task's initial-state noise (``seed``'s torch generator):
     the analogue of an agent's initial stochastic policy. One value for every
-    learner of a condition (they all start from the same distribution).
+    learner of a condition (they all start from the same distribution). With
+    ``seed`` equal to a learner's seed, its first ``popsize`` samples are that
+    learner's first generation (same streams): shared draws, not a bias.
     """
     points = np.asarray(make_strategy(task, blackbox_cfg, seed).ask(episodes))
     generator = torch.Generator().manual_seed(seed)
