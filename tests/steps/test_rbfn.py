@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import json
+import math
 from types import SimpleNamespace
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pandas as pd
 import pytest
 import torch
@@ -14,6 +16,7 @@ from pushpath.config import ConfigFamily
 from pushpath.results import Results
 from pushpath.steps import rbfn
 from pushpath.surrogate import RBFNPushTask
+from pushpath.tasks import StudyReturn
 
 from .conftest import TINY_GRID
 
@@ -44,13 +47,29 @@ class ConstantTask:
 
 
 def test_random_policy_terms_by_hand():
-    terms = rbfn.random_policy_terms(
-        ConstantTask(), k_haptic=0.01, gamma=0.5, end_factor=10.0, episodes=4, seed=0
-    )
+    rewards = rbfn.random_policy_step_rewards(ConstantTask(), episodes=4, seed=0)
+    terms = rbfn.terms_frame(StudyReturn([1.0, 0.01], 0.5, 10.0), rewards)
     # weights of steps 1..3: gamma^2, gamma^1, 0 (the last step enters through r_end)
     assert terms.visual_steps.tolist() == [2.0 * 0.75] * 4
     assert terms.haptic_steps.tolist() == pytest.approx([0.01 * -3.0 * 0.75] * 4)
     assert terms.end.tolist() == [20.0] * 4
+
+
+def test_term_scales_in_rad_are_the_deg_visual_terms_times_pi_over_180():
+    rewards = torch.tensor([[[2.0, -3.0], [4.0, -1.0]], [[6.0, -5.0], [8.0, 0.0]]])  # (2, H=2, 2)
+    returns = {
+        "deg": StudyReturn([1.0, 0.01], 0.5, 10.0),
+        "rad": StudyReturn([math.pi / 180, 0.01], 0.5, 10.0 * math.pi / 180),
+    }
+    scales = rbfn.term_scales(returns, {"random": rewards}).set_index(["unit", "term"])
+    for term in ("visual_steps", "end"):
+        assert scales.loc[("rad", term), "mean"] == pytest.approx(
+            scales.loc[("deg", term), "mean"] * math.pi / 180
+        )
+    assert scales.loc[("rad", "haptic_steps"), "std"] == scales.loc[("deg", "haptic_steps"), "std"]
+    # end = 10 r_stepV(x_H): episodes end at 4 and 8 deg
+    assert scales.loc[("deg", "end"), "mean"] == 60.0
+    assert scales.loc[("deg", "end"), "std"] == pytest.approx(np.std([40.0, 80.0], ddof=1))
 
 
 def test_haptic_over_visual_is_a_ratio_of_mean_magnitudes():
@@ -77,6 +96,7 @@ def test_ratio_and_scale_lines_follow_the_configured_goal_and_range():
         *[None] * 3,
         comparison,
         pd.DataFrame({"theta_deg": [0.0, 15.0], "alpha_deg": [5.0, -5.0], "r_stepV": [1.0, 2.5]}),
+        None,
         None,
         1.10,
         (0.1, 10.0),
@@ -126,14 +146,23 @@ def test_reward_k_override_reaches_the_return_terms(fitted):
     family, _, result = fitted
     cfg = family.cfg
     task = RBFNPushTask.from_config(result.surrogate, cfg)
-    at_study_k = rbfn.random_policy_terms(
-        task, 0.01, cfg.agent.gamma, cfg.reward.end_factor, cfg.rbfn.term_episodes, cfg.seed
+    rewards = rbfn.random_policy_step_rewards(task, cfg.rbfn.term_episodes, cfg.seed)
+    study_k = [math.pi / 180, 0.01]  # the default unit: rad
+    at_study_k = rbfn.terms_frame(
+        StudyReturn(study_k, cfg.agent.gamma, cfg.reward.end_factor * math.pi / 180), rewards
     )
     assert len(result.terms) == 64
     assert result.terms.haptic_steps.to_numpy() == pytest.approx(
         5.0 * at_study_k.haptic_steps.to_numpy(), rel=1e-12
     )
     pd.testing.assert_series_equal(result.terms.visual_steps, at_study_k.visual_steps)
+
+
+def test_the_term_scales_cover_both_units_and_policies(fitted):
+    _, out, result = fitted
+    scales = pd.read_csv(out.root / "tables" / "rbfn_return_term_scales.csv")
+    assert set(scales.unit) == {"rad", "deg"} and set(scales.policy) == {"random", "task optimum"}
+    pd.testing.assert_frame_equal(scales, result.scales, check_dtype=False)
 
 
 def test_figures_redraw_from_the_written_files(fitted):

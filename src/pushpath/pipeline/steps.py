@@ -82,7 +82,7 @@ STEPS: tuple[Step, ...] = (
     Step(
         "03",
         "03_rbfn_regression.ipynb",
-        config_sections=("rbfn", "reward", "agent", "grid", "seed"),
+        config_sections=("rbfn", "reward", "agent", "grid", "metrics", "seed"),
         needs=("02",),
         sources=(
             "steps/__init__.py",
@@ -90,6 +90,7 @@ STEPS: tuple[Step, ...] = (
             "density",
             "surrogate",
             "tasks",
+            "metrics",
         ),
         module="rbfn",
     ),
@@ -105,6 +106,7 @@ STEPS: tuple[Step, ...] = (
             "agent",
             "metrics",
             "ppo",
+            "blackbox",
             "animation",
             "profile",
             "seed",
@@ -117,6 +119,7 @@ STEPS: tuple[Step, ...] = (
             "agents",
             "metrics",
             "baselines",
+            "readings",
             "surrogate",
             "tasks",
             "scene",

@@ -28,7 +28,7 @@ from ..files import write_csv_atomic, write_json_atomic
 from ..surrogate import Surrogate
 from ..surrogate.env import surrogate_folder
 from ..surrogate.model import SurrogateFileError
-from .cell import run_cell
+from .cell import arm_of, run_cell
 
 LEARNED_NAME = "learned.csv"
 EVALUATIONS_NAME = "evaluations.csv.gz"
@@ -40,6 +40,7 @@ register()  # the structured schemas must be in Hydra's ConfigStore before @hydr
 def run_job(overrides: list[str], folder: Path) -> Path:
     """Run the cell of ``overrides`` and write its files to ``folder``; returns cell.json."""
     family = ConfigFamily(overrides)
+    arm_of(family.cfg)  # a cell of the sweep trains one of its arms: refuse others now
     start = time.perf_counter()
     cell = run_cell(family, Surrogate.load(surrogate_folder(family.cfg)))
     seconds = time.perf_counter() - start

@@ -36,7 +36,7 @@ from ..metrics.learned import (
 from ..metrics.optimum import Optimum, cem_optimum, single_thread, visual_outcome_optimum
 from ..surrogate import RBFNPushTask, Surrogate
 from ..tasks import return_weights
-from . import ARMS
+from . import ARMS, CRITERIA
 
 CONDITIONS = ("visual", "visual_haptic")
 CELL_COLUMNS = ["arm", "agent", "visual_unit", "lobe", "criterion"]
@@ -54,12 +54,20 @@ LEARNED_COLUMNS = [
 """One row per cell, criterion and learner."""
 
 
-def arm_of(cfg) -> str:
-    """The name of the arm (:data:`~pushpath.readings.ARMS`) a composed config trains;
-    a ConfigError when its agent setting is none of them."""
+def arm_name(cfg) -> str:
+    """The arm (:data:`~pushpath.readings.ARMS`) a composed config trains, or
+    ``'<agent>_custom'`` when its agent setting is none of them."""
     for name, (agent, field, value) in ARMS.items():
         if cfg.agent.name == agent and getattr(cfg.agent, field) == value:
             return name
+    return f"{cfg.agent.name}_custom"
+
+
+def arm_of(cfg) -> str:
+    """The arm a composed config trains; a ConfigError when it is none of the sweep's."""
+    name = arm_name(cfg)
+    if name in ARMS:
+        return name
     raise ConfigError(
         f"agent {cfg.agent.name} with its settings is none of the sweep's arms "
         f"({', '.join(ARMS)}): choose one with +arm=<name>"
@@ -85,46 +93,46 @@ class Cell:
     task: RBFNPushTask
 
 
-def run_cell(family: ConfigFamily, surrogate: Surrogate) -> Cell:
-    """Train the family's agent under both conditions and measure both criteria."""
+def task_optima(
+    task: RBFNPushTask, rewards, gamma: float, metrics
+) -> tuple[Optimum, dict[str, Optimum]]:
+    """The CEM optimum of r_stepV(x_H) and of each reward condition's return (its unit)."""
+    optima = {}
+    for reward in rewards:
+        k, end_factor = return_weights(reward)
+        optima[reward.name] = cem_optimum(task, k, gamma, end_factor, metrics)
+    return visual_outcome_optimum(task, metrics), optima
+
+
+def run_cell(
+    family: ConfigFamily,
+    surrogate: Surrogate,
+    optima: tuple[Optimum, dict[str, Optimum]] | None = None,
+) -> Cell:
+    """Train the family's agent under both conditions and measure both criteria.
+
+    ``optima``: :func:`task_optima` of the same task, rewards and gamma, if already found.
+    """
     with single_thread():  # small batched tensors: one thread is faster and bit-reproducible
-        return _run_cell(family, surrogate)
+        return _run_cell(family, surrogate, optima)
 
 
-def _run_cell(family: ConfigFamily, surrogate: Surrogate) -> Cell:
+def _run_cell(family: ConfigFamily, surrogate: Surrogate, optima) -> Cell:
     cfg, metrics = family.cfg, family.cfg.metrics
-    arm = arm_of(cfg)
+    arm = arm_name(cfg)
     rewards = [family.variant(reward=name).reward for name in CONDITIONS]
     task = RBFNPushTask.from_config(surrogate, cfg)
     learners = Learners.grid([cfg.seed + i for i in range(cfg.n_seeds)], rewards)
     result, diverged = train_reporting_divergence(
         agent_spec(cfg.agent.name).train, task, cfg.agent, learners, eval_every=metrics.eval_every
     )
-    visual = visual_outcome_optimum(task, metrics)
-    optima = {}
-    for reward in rewards:
-        k, end_factor = return_weights(reward)
-        optima[reward.name] = cem_optimum(task, k, cfg.agent.gamma, end_factor, metrics)
+    visual, optima = optima or task_optima(task, rewards, cfg.agent.gamma, metrics)
     frames, evaluations, references = [], pd.DataFrame(), pd.DataFrame()
     if result is not None:
         evaluations = evaluation_frame(result, task)
-        outcome = task_outcome_learned(
-            evaluations,
-            visual.visual_outcome,
-            metrics.learned_threshold,
-            metrics.eval_keep,
-            horizon=metrics.outcome_horizon,
-        )
         references = reference_returns(result, task, optima, cfg.agent.gamma, metrics)
-        by_return = episodes_before_learned(
-            result.log, references, metrics.learned_threshold, metrics.window
-        )
-        aggregates = outcome[[*KEYS, "final_outcome", "auc_outcome"]]
-        frames += [
-            outcome.assign(criterion="task_outcome"),
-            by_return.merge(aggregates, on=KEYS).assign(criterion="return"),
-        ]
-    frames += [_censored(diverged, cfg, criterion) for criterion in ("task_outcome", "return")]
+        frames.append(measure(result.log, evaluations, references, visual, metrics))
+    frames += [_censored(diverged, cfg, criterion) for criterion in CRITERIA]
     learned = pd.concat([f for f in frames if not f.empty], ignore_index=True)
     learned = learned.assign(
         arm=arm,
@@ -145,6 +153,35 @@ def _run_cell(family: ConfigFamily, surrogate: Surrogate) -> Cell:
         return_optima=optima,
         visual_optimum=visual,
         task=task,
+    )
+
+
+def measure(
+    log: pd.DataFrame,
+    evaluations: pd.DataFrame,
+    references: pd.DataFrame,
+    visual: Optimum,
+    metrics,
+) -> pd.DataFrame:
+    """Both criteria per learner of any agents: rows of ``criterion`` 'task_outcome' (the
+    evaluations against ``visual``, the CEM optimum of r_stepV(x_H)) and 'return' (the log
+    against the references' R_init, R_opt), each with the task outcome's ``final_outcome``
+    and ``auc_outcome`` at ``metrics.outcome_horizon``."""
+    outcome = task_outcome_learned(
+        evaluations,
+        visual.visual_outcome,
+        metrics.learned_threshold,
+        metrics.eval_keep,
+        horizon=metrics.outcome_horizon,
+    )
+    by_return = episodes_before_learned(log, references, metrics.learned_threshold, metrics.window)
+    aggregates = outcome[[*KEYS, "final_outcome", "auc_outcome"]]
+    return pd.concat(
+        [
+            outcome.assign(criterion="task_outcome"),
+            by_return.merge(aggregates, on=KEYS).assign(criterion="return"),
+        ],
+        ignore_index=True,
     )
 
 

@@ -20,12 +20,14 @@ import torch
 from ..config import ConfigFamily
 from ..density import load_dataset
 from ..density.grid import axis_values
+from ..metrics.optimum import open_loop_rollout, visual_outcome_optimum
 from ..plotting import direction_maps, parity
 from ..results import Results
 from ..surrogate import RBFNPushTask, fit_surrogate
 from ..surrogate.model import FitReport, Surrogate
 from ..surrogate.report import compare_regressors, reward_landscape, surface
 from ..tasks import StudyReturn
+from ..tasks.returns import VISUAL_UNITS
 
 SURFACES = {"yaw_deg": ("yaw (deg)", "vlag"), "pk1": ("pk1 (PDC)", "rocket")}
 """Output -> (colour-bar label, colour map) of the regression-surface figures."""
@@ -52,6 +54,9 @@ class RBFNResult:
     comparison: pd.DataFrame
     landscape: pd.DataFrame
     terms: pd.DataFrame
+    scales: pd.DataFrame
+    """Mean and std of the visual-haptic return's terms in rad and deg, under a random policy
+    and along the task optimum (:func:`term_scales`)."""
     rmse_ratio_goal: float
     term_scale_range: tuple[float, float]
     metrics: dict
@@ -123,15 +128,9 @@ def haptic_over_visual(terms: pd.DataFrame) -> float:
     return float(scale.haptic_steps / (scale.visual_steps + scale.end))
 
 
-def random_policy_terms(
-    task: RBFNPushTask, k_haptic: float, gamma: float, end_factor: float, episodes: int, seed: int
-) -> pd.DataFrame:
-    """The return's terms under uniformly random directions, one row per episode.
-
-    Columns: ``visual_steps`` (sum_k gamma^(H-k) r_stepV), ``haptic_steps``
-    (sum_k gamma^(H-k) k_H r_stepH), ``end`` (end_factor r_stepV(x_H)): is the study's
-    ``k_H = 1/100`` putting the haptic term on the scale of the visual one?
-    """
+def random_policy_step_rewards(task: RBFNPushTask, episodes: int, seed: int) -> torch.Tensor:
+    """Step rewards ``(episodes, H, 2)`` (deg, PDC) of uniformly random push directions from
+    noisy starts: the start of learning."""
     generator = torch.Generator().manual_seed(seed)
     states = task.reset(torch.randn(episodes, 3, generator=generator, dtype=torch.float64))
     rewards = []
@@ -140,8 +139,25 @@ def random_policy_terms(
         actions = task.action_low + unit * (task.action_high - task.action_low)
         states, step = task.step(states, actions)
         rewards.append(step)
-    rewards = torch.stack(rewards, dim=1)  # (episodes, H, 2)
-    terms = StudyReturn([1.0, k_haptic], gamma, end_factor).terms(rewards)
+    return torch.stack(rewards, dim=1)
+
+
+def optimum_step_rewards(
+    task: RBFNPushTask, actions: torch.Tensor, episodes: int, seed: int
+) -> torch.Tensor:
+    """Step rewards ``(episodes, H, 2)`` of one open-loop sequence ``(H, A)`` (the task's
+    optimum) from noisy starts."""
+    generator = torch.Generator().manual_seed(seed)
+    noise = torch.randn(episodes, 3, generator=generator, dtype=torch.float64)
+    _, rewards = open_loop_rollout(task, actions.expand(episodes, *actions.shape), noise)
+    return rewards
+
+
+def terms_frame(study_return: StudyReturn, step_rewards: torch.Tensor) -> pd.DataFrame:
+    """The return's terms per episode: ``visual_steps`` (sum_k gamma^(H-k) k_V r_stepV),
+    ``haptic_steps`` (sum_k gamma^(H-k) k_H r_stepH), ``end`` (end_factor r_stepV(x_H)), in
+    the return's unit; ``step_rewards`` ``(episodes, H, 2)``."""
+    terms = study_return.terms(step_rewards)
     return pd.DataFrame(
         {
             "visual_steps": terms.visual.numpy(),
@@ -149,6 +165,28 @@ def random_policy_terms(
             "end": terms.end.numpy(),
         }
     )
+
+
+def term_scales(returns: dict[str, StudyReturn], policies: dict[str, torch.Tensor]) -> pd.DataFrame:
+    """Mean and std of each term per return unit (``returns``: unit -> return) and policy
+    (``policies``: name -> its step rewards ``(episodes, H, 2)``). Columns: unit, policy,
+    term, mean, std."""
+    rows = []
+    for unit, study_return in returns.items():
+        for policy, step_rewards in policies.items():
+            terms = terms_frame(study_return, step_rewards)
+            for term in terms.columns:
+                values = terms[term]
+                rows.append(
+                    {
+                        "unit": unit,
+                        "policy": policy,
+                        "term": term,
+                        "mean": float(values.mean()),
+                        "std": float(values.std(ddof=1)),
+                    }
+                )
+    return pd.DataFrame(rows)
 
 
 def rbfn_metrics(report: FitReport, comparison: pd.DataFrame, terms: pd.DataFrame) -> dict:
@@ -185,15 +223,24 @@ def run(family: ConfigFamily, out: Results) -> RBFNResult:
     landscape = reward_landscape(task, thetas, alphas, task.p_max_mm)
     out.data(landscape, "rbfn_reward_landscape")
     reward = family.variant(reward="visual_haptic").reward
-    terms = random_policy_terms(
-        task,
-        k_haptic=reward.k[1],
-        gamma=cfg.agent.gamma,
-        end_factor=reward.end_factor,
-        episodes=cfg.rbfn.term_episodes,
-        seed=cfg.seed,
-    )
+    episodes, gamma = cfg.rbfn.term_episodes, cfg.agent.gamma
+    random_rewards = random_policy_step_rewards(task, episodes, cfg.seed)
+    terms = terms_frame(StudyReturn.of_reward(reward, gamma), random_rewards)
     out.data(terms.describe().reset_index(), "rbfn_return_terms_random_policy")
+    optimum = visual_outcome_optimum(task, cfg.metrics)
+    units = {
+        unit: StudyReturn.of_reward(
+            family.variant(reward="visual_haptic", values={"reward.visual_unit": unit}).reward,
+            gamma,
+        )
+        for unit in VISUAL_UNITS
+    }
+    policies = {
+        "random": random_rewards,
+        "task optimum": optimum_step_rewards(task, optimum.actions, episodes, cfg.seed),
+    }
+    scales = term_scales(units, policies)
+    out.table(scales, "rbfn_return_term_scales")
     metrics = rbfn_metrics(report, comparison, terms)
     out.metrics(metrics, "rbfn")
     return RBFNResult(
@@ -204,6 +251,7 @@ def run(family: ConfigFamily, out: Results) -> RBFNResult:
         comparison,
         landscape,
         terms,
+        scales,
         cfg.rbfn.rmse_ratio_goal,
         tuple(cfg.rbfn.term_scale_range),
         metrics,
