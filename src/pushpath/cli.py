@@ -130,6 +130,26 @@ def _train(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sweep(args: argparse.Namespace) -> int:
+    import time
+
+    from .readings.report import READING_COLUMNS, IncompleteSweepError, run_sweep
+
+    start = time.perf_counter()
+    try:
+        folder, verdicts = run_sweep(args.overrides)
+    except (ConfigError, RuntimeError, IncompleteSweepError) as error:
+        print(f"pushpath sweep: {error}", file=sys.stderr)
+        return 2
+    counts = verdicts.verdict.value_counts().to_dict()
+    n_readings = len(verdicts[READING_COLUMNS].drop_duplicates())
+    print(
+        f"pushpath sweep: {n_readings} readings, {len(verdicts)} claim tests in "
+        f"{time.perf_counter() - start:.0f} s; verdicts {counts}; report in {folder}"
+    )
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="pushpath", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -170,6 +190,18 @@ def build_parser() -> argparse.ArgumentParser:
         "--out", metavar="DIR", help="write DIR/figures/*.png (default: runs/figures/)"
     )
     figures.set_defaults(func=_figures)
+
+    sweep = sub.add_parser(
+        "sweep",
+        help="the open choices of the comparison as a Hydra multirun (conf/readings.yaml)",
+    )
+    sweep.add_argument(
+        "overrides",
+        nargs="*",
+        help="Hydra overrides for every cell, e.g. profile=smoke, or where jobs run: "
+        "hydra/launcher=slurm (only launcher overrides: the canonical sweep, results/sweep/)",
+    )
+    sweep.set_defaults(func=_sweep)
 
     config = sub.add_parser("config", help="print the composed, validated config")
     config.add_argument("overrides", nargs="*", help="Hydra overrides")

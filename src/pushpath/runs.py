@@ -26,8 +26,8 @@ RUNS_DIR = REPO_ROOT / "runs"
 LOCAL_CACHE = REPO_ROOT / ".cache" / "pipeline"
 """This machine's skip cache for the canonical run (ignored by git)."""
 RUN_FILE = "run.json"
-RESERVED = ("train", "figures")
-"""Folders of runs/ that ``pushpath train`` and ``pushpath figures`` write."""
+RESERVED = ("train", "figures", "sweep")
+"""Folders of runs/ that ``pushpath train``, ``figures`` and ``sweep`` write."""
 
 
 def run_name(overrides: Sequence[str], prefix: str = "") -> str:

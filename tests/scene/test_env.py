@@ -39,8 +39,8 @@ def test_episode_return_is_the_studys_formula():
     assert np.isclose(total, expected, rtol=1e-12, atol=0)
     assert obs[2] == np.float32(env.p_max)  # cumulative push reached P_max
     assert obs[0] == np.float32(30.0)  # action 0.5 -> theta = 30 deg
-    # visual-only reward: positive yaw desired, theta = 30 turns the object negative
-    assert info["r_stepV"] < -2.0 and total < 0
+    # visual-only reward on the main lobe (-z desired): theta = 30 turns the object about -z
+    assert info["r_stepV"] > 2.0 and total > 0
     env.close()
 
 

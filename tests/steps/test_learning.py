@@ -31,7 +31,7 @@ def test_sweep_values_start_with_the_table_value():
     rates = learning.EXTRA_RUNS["reinforce"].sweeps[0].values(reinforce)
     updates, sizes = (sweep.values(nac) for sweep in learning.EXTRA_RUNS["nac"].sweeps)
     assert rates == [0.005, 0.0005, 5e-05]
-    assert updates == ["standard", "literal"]
+    assert updates == ["standard", "scale_free", "literal"]
     assert sizes == [15, 25, 50]
 
 

@@ -1,6 +1,6 @@
 """The sweep's Hydra app: one job is one cell (:func:`~pushpath.readings.cell.run_cell`).
 
-A multirun over :data:`~pushpath.readings.GRID` is the whole sweep, on any Hydra
+A multirun over ``conf/readings.yaml``'s grid is the whole sweep, on any Hydra
 launcher (``pushpath sweep`` builds the command)::
 
     python -m pushpath.readings.app -m +arm=nac_standard,nac_scale_free \\
@@ -15,6 +15,7 @@ Each job writes to its folder: ``learned.csv`` (:data:`~.cell.LEARNED_COLUMNS`),
 
 from __future__ import annotations
 
+import gzip
 import time
 from pathlib import Path
 
@@ -24,10 +25,11 @@ from omegaconf import DictConfig
 
 from ..config import CONF_DIR, ConfigError, ConfigFamily, config_hash
 from ..config.store import register
-from ..files import write_csv_atomic, write_json_atomic
+from ..files import write_bytes_atomic, write_csv_atomic, write_json_atomic
 from ..surrogate import Surrogate
 from ..surrogate.env import surrogate_folder
 from ..surrogate.model import SurrogateFileError
+from . import SWEEP_CONFIG
 from .cell import arm_of, run_cell
 
 LEARNED_NAME = "learned.csv"
@@ -46,7 +48,10 @@ def run_job(overrides: list[str], folder: Path) -> Path:
     seconds = time.perf_counter() - start
     folder.mkdir(parents=True, exist_ok=True)
     write_csv_atomic(folder / LEARNED_NAME, cell.learned)
-    write_csv_atomic(folder / EVALUATIONS_NAME, cell.evaluations)
+    write_bytes_atomic(
+        folder / EVALUATIONS_NAME,
+        gzip.compress(cell.evaluations.to_csv(index=False).encode(), mtime=0),
+    )
     return write_json_atomic(
         folder / CELL_NAME,
         {
@@ -63,7 +68,7 @@ def run_job(overrides: list[str], folder: Path) -> Path:
     )
 
 
-@hydra.main(config_path=str(CONF_DIR), config_name="readings", version_base="1.3")
+@hydra.main(config_path=str(CONF_DIR), config_name=SWEEP_CONFIG, version_base="1.3")
 def main(cfg: DictConfig) -> None:
     overrides = list(HydraConfig.get().overrides.task)  # before ConfigFamily composes anew
     folder = Path(HydraConfig.get().runtime.output_dir)

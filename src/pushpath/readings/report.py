@@ -14,12 +14,17 @@ import json
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
+import matplotlib.pyplot as plt
 import pandas as pd
+import seaborn as sns
+from matplotlib import colors
 
 from ..config import ConfigFamily
+from ..metrics.stats import CLAIMS, Claim, claim_family
+from ..results import Results
 from ..surrogate import Surrogate
 from ..surrogate.env import surrogate_folder
-from . import ARMS
+from . import ARMS, PRIMARY
 from .app import CELL_NAME, LEARNED_NAME
 from .cell import run_cell
 
@@ -87,3 +92,143 @@ def readings(learned: pd.DataFrame) -> Iterator[tuple[dict, pd.DataFrame]]:
             reading = dict(zip(by, key, strict=True))
             reading.update(nac_update=nac[nac_arm], reinforce_lr=reinforce[reinforce_arm])
             yield {c: reading[c] for c in READING_COLUMNS}, rows
+
+
+VERDICT_CODES = {"supported": 1, "inconclusive": 0, "contradicted": -1}
+
+
+def verdict_table(
+    learned: pd.DataFrame, claims: Sequence[Claim] = CLAIMS, seed: int = 0, **options
+) -> pd.DataFrame:
+    """Each study claim's verdict per reading and stratum: the reading's columns
+    (:data:`READING_COLUMNS`), then :func:`~pushpath.metrics.stats.claim_family`'s (Holm
+    across the reading's tests; ``options``: its n_resamples, alpha, confidence)."""
+    frames = []
+    for reading, rows in readings(learned):
+        table = claim_family(rows.drop(columns=["criterion"]), claims, seed=seed, **options)
+        frames.append(table.assign(**reading))
+    table = pd.concat(frames, ignore_index=True)
+    first = [*READING_COLUMNS, "claim", "stratum"]
+    return table[[*first, *(c for c in table.columns if c not in first)]]
+
+
+def reading_label(row) -> str:
+    """A reading in one line: ``'rad, main lobe, eNAC standard, REINFORCE 0.005, task'``."""
+    return (
+        f"{row.visual_unit}, {row.lobe} lobe, eNAC {row.nac_update}, "
+        f"REINFORCE {row.reinforce_lr:g}, {row.criterion.replace('_', ' ')}"
+    )
+
+
+def plot_verdicts(verdicts: pd.DataFrame) -> plt.Figure:
+    """One row per reading, one column per claim and stratum: green supported, red
+    contradicted, grey inconclusive, each cell annotated with the two medians (a / b) and
+    the shares learned. The primary reading is marked."""
+    frame = verdicts.assign(
+        reading=[reading_label(r) for r in verdicts.itertuples()],
+        column=[f"{r.claim}\n[{r.stratum}]" for r in verdicts.itertuples()],
+        code=verdicts.verdict.map(VERDICT_CODES),
+        text=[
+            f"{r.median_a:.0f} / {r.median_b:.0f}\n{r.learned_a:.0%} / {r.learned_b:.0%}"
+            for r in verdicts.itertuples()
+        ],
+    )
+    order = sorted(dict.fromkeys(frame.reading), key=lambda s: (not _is_primary(s), s))
+    codes = frame.pivot_table(index="reading", columns="column", values="code", aggfunc="first")
+    texts = frame.pivot_table(index="reading", columns="column", values="text", aggfunc="first")
+    codes, texts = codes.reindex(order), texts.reindex(order)
+    height = 0.42 * len(order) + 2.0
+    fig, ax = plt.subplots(figsize=(3.0 + 2.2 * codes.shape[1], height), layout="constrained")
+    cmap = colors.ListedColormap(["#d6604d", "#d9d9d9", "#4393c3"])
+    sns.heatmap(
+        codes,
+        annot=texts,
+        fmt="",
+        cmap=cmap,
+        vmin=-1.5,
+        vmax=1.5,
+        cbar=False,
+        linewidths=0.5,
+        annot_kws={"fontsize": 6.5},
+        ax=ax,
+    )
+    ax.set_xlabel("")
+    ax.set_ylabel("")
+    ax.tick_params(axis="both", labelsize=7)
+    labels = [t.get_text() for t in ax.get_yticklabels()]
+    ax.set_yticklabels([f"* {t}" if _is_primary(t) else t for t in labels])
+    ax.set_title(
+        "Verdict per reading: blue supported, red contradicted, grey inconclusive "
+        "(cells: median episodes a / b, share learned a / b; * the primary reading)",
+        fontsize=8,
+    )
+    return fig
+
+
+def _is_primary(label: str) -> bool:
+    return label == reading_label(pd.Series(PRIMARY))
+
+
+def write_report(learned: pd.DataFrame, out: Results, seed: int = 0, **options) -> pd.DataFrame:
+    """Write ``data/sweep_learned.csv.gz`` (every learner of every cell),
+    ``tables/sweep_verdicts.csv`` and ``figures/sweep_verdicts.png`` (each atomically);
+    returns the verdicts."""
+    verdicts = verdict_table(learned, seed=seed, **options)
+    out.data(learned, "sweep_learned", compress=True)
+    out.table(verdicts, "sweep_verdicts")
+    fig = plot_verdicts(verdicts)
+    out.figure(fig, "sweep_verdicts")
+    plt.close(fig)
+    return verdicts
+
+
+SWEEP_RESULTS = "sweep"
+"""``results/sweep/``: the canonical sweep's report (committed), beside the pipeline's."""
+
+
+def launcher_override(override: str) -> bool:
+    """Whether an override only chooses where jobs run (``hydra/launcher=...``,
+    ``hydra.launcher.*``): it changes no number (the multirun equals the in-process run)."""
+    return override.startswith(("hydra/launcher=", "hydra.launcher."))
+
+
+def run_sweep(overrides: Sequence[str] = (), name: str | None = None) -> tuple[Path, pd.DataFrame]:
+    """The whole sweep as a Hydra multirun (joblib launcher unless one is given), then its
+    report. Jobs go to ``runs/sweep/<name>/jobs/<n>/`` (``name`` from the overrides), the
+    report to ``runs/sweep/<name>/``; the canonical sweep (no overrides but the launcher's)
+    also writes ``results/sweep/``. Returns the report folder and the verdicts.
+
+    Raises ConfigError for a bad override (before any job runs), RuntimeError when the
+    multirun fails, :class:`IncompleteSweepError` when a job did not finish.
+    """
+    import shutil
+    import subprocess
+    import sys
+
+    from ..runs import COMMITTED_RESULTS, RUNS_DIR, run_name
+
+    config_overrides = [o for o in overrides if not launcher_override(o)]
+    family = ConfigFamily(config_overrides)  # a bad override fails here, before any job
+    folder = RUNS_DIR / SWEEP_RESULTS / (name or run_name(config_overrides, prefix="sweep"))
+    jobs = folder / "jobs"
+    shutil.rmtree(jobs, ignore_errors=True)  # a previous sweep's jobs never mix in
+    launcher = (
+        [] if any(o.startswith("hydra/launcher=") for o in overrides) else ["hydra/launcher=joblib"]
+    )
+    command = [sys.executable, "-m", "pushpath.readings.app", "-m", *launcher, *overrides]
+    command.append(f"hydra.sweep.dir={jobs}")
+    if subprocess.run(command).returncode != 0:
+        raise RuntimeError(f"the multirun failed (its jobs are in {jobs}): {' '.join(command)}")
+    learned = collect(jobs)
+    metrics = family.cfg.metrics
+    options = dict(
+        seed=family.cfg.seed,
+        n_resamples=metrics.bootstrap_resamples,
+        alpha=metrics.test_alpha,
+        confidence=metrics.confidence,
+    )
+    verdicts = write_report(learned, Results(folder, folder), **options)
+    if not config_overrides:
+        record = COMMITTED_RESULTS / SWEEP_RESULTS
+        write_report(learned, Results(record, record), **options)
+    return folder, verdicts
