@@ -9,9 +9,17 @@ import pandas as pd
 import pytest
 
 from pushpath.config import ConfigError, load_config
-from pushpath.readings import ARMS, grid_overrides
+from pushpath.readings import ARMS, PRIMARY, grid_overrides, sweep_grid
 from pushpath.readings.cell import LEARNED_COLUMNS, arm_of
-from pushpath.readings.report import IncompleteSweepError, collect, readings, run_in_process
+from pushpath.readings.report import (
+    IncompleteSweepError,
+    cells_of,
+    collect,
+    launcher_override,
+    plot_verdicts,
+    readings,
+    run_in_process,
+)
 
 CORNER = {"+arm": ["nac_standard", "nac_scale_free"], "reward.visual_unit": ["rad", "deg"]}
 BASE = ["profile=smoke", "lobe=main"]
@@ -70,3 +78,41 @@ def test_readings_join_one_nac_and_one_reinforce_arm():
     reading, part = found[0]
     assert set(reading) == {"visual_unit", "lobe", "nac_update", "reinforce_lr", "criterion"}
     assert sorted(part.agent) == ["nac", "reinforce"]
+
+
+def test_the_grid_is_conf_readings_and_covers_every_arm():
+    grid = sweep_grid()
+    assert grid == {
+        "+arm": list(ARMS),
+        "reward.visual_unit": ["rad", "deg"],
+        "lobe": ["main", "minor"],
+    }
+    assert len(list(cells_of(grid))) == 16
+
+
+def test_only_launcher_overrides_keep_the_sweep_canonical():
+    assert launcher_override("hydra/launcher=slurm")
+    assert launcher_override("hydra.launcher.n_jobs=2")
+    assert not launcher_override("profile=smoke") and not launcher_override("hydra.job.chdir=1")
+
+
+def test_the_verdict_figure_puts_the_primary_reading_first():
+    rows = []
+    for unit in ("deg", "rad"):
+        for verdict in ("supported", "contradicted"):
+            rows.append(
+                {
+                    **PRIMARY,
+                    "visual_unit": unit,
+                    "claim": "NAC faster than REINFORCE",
+                    "stratum": f"condition={'visual' if verdict == 'supported' else 'x'}",
+                    "verdict": verdict,
+                    "median_a": 200.0,
+                    "median_b": 1000.0,
+                    "learned_a": 0.9,
+                    "learned_b": 0.1,
+                }
+            )
+    fig = plot_verdicts(pd.DataFrame(rows))
+    labels = [t.get_text() for t in fig.axes[0].get_yticklabels()]
+    assert labels[0].startswith("* rad, main lobe") and not labels[1].startswith("*")
