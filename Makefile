@@ -15,7 +15,7 @@ OVERRIDES ?=
 FORCE ?=
 RUN ?=
 
-.PHONY: setup reproduce test check lint lock clean-venv
+.PHONY: setup reproduce sweep test check lint lock clean-venv
 
 setup: $(STAMP)
 
@@ -33,6 +33,12 @@ $(STAMP): environment.lock pyproject.toml
 # with the committed record. With OVERRIDES: a run folder under runs/, results/ untouched.
 reproduce: $(STAMP)
 	$(BIN)/pushpath reproduce $(if $(filter 1 yes true,$(FORCE)),--force) $(if $(RUN),--run $(RUN)) $(OVERRIDES)
+
+# The open choices of the comparison (issue 11) as a Hydra multirun (conf/readings.yaml);
+# no OVERRIDES: the canonical sweep, which writes results/sweep/. On SLURM:
+#   make sweep OVERRIDES=hydra/launcher=slurm
+sweep: $(STAMP)
+	$(BIN)/pushpath sweep $(OVERRIDES)
 
 # pytest exits 5 when it collected no test: make fails on any non-zero exit, so that fails too.
 test: $(STAMP)
