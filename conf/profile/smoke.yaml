@@ -16,7 +16,7 @@ metrics:
 ppo:
   n_seeds: 1
   max_episodes: 20
-  rollout_episodes: 16
+  rollout_episodes: 5  # 4 updates of 5 episodes (60 steps = one minibatch)
 rbfn:
   centre_counts: [16, 32]
   betas: [1.0, 2.0]

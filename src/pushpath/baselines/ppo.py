@@ -1,33 +1,49 @@
 """A modern baseline: PPO (stable-baselines3) on ``pushpath/SurrogatePush-v0``.
 
-One PPO learner per seed, each on its own :class:`~pushpath.surrogate.SurrogatePushEnv`
-(the RBFN simulator, normalised actions in [-1, 1], per-step rewards that sum
-to the study's return), with the agents' episode budget: ``max_episodes``
-episodes of H steps. Hyper-parameters are SB3's defaults (``conf/ppo/default.yaml``)
-except ``n_steps = rollout_episodes * H``: whole episodes per rollout (160 x 12
-= 1920 steps, near SB3's 2048 and 30 minibatches of 64), so no episode
-straddles an update. Training stops once the budget's episodes are logged.
+One learner is SB3's PPO on a ``DummyVecEnv`` of ``ppo.rollout_episodes`` copies of
+:class:`~pushpath.surrogate.SurrogatePushEnv` (the RBFN simulator, normalised actions
+in [-1, 1], per-step rewards whose sum is the study's return in the reward's unit,
+:meth:`~pushpath.tasks.StudyReturn.of_reward`), wrapped in SB3's ``VecNormalize``
+(observations and rewards, its discount = ``ppo.gamma``). ``n_steps = H`` per copy:
+one rollout is ``rollout_episodes`` whole episodes that all start together and all end
+at H, where the env *terminates* (no bootstrap past the horizon: PPO optimises the
+finite-horizon return). Training runs ``max_episodes / rollout_episodes`` rollouts,
+each followed by one PPO update, so the budget is exactly ``max_episodes`` episodes.
 
-The log has the agents' tidy format (:data:`pushpath.agents.LOG_COLUMNS`,
-``agent = "ppo"``), so :mod:`pushpath.metrics.learned` applies unchanged:
-``return`` is the study's return of the episode's step rewards (= its summed
-reward up to round-off; the env terminates at H, so SB3 does not bootstrap
-its value past the horizon and PPO optimises this finite-horizon return),
-``visual_outcome`` / ``haptic_outcome`` are ``r_stepV(x_H)`` / ``r_stepH(x_H)``,
-``haptic_term`` the haptic part of the return, ``update`` the 1-based rollout
-(PPO update) the episode fed, ``baseline`` NaN, ``param_norm`` the norm of all
-policy (actor and critic) parameters, ``mean_action_<i>`` the deterministic
-action at the nominal start, in rad. R_init of each learner is the Monte Carlo
-expected return of its initial stochastic policy on the batched task
-(:func:`initial_returns`).
+Seeds: SB3's ``seed`` seeds torch, numpy, random; env copy ``i`` of the learner with
+seed ``s`` is seeded ``s * rollout_episodes + i`` at its first reset and then draws
+its initial-state noise from its own generator (SB3's default ``s + i`` would share
+streams between the learners ``s`` and ``s + 1``).
 
-Deterministic in one process: SB3's ``seed`` seeds torch, numpy, random and
-the env; torch runs on one thread during training (restored after).
+Per learner, :func:`train_ppo_learner` returns
+
+- the tidy log (:data:`pushpath.agents.LOG_COLUMNS`, ``agent = "ppo"``): ``return`` is
+  the study's return of the episode's raw step rewards (not ``VecNormalize``'s
+  normalised ones), ``visual_outcome`` / ``haptic_outcome`` are ``r_stepV(x_H)`` (deg)
+  / ``r_stepH(x_H)``, ``haptic_term`` the haptic part of the return, ``update`` the
+  1-based rollout the episode fed, ``baseline`` NaN, ``param_norm`` the norm of all
+  policy (actor and critic) parameters it ran with, ``mean_action_<i>`` the
+  deterministic action at the nominal start (rad; observation normalised as the policy
+  sees it);
+- its evaluations (:data:`pushpath.agents.evaluation.EVALUATION_COLUMNS`): after every
+  ``eval_every`` training episodes and at 0, the noise-free policy (its mean action,
+  observations normalised with the ``VecNormalize`` statistics in force) from the
+  nominal start ``x_0 = task.reset(0)`` on the batched task, ``visual_outcome`` =
+  ``r_stepV(x_H)`` in deg. The evaluation at episode ``e`` uses the policy in force
+  after ``e`` training episodes: the one after ``floor(e / rollout_episodes)``
+  updates, with the statistics at the end of that update's rollout;
+- its R_init: the Monte Carlo expected study return of the initial stochastic policy
+  (:func:`policy_expected_return`, statistics as at the start of the first rollout).
+
+Evaluations and R_init read the policy and the statistics and draw their noise from
+their own ``torch.Generator``: they change nothing training does (tested).
+:func:`run_ppo_learners` runs one process per (condition, seed) (joblib): the same
+numbers for any ``n_jobs``.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,6 +51,7 @@ import pandas as pd
 import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
 from ..agents import LOG_COLUMNS
 from ..metrics.optimum import single_thread
@@ -42,69 +59,47 @@ from ..surrogate import RBFNPushTask, SurrogatePushEnv
 from ..tasks import StudyReturn
 
 DTYPE = torch.float64
+AGENT = "ppo"
+EVALUATION_COLUMNS = ["agent", "condition", "seed", "episode", "visual_outcome"]
+"""The evaluations frame (as :mod:`pushpath.agents.evaluation`'s)."""
 
 
-@dataclass
-class PPOResult:
-    """The PPO learners' tidy log, their R_init, and the trained models (one per seed)."""
-
-    log: pd.DataFrame  # LOG_COLUMNS, agent = 'ppo'
-    initial_returns: pd.DataFrame  # agent, condition, seed, r_init
-    models: list[PPO]
+def log_columns(action_dim: int) -> list[str]:
+    """:data:`LOG_COLUMNS` with ``mean_action_<i>`` spelled out for ``action_dim`` actions."""
+    columns = [c for c in LOG_COLUMNS if c != "mean_action_<i>"]
+    return columns + [f"mean_action_{i}" for i in range(action_dim)]
 
 
-class EpisodeRecorder(BaseCallback):
-    """Records every finished episode of a single-env PPO run; stops at ``max_episodes``."""
+def evaluation_episodes(every: int, budget: int) -> list[int]:
+    """The schedule 0, every, 2 every, ... <= budget (empty for ``every = 0``)."""
+    if every < 0:
+        raise ValueError(f"eval_every={every} must be >= 0 (0: no evaluations)")
+    return list(range(0, budget + 1, every)) if every else []
 
-    def __init__(
-        self, task: RBFNPushTask, study_return: StudyReturn, max_episodes: int, n_steps: int
-    ):
-        super().__init__()
-        self.task, self.study_return = task, study_return
-        self.max_episodes, self.n_steps = max_episodes, n_steps
-        self.nominal_start = np.zeros((1, task.state_dim))
-        self.rows: list[dict] = []
-        self._step_rewards: list[list[float]] = []  # [r_stepV, r_stepH] of this episode's steps
 
-    def _on_step(self) -> bool:
-        info = self.locals["infos"][0]
-        self._step_rewards.append([info["r_stepV"], info["r_stepH"]])
-        if not self.locals["dones"][0]:
-            return True
-        step_rewards = torch.tensor(self._step_rewards, dtype=DTYPE)  # (H, 2)
-        self._step_rewards = []
-        policy = self.model.policy
-        unit, _ = self.model.predict(self.nominal_start, deterministic=True)
-        low, high = self.task.action_low.numpy(), self.task.action_high.numpy()
-        norm = torch.linalg.vector_norm(
-            torch.cat([p.detach().flatten() for p in policy.parameters()])
+def make_vec_env(task: RBFNPushTask, study_return: StudyReturn, ppo_cfg) -> VecNormalize:
+    """``rollout_episodes`` env copies in a ``DummyVecEnv``, normalised (obs and reward)."""
+    copies = [lambda: SurrogatePushEnv(task, study_return) for _ in range(ppo_cfg.rollout_episodes)]
+    return VecNormalize(DummyVecEnv(copies), norm_obs=True, norm_reward=True, gamma=ppo_cfg.gamma)
+
+
+def make_ppo(env: VecNormalize, ppo_cfg, seed: int) -> PPO:
+    """SB3 PPO with the config's hyper-parameters, ``n_steps = H`` per env copy.
+
+    Raises ValueError unless ``batch_size`` divides the rollout's ``rollout_episodes * H``
+    timesteps (SB3 would otherwise train on a truncated last minibatch).
+    """
+    horizon = env.get_attr("task", [0])[0].horizon
+    rollout = env.num_envs * horizon
+    if rollout % ppo_cfg.batch_size:
+        raise ValueError(
+            f"ppo.batch_size={ppo_cfg.batch_size} must divide a rollout's "
+            f"rollout_episodes * H = {rollout} timesteps"
         )
-        self.rows.append(
-            {
-                "update": (self.num_timesteps - 1) // self.n_steps + 1,
-                "return": float(self.study_return.total(step_rewards)),
-                "visual_outcome": info["r_stepV"],
-                "haptic_outcome": info["r_stepH"],
-                "haptic_term": float(self.study_return.terms(step_rewards).haptic),
-                "baseline": np.nan,
-                "param_norm": float(norm),
-                **{
-                    f"mean_action_{i}": float(
-                        low[i] + (unit[0, i] + 1.0) * 0.5 * (high[i] - low[i])
-                    )
-                    for i in range(len(low))
-                },
-            }
-        )
-        return len(self.rows) < self.max_episodes
-
-
-def make_ppo(env: SurrogatePushEnv, ppo_cfg, seed: int) -> PPO:
-    """SB3 PPO with the config's hyper-parameters; ``n_steps = rollout_episodes * H``."""
-    return PPO(
+    model = PPO(
         "MlpPolicy",
         env,
-        n_steps=ppo_cfg.rollout_episodes * env.task.horizon,
+        n_steps=horizon,
         batch_size=ppo_cfg.batch_size,
         n_epochs=ppo_cfg.n_epochs,
         learning_rate=ppo_cfg.learning_rate,
@@ -116,28 +111,269 @@ def make_ppo(env: SurrogatePushEnv, ppo_cfg, seed: int) -> PPO:
         device="cpu",
         verbose=0,
     )
+    env.seed(seed * env.num_envs)  # copy i: seed * n + i at the first reset (module doc)
+    return model
+
+
+def policy_actions(
+    model: PPO,
+    env: VecNormalize,
+    task: RBFNPushTask,
+    states: torch.Tensor,
+    eps: torch.Tensor | None = None,
+) -> torch.Tensor:
+    """Actions ``(B, A)`` in rad of the policy at ``states`` ``(B, S)``, as SB3 acts.
+
+    Observations are normalised with ``env``'s current statistics (no update); the
+    normalised action is the policy mean (``eps`` None: noise-free) or ``mean + std *
+    eps`` (``eps`` ``(B, A)`` standard normal), clipped to [-1, 1] and mapped onto the
+    task's box.
+    """
+    obs = torch.as_tensor(env.normalize_obs(states.numpy()), dtype=torch.float32)
+    with torch.no_grad():
+        distribution = model.policy.get_distribution(obs).distribution
+    unit = distribution.mean.to(DTYPE)
+    if eps is not None:
+        unit = unit + distribution.stddev.to(DTYPE) * eps
+    low, high = task.action_low, task.action_high
+    return low + (unit.clamp(-1.0, 1.0) + 1.0) * 0.5 * (high - low)
+
+
+def noise_free_outcome(model: PPO, env: VecNormalize, task: RBFNPushTask) -> float:
+    """``r_stepV(x_H)`` (deg) of the policy's mean from the nominal start ``reset(0)``."""
+    state = task.reset(torch.zeros(1, task.state_dim, dtype=DTYPE))
+    for _ in range(task.horizon):
+        state, reward = task.step(state, policy_actions(model, env, task, state))
+    return float(reward[0, 0])
 
 
 def policy_expected_return(
-    model: PPO, task: RBFNPushTask, study_return: StudyReturn, episodes: int, seed: int
+    model: PPO,
+    env: VecNormalize,
+    task: RBFNPushTask,
+    study_return: StudyReturn,
+    episodes: int,
+    seed: int,
 ) -> float:
-    """Monte Carlo mean study return of a PPO policy (stochastic, as it explores), batched.
-
-    Actions are sampled ``mean + std * eps`` in the normalised space, clipped to
-    [-1, 1] as SB3 does before ``env.step``, and mapped onto the task's box (rad).
-    """
+    """Monte Carlo mean study return of the stochastic policy (as it explores), batched:
+    initial-state and action noise from one ``torch.Generator(seed)``."""
     generator = torch.Generator().manual_seed(seed)
     state = task.reset(torch.randn(episodes, task.state_dim, generator=generator, dtype=DTYPE))
-    low, high = task.action_low, task.action_high
     rewards = []
     for _ in range(task.horizon):
-        with torch.no_grad():
-            dist = model.policy.get_distribution(state.to(torch.float32)).distribution
         eps = torch.randn(episodes, task.action_dim, generator=generator, dtype=DTYPE)
-        unit = (dist.mean.to(DTYPE) + dist.stddev.to(DTYPE) * eps).clamp(-1.0, 1.0)
-        state, reward = task.step(state, low + (unit + 1.0) * 0.5 * (high - low))
+        state, reward = task.step(state, policy_actions(model, env, task, state, eps))
         rewards.append(reward)
     return float(study_return.total(torch.stack(rewards, dim=1)).mean())
+
+
+class Recorder(BaseCallback):
+    """Logs every training episode and evaluates the noise-free policy on the schedule.
+
+    ``_on_rollout_start`` of rollout ``u + 1`` sees the policy after ``u`` updates and the
+    statistics at the end of rollout ``u``: there the schedule's episodes ``e`` with
+    ``e // rollout_episodes == u`` are evaluated (and, at ``u = 0``, R_init is taken);
+    :meth:`finish` evaluates the final policy after ``learn``.
+    """
+
+    def __init__(
+        self,
+        task: RBFNPushTask,
+        study_return: StudyReturn,
+        schedule: Sequence[int],
+        r_init_episodes: int,
+        r_init_seed: int,
+    ):
+        super().__init__()
+        self.task, self.study_return = task, study_return
+        self.schedule, self.r_init_episodes, self.r_init_seed = (
+            schedule,
+            r_init_episodes,
+            r_init_seed,
+        )
+        self.nominal_start = task.reset(torch.zeros(1, task.state_dim, dtype=DTYPE))
+        self.rows: list[dict] = []
+        self.evaluations: dict[int, float] = {}  # episode -> visual outcome
+        self.r_init = float("nan")
+        self.updates = 0
+        self._step_rewards: list[np.ndarray] = []  # per step, (n_envs, 2) [r_stepV, r_stepH]
+
+    def _evaluate(self) -> None:
+        env, n = self.model.get_env(), self.model.get_env().num_envs
+        due = [e for e in self.schedule if e // n == self.updates]
+        if due:
+            outcome = noise_free_outcome(self.model, env, self.task)
+            self.evaluations.update(dict.fromkeys(due, outcome))
+
+    def _on_rollout_start(self) -> None:
+        if self.updates == 0:
+            self.r_init = policy_expected_return(
+                self.model,
+                self.model.get_env(),
+                self.task,
+                self.study_return,
+                self.r_init_episodes,
+                self.r_init_seed,
+            )
+        self._evaluate()
+
+    def _on_rollout_end(self) -> None:
+        self.updates += 1  # the update that follows feeds on this rollout
+
+    def finish(self) -> None:
+        self._evaluate()
+
+    def _on_step(self) -> bool:
+        infos, dones = self.locals["infos"], self.locals["dones"]
+        self._step_rewards.append(np.array([[i["r_stepV"], i["r_stepH"]] for i in infos]))
+        if not dones.any():
+            return True
+        if not dones.all():
+            raise RuntimeError("the env copies must end their episodes together, at H")
+        step_rewards = torch.as_tensor(np.stack(self._step_rewards, axis=1))  # (n, H, 2)
+        self._step_rewards = []
+        returns = self.study_return.total(step_rewards)
+        haptic = self.study_return.terms(step_rewards).haptic
+        actions = policy_actions(self.model, self.model.get_env(), self.task, self.nominal_start)
+        norm = torch.linalg.vector_norm(
+            torch.cat([p.detach().flatten() for p in self.model.policy.parameters()])
+        )
+        for i in range(len(infos)):
+            self.rows.append(
+                {
+                    "update": self.updates + 1,
+                    "return": float(returns[i]),
+                    "visual_outcome": float(step_rewards[i, -1, 0]),
+                    "haptic_outcome": float(step_rewards[i, -1, 1]),
+                    "haptic_term": float(haptic[i]),
+                    "baseline": np.nan,
+                    "param_norm": float(norm),
+                    **{f"mean_action_{a}": float(actions[0, a]) for a in range(actions.shape[1])},
+                }
+            )
+        return True
+
+
+@dataclass
+class PPOLearner:
+    """One trained PPO learner: its log, R_init row, evaluations and the model."""
+
+    log: pd.DataFrame  # log_columns(A), agent = 'ppo'
+    reference: dict  # agent, condition, seed, r_init
+    evaluations: pd.DataFrame  # EVALUATION_COLUMNS
+    model: PPO  # its env (model.get_env()) is the VecNormalize with the final statistics
+
+
+def train_ppo_learner(
+    task: RBFNPushTask,
+    reward,
+    gamma: float,
+    ppo_cfg,
+    seed: int,
+    eval_every: int = 0,
+    eval_episodes: int = 1000,
+    eval_seed: int = 0,
+) -> PPOLearner:
+    """Train one PPO learner for exactly ``ppo_cfg.max_episodes`` episodes (module doc).
+
+    ``reward``: a :class:`~pushpath.config.RewardConfig`; ``gamma``: the study's discount
+    inside the return (the agents'), not PPO's; ``ppo_cfg``: a
+    :class:`~pushpath.config.comparison.PPOConfig`; ``eval_every``: the evaluation
+    schedule's step (0: none); R_init uses ``eval_episodes`` episodes, ``eval_seed``.
+    Raises ValueError unless ``rollout_episodes`` divides ``max_episodes``.
+    """
+    budget, per_rollout = ppo_cfg.max_episodes, ppo_cfg.rollout_episodes
+    if budget % per_rollout:
+        raise ValueError(
+            f"ppo.rollout_episodes={per_rollout} must divide ppo.max_episodes={budget} "
+            "(whole rollouts, exactly the budget)"
+        )
+    study_return = StudyReturn.of_reward(reward, gamma)
+    schedule = evaluation_episodes(eval_every, budget)
+    with single_thread():
+        env = make_vec_env(task, study_return, ppo_cfg)
+        model = make_ppo(env, ppo_cfg, int(seed))
+        recorder = Recorder(task, study_return, schedule, eval_episodes, eval_seed)
+        model.learn(total_timesteps=budget * task.horizon, callback=recorder)
+        recorder.finish()
+    ids = {"agent": AGENT, "condition": reward.name, "seed": int(seed)}
+    log = pd.DataFrame(recorder.rows).assign(
+        **ids, learner=0, episode=np.arange(1, len(recorder.rows) + 1)
+    )
+    evaluations = pd.DataFrame(
+        {**ids, "episode": schedule, "visual_outcome": [recorder.evaluations[e] for e in schedule]},
+        columns=EVALUATION_COLUMNS,
+    )
+    return PPOLearner(
+        log=log[log_columns(task.action_dim)],
+        reference={**ids, "r_init": recorder.r_init},
+        evaluations=evaluations.astype({"episode": np.int64}),
+        model=model,
+    )
+
+
+@dataclass
+class PPORun:
+    """PPO learners of several conditions and seeds, their frames concatenated."""
+
+    log: pd.DataFrame  # log_columns(A), one row per condition, seed and episode
+    references: pd.DataFrame  # agent, condition, seed, r_init
+    evaluations: pd.DataFrame  # EVALUATION_COLUMNS
+
+
+def _learner_frames(task, reward, gamma, ppo_cfg, metrics_cfg, seed):
+    learner = train_ppo_learner(
+        task,
+        reward,
+        gamma,
+        ppo_cfg,
+        seed,
+        metrics_cfg.eval_every,
+        metrics_cfg.eval_episodes,
+        metrics_cfg.eval_seed,
+    )
+    return learner.log, learner.reference, learner.evaluations
+
+
+def run_ppo_learners(
+    task: RBFNPushTask,
+    rewards: Mapping[str, object],
+    gamma: float,
+    ppo_cfg,
+    metrics_cfg,
+    seeds: Sequence[int],
+    n_jobs: int = 1,
+) -> PPORun:
+    """One PPO learner per (condition, seed), one joblib job each, in that order.
+
+    ``rewards``: condition name -> :class:`~pushpath.config.RewardConfig`; ``gamma``: the
+    study's discount inside the return; ``ppo_cfg``: ``cfg.ppo``; ``metrics_cfg``:
+    ``cfg.metrics`` (``eval_every``; ``eval_episodes`` and ``eval_seed`` for R_init);
+    ``n_jobs`` as joblib's (1: in this process, -1: one per core). Every learner is
+    seeded: the same numbers for any ``n_jobs``.
+    """
+    from joblib import Parallel, delayed
+
+    jobs = [(reward, int(seed)) for reward in rewards.values() for seed in seeds]
+    frames = Parallel(n_jobs=n_jobs)(
+        delayed(_learner_frames)(task, reward, gamma, ppo_cfg, metrics_cfg, seed)
+        for reward, seed in jobs
+    )
+    logs, references, evaluations = zip(*frames, strict=True)
+    return PPORun(
+        log=pd.concat(logs, ignore_index=True),
+        references=pd.DataFrame(list(references)),
+        evaluations=pd.concat(evaluations, ignore_index=True),
+    )
+
+
+@dataclass
+class PPOResult:
+    """:func:`train_ppo`'s: the tidy log, R_init rows and the models (one per seed)."""
+
+    log: pd.DataFrame
+    initial_returns: pd.DataFrame  # agent, condition, seed, r_init
+    models: list[PPO]
 
 
 def train_ppo(
@@ -149,34 +385,16 @@ def train_ppo(
     eval_episodes: int = 1000,
     eval_seed: int = 0,
 ) -> PPOResult:
-    """Train one PPO learner per seed for ``ppo_cfg.max_episodes`` episodes on ``task``.
-
-    ``reward``: a :class:`~pushpath.config.RewardConfig` (name, k, end_factor, visual_unit);
-    ``gamma``: the study's discount inside the return (the agents' 0.8), not PPO's;
-    ``ppo_cfg``: a :class:`~pushpath.config.comparison.PPOConfig`. Learner ``i`` has
-    seed ``seeds[i]``. R_init uses ``eval_episodes`` episodes with ``eval_seed``.
-    """
-    study_return = StudyReturn.of_reward(reward, gamma)
-    logs, references, models = [], [], []
-    with single_thread():
-        for learner, seed in enumerate(seeds):
-            env = SurrogatePushEnv(task, study_return)
-            model = make_ppo(env, ppo_cfg, int(seed))
-            r_init = policy_expected_return(model, task, study_return, eval_episodes, eval_seed)
-            recorder = EpisodeRecorder(task, study_return, ppo_cfg.max_episodes, model.n_steps)
-            model.learn(total_timesteps=ppo_cfg.max_episodes * task.horizon, callback=recorder)
-            frame = pd.DataFrame(recorder.rows)
-            frame.insert(0, "episode", np.arange(1, len(frame) + 1))
-            frame.insert(0, "learner", learner)
-            frame.insert(0, "seed", int(seed))
-            frame.insert(0, "condition", reward.name)
-            frame.insert(0, "agent", "ppo")
-            logs.append(frame)
-            references.append(
-                {"agent": "ppo", "condition": reward.name, "seed": int(seed), "r_init": r_init}
-            )
-            models.append(model)
-    log = pd.concat(logs, ignore_index=True)
-    columns = [c for c in LOG_COLUMNS if c != "mean_action_<i>"]
-    columns += [f"mean_action_{i}" for i in range(task.action_dim)]
-    return PPOResult(log=log[columns], initial_returns=pd.DataFrame(references), models=models)
+    """One learner per seed in this process, without evaluations (the interface
+    ``steps.comparison`` calls until it calls :func:`run_ppo_learners`)."""
+    learners = [
+        train_ppo_learner(task, reward, gamma, ppo_cfg, s, 0, eval_episodes, eval_seed)
+        for s in seeds
+    ]
+    log = pd.concat([learner.log for learner in learners], ignore_index=True)
+    log["learner"] = np.repeat(np.arange(len(learners)), [len(x.log) for x in learners])
+    return PPOResult(
+        log=log,
+        initial_returns=pd.DataFrame([learner.reference for learner in learners]),
+        models=[learner.model for learner in learners],
+    )

@@ -1,0 +1,12 @@
+# The PPO search app's primary config (python -m pushpath.baselines.ppo_search): the
+# repo's config, with its own run folders under runs/ppo_search/ (one per job of a sweep).
+defaults:
+  - config
+  - _self_
+
+hydra:
+  run:
+    dir: ${repo_root:}/runs/ppo_search/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
+  sweep:
+    dir: ${repo_root:}/runs/ppo_search/sweep/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
+    subdir: ${hydra.job.num}
