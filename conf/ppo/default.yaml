@@ -5,7 +5,7 @@ defaults:
 
 max_episodes: 1000  # decided here: eNAC's budget, the smaller one (comparisons censor at it)
 n_seeds: 30  # issue 11: as many seeds per condition as the agents (DESIGN.md's 30)
-search_seeds: [1000, 1001, 1002, 1003, 1004]  # decided here: 5 seeds apart from the comparison's
+search_seeds: [1000, 1001, 1002]  # decided here: 3 seeds apart from the comparison's 0..29 (search within ~5 min)
 rollout_episodes: 20  # issue 11: >= 50 updates in the budget; 20 x 12 = 240 steps, 50 updates
 batch_size: 60  # decided here: 5 episodes' steps, divides the 240 (and 120) of a rollout
 n_epochs: 10  # SB3 default
