@@ -41,6 +41,7 @@ def test_collect_reads_one_row_per_job_best_first(tmp_path):
     table = collect(tmp_path)
     assert list(table.columns) == ["ppo.learning_rate", "score", "seconds", "overrides"]
     assert list(table["ppo.learning_rate"]) == [1e-3, 3e-4] and list(table.score) == [0.5, 0.2]
+    assert len(collect(tmp_path, tmp_path)) == 4  # several multirun folders: all their jobs
     with pytest.raises(FileNotFoundError):
         collect(tmp_path / "empty")
 

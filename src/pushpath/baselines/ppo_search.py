@@ -5,8 +5,18 @@ Each job trains PPO on the seeds ``ppo.search_seeds`` (kept apart from the compa
 primary reading by default), and scores the configuration by its task outcome::
 
     python -m pushpath.baselines.ppo_search -m \\
-        ppo.learning_rate=3e-4,1e-3 ppo.rollout_episodes=10,20 \\
+        ppo.learning_rate=3e-4,1e-3,3e-3,1e-2 ppo.rollout_episodes=10,20 \\
         hydra/launcher=joblib hydra.launcher.n_jobs=2     # or hydra/launcher=slurm
+
+The grid (8 configurations, the one behind ``conf/ppo/default.yaml``): the learning
+rate, PPO's step size, whose default 3e-4 comes from benchmarks of a million steps, not
+50-100 updates (from 3e-4 up by half decades until the score drops: 1e-2 scored below
+3e-3); the rollout size, which trades the number of
+updates (100 or 50, the issue's floor) against the gradient noise of each. ``n_epochs``
+and ``ent_coef`` stay SB3's (10, 0): 10 epochs on 240 steps already reuse each rollout
+hard, and the policy's std is learned (exploration needs no bonus to start). A job
+(6 learners: 3 seeds x 2 conditions) takes about 50-100 s on one core, so the 8 jobs
+take ~4-7 min on 2 workers.
 
 Score (:func:`search_score`): per learner, its evaluations' ``visual_outcome``
 normalised between its episode-0 evaluation (0) and the CEM optimum of the visual
@@ -20,7 +30,10 @@ folder (Hydra's job dir, under ``runs/ppo_search/``):
   ``optimum_visual_outcome`` (deg), ``seconds``;
 - ``search_evaluations.csv``: the learners' evaluations (with ``normalised``).
 
-:func:`collect` reads a multirun folder into one table (one row per job).
+:func:`collect` reads multirun folders into one table (one row per job)::
+
+    python -c "from pushpath.baselines.ppo_search import collect; \\
+        collect('runs/ppo_search/sweep/<time>').to_csv('ppo_search_table.csv', index=False)"
 """
 
 from __future__ import annotations
@@ -99,11 +112,12 @@ def run(cfg: DictConfig, output_dir: Path | None = None) -> Path:
     return write_json_atomic(folder / SCORE_NAME, result)
 
 
-def collect(sweep_dir: Path) -> pd.DataFrame:
-    """One row per job of a multirun folder: the ``ppo`` values searched over (those that
-    vary), ``score``, ``seconds``, the job's ``overrides``; best score first."""
+def collect(*sweep_dirs: Path) -> pd.DataFrame:
+    """One row per job of the multirun folders: the ``ppo`` values searched over (those
+    that vary), ``score``, ``seconds``, the job's ``overrides``; best score first."""
     rows = []
-    for path in sorted(Path(sweep_dir).glob(f"*/{SCORE_NAME}")):
+    paths = [path for folder in sweep_dirs for path in sorted(Path(folder).glob(f"*/{SCORE_NAME}"))]
+    for path in paths:
         result = json.loads(path.read_text())
         rows.append(
             {
@@ -115,7 +129,7 @@ def collect(sweep_dir: Path) -> pd.DataFrame:
         )
     table = pd.DataFrame(rows)
     if table.empty:
-        raise FileNotFoundError(f"no {SCORE_NAME} under {sweep_dir}/*/")
+        raise FileNotFoundError(f"no {SCORE_NAME} under {', '.join(map(str, sweep_dirs))}")
     settings = [c for c in table.columns if c.startswith("ppo.")]
     varied = [c for c in settings if table[c].nunique() > 1]
     table = table.drop(columns=[c for c in settings if c not in varied])
