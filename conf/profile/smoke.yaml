@@ -20,7 +20,7 @@ metrics:
 ppo:
   n_seeds: 1
   max_episodes: 20
-  rollout_episodes: 16
+  rollout_episodes: 5  # 4 updates of 5 episodes (60 steps = one minibatch)
 blackbox:
   max_episodes: 20  # the agents' smoke budget: one generation of 13 and a partial one
 rbfn:
