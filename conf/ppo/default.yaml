@@ -6,7 +6,7 @@ defaults:
 max_episodes: 1000  # decided here: eNAC's budget, the smaller one (comparisons censor at it)
 n_seeds: 30  # issue 11: as many seeds per condition as the agents (DESIGN.md's 30)
 search_seeds: [1000, 1001, 1002]  # decided here: 3 seeds apart from the comparison's 0..29 (search within ~5 min)
-# rollout_episodes and learning_rate: the best of the search (ppo_search_table.csv, from
+# rollout_episodes and learning_rate: the best of the search (results/ppo_search/tables/ppo_search.csv, from
 # python -m pushpath.baselines.ppo_search -m ppo.learning_rate=3e-4,1e-3,3e-3,1e-2
 # ppo.rollout_episodes=10,20 on search_seeds, both conditions): score 0.62 (next 0.54).
 rollout_episodes: 20  # searched {10, 20} (>= 50 updates): 20 x 12 = 240 steps, 50 updates

@@ -14,7 +14,6 @@ from pushpath.agents.policies import LinearGaussianPolicy
 from pushpath.agents.registry import AgentSpec, agent_spec, known_agents, register, unregister
 from pushpath.agents.reinforce import train_reinforce
 from pushpath.config import ConfigError, ConfigFamily, param
-from pushpath.metrics.learned import episodes_before_learned
 from pushpath.metrics.stats import Claim, comparison_table
 from pushpath.steps import comparison, learning
 from pushpath.tasks.lqr import LinearQuadraticTask
@@ -71,14 +70,15 @@ def test_the_app_trains_the_toy_agent(toy):
 
 
 def test_the_comparison_trains_and_tests_the_toy_agent(toy, surrogate):
-    family = ConfigFamily(SMOKE)
-    measured = comparison.train_agents(family, surrogate, agents=("nac", "toy"))
-    assert set(measured.log.agent) == {"nac", "toy"}
-    assert set(measured.references.agent) == {"nac", "toy"}
-    learned = episodes_before_learned(measured.log, measured.references, 0.9, 5)
+    family = ConfigFamily([*SMOKE, "lobe=minor"])  # the synthetic simulator's lobe
+    measured = comparison.train_all(family, surrogate, agents=("nac", "toy"), n_jobs=1)
+    assert {"nac", "toy"} <= set(measured.log.agent)
+    assert {"nac", "toy"} <= set(measured.references.agent)
+    assert {"nac", "toy"} <= set(measured.evaluations.agent)
     claim = Claim("NAC faster than the toy", "agent", "nac", "toy", "condition")
-    tests = comparison_table(learned, claims=[claim])
-    assert list(tests.stratum) == ["condition=visual", "condition=visual_haptic"]
+    tests = comparison_table(measured.learned, claims=[claim])
+    assert list(tests.stratum) == ["condition=visual", "condition=visual_haptic"] * 2
+    assert set(tests.criterion) == {"task_outcome", "return"}
     assert comparison.label("toy", "visual") == "Toy visual"
 
 

@@ -36,13 +36,18 @@ from .rollout import mean_path
 EVALUATION_COLUMNS = ["agent", "condition", "seed", "episode", "visual_outcome"]
 
 
+def evaluation_episodes(every: int, budget: int) -> list[int]:
+    """The schedule 0, every, 2 every, ... <= budget (empty for ``every = 0``)."""
+    if every < 0:
+        raise ValueError(f"eval_every={every} must be >= 0 (0: no evaluations)")
+    return list(range(0, budget + 1, every)) if every else []
+
+
 class Snapshots:
     """Parameters ``(L, P)`` of every learner at episodes 0, every, 2 every, ... <= budget."""
 
     def __init__(self, every: int, budget: int, initial_params: torch.Tensor) -> None:
-        if every < 0:
-            raise ValueError(f"eval_every={every} must be >= 0 (0: no evaluations)")
-        self.episodes = list(range(0, budget + 1, every)) if every else []
+        self.episodes = evaluation_episodes(every, budget)
         self.taken: list[torch.Tensor] = [initial_params.clone()] if every else []
 
     def advance(

@@ -62,12 +62,12 @@ import pandas as pd
 import torch
 
 from ..agents import LOG_COLUMNS
+from ..agents.evaluation import EVALUATION_COLUMNS
 from ..metrics.optimum import open_loop_rollout, single_thread
 from ..tasks import BatchedTask, StudyReturn
 
 DTYPE = torch.float64
 AGENT = "cmaes"
-EVALUATION_COLUMNS = ["agent", "condition", "seed", "episode", "visual_outcome"]
 
 
 @dataclass

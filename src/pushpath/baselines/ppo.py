@@ -54,27 +54,19 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
 from ..agents import LOG_COLUMNS
+from ..agents.evaluation import EVALUATION_COLUMNS, evaluation_episodes
 from ..metrics.optimum import single_thread
 from ..surrogate import RBFNPushTask, SurrogatePushEnv
 from ..tasks import StudyReturn
 
 DTYPE = torch.float64
 AGENT = "ppo"
-EVALUATION_COLUMNS = ["agent", "condition", "seed", "episode", "visual_outcome"]
-"""The evaluations frame (as :mod:`pushpath.agents.evaluation`'s)."""
 
 
 def log_columns(action_dim: int) -> list[str]:
     """:data:`LOG_COLUMNS` with ``mean_action_<i>`` spelled out for ``action_dim`` actions."""
     columns = [c for c in LOG_COLUMNS if c != "mean_action_<i>"]
     return columns + [f"mean_action_{i}" for i in range(action_dim)]
-
-
-def evaluation_episodes(every: int, budget: int) -> list[int]:
-    """The schedule 0, every, 2 every, ... <= budget (empty for ``every = 0``)."""
-    if every < 0:
-        raise ValueError(f"eval_every={every} must be >= 0 (0: no evaluations)")
-    return list(range(0, budget + 1, every)) if every else []
 
 
 def make_vec_env(task: RBFNPushTask, study_return: StudyReturn, ppo_cfg) -> VecNormalize:
@@ -364,37 +356,4 @@ def run_ppo_learners(
         log=pd.concat(logs, ignore_index=True),
         references=pd.DataFrame(list(references)),
         evaluations=pd.concat(evaluations, ignore_index=True),
-    )
-
-
-@dataclass
-class PPOResult:
-    """:func:`train_ppo`'s: the tidy log, R_init rows and the models (one per seed)."""
-
-    log: pd.DataFrame
-    initial_returns: pd.DataFrame  # agent, condition, seed, r_init
-    models: list[PPO]
-
-
-def train_ppo(
-    task: RBFNPushTask,
-    reward,
-    gamma: float,
-    ppo_cfg,
-    seeds: Sequence[int],
-    eval_episodes: int = 1000,
-    eval_seed: int = 0,
-) -> PPOResult:
-    """One learner per seed in this process, without evaluations (the interface
-    ``steps.comparison`` calls until it calls :func:`run_ppo_learners`)."""
-    learners = [
-        train_ppo_learner(task, reward, gamma, ppo_cfg, s, 0, eval_episodes, eval_seed)
-        for s in seeds
-    ]
-    log = pd.concat([learner.log for learner in learners], ignore_index=True)
-    log["learner"] = np.repeat(np.arange(len(learners)), [len(x.log) for x in learners])
-    return PPOResult(
-        log=log,
-        initial_returns=pd.DataFrame([learner.reference for learner in learners]),
-        models=[learner.model for learner in learners],
     )

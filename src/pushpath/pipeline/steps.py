@@ -91,6 +91,7 @@ STEPS: tuple[Step, ...] = (
             "surrogate",
             "tasks",
             "metrics",
+            "agents",
         ),
         module="rbfn",
     ),

@@ -1,17 +1,29 @@
-"""Notebook 06: the study's comparison, end to end on the learned simulator.
+"""Notebook 06: the comparison as an experiment, on the learned simulator.
 
-:func:`run` trains every agent under both reward conditions (each agent's two conditions
-in one batch, the study's tables; agents from the registry), finds each condition's
-offline optimum (CEM), computes every learner's R_init and R_opt, trains PPO on the same
-simulator as the modern baseline, measures "episodes before learned" and tests the
-study's two claims (:mod:`pushpath.metrics.stats`), per stratum and pooled, then over the
-``metrics.sensitivity_thresholds`` x ``metrics.sensitivity_windows`` grid; finally it
-executes the first ``metrics.n_transfer`` seeds' learned paths in the physics scene
-(:mod:`pushpath.metrics.transfer`). :func:`figures` redraws every figure from the files.
+:func:`run` reads the primary reading of issue 11 (the config's defaults: the return in
+rad, the scene's main lobe, the agents' tables) and:
+
+1. trains each study agent under both reward conditions (:func:`~pushpath.readings.cell.
+   run_cell`: one batch per agent, evaluation snapshots, both criteria per learner);
+2. trains the baselines a user would pick instead on the same simulator, criterion and
+   budget: PPO (stable-baselines3, VecNormalize, >= 50 updates) and CMA-ES over the 12
+   directions (every candidate an episode);
+3. measures "episodes before learned" under the primary criterion (the task outcome of
+   the noise-free policy mean) and the study's (the normalised return), and tests the
+   claims (:mod:`pushpath.metrics.stats`: log-rank for agents, the paired sign test for
+   reward conditions, Holm per criterion), with Kaplan-Meier curves and the aggregates of
+   Agarwal et al. (IQM, probability of improvement);
+4. checks the verdicts against other thresholds and windows;
+5. executes the first ``metrics.n_transfer`` learned paths per condition in the physics
+   scene against the best *continuous* straight push found there.
+
+The other readings of the open choices are the sweep (:mod:`pushpath.readings`,
+``pushpath sweep``). :func:`figures` redraws every figure from the files :func:`run` wrote.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,46 +32,52 @@ import matplotlib.pyplot as plt
 import pandas as pd
 
 from .. import plotting
-from ..agents import Learners, TrainingResult
 from ..agents.registry import agent_spec, known_agents
-from ..config import ConfigError, ConfigFamily, PushPathConfig, RewardConfig
+from ..baselines.blackbox import train_cmaes
+from ..baselines.ppo import run_ppo_learners
+from ..config import ConfigError, ConfigFamily, PushPathConfig
 from ..density import load_dataset
-from ..metrics.learned import (
-    episodes_before_learned,
-    normalised_curves,
-    optimum_table,
-    reference_returns,
-    visual_outcome_summary,
+from ..metrics.aggregate import aggregate_table
+from ..metrics.learned import normalised_curves, optimum_table, outcome_curves
+from ..metrics.optimum import Optimum, single_thread
+from ..metrics.stats import ALL_CLAIMS, claim_family, claim_rows, comparison_table
+from ..metrics.survival import not_yet_learned_curves
+from ..metrics.transfer import (
+    best_straight_push,
+    learned_directions,
+    search_for_task,
+    transfer_metrics,
+    transfer_table,
 )
-from ..metrics.optimum import Optimum, cem_optimum, single_thread
-from ..metrics.stats import CLAIMS, Claim, claim_rows, comparison_table
-from ..metrics.transfer import best_straight_push, learned_directions, transfer_table
+from ..metrics.transfer_figure import plot_straight_pushes
+from ..readings.cell import CONDITIONS, Cell, measure, run_cell
 from ..results import Results
 from ..scene import PushScene
 from ..scene.animation import record_path, side_by_side, write_gif
 from ..study import EPISODES_BEFORE_LEARNED_RANGE
-from ..surrogate import RBFNPushTask, Surrogate
-from ..tasks import return_weights
+from ..surrogate import Surrogate
 
 AGENTS = ("reinforce", "nac")
 """The study's agents, in the order the tables and figures show them."""
-CONDITIONS = ("visual", "visual_haptic")
-BASELINE = "ppo"
-CLAIMS_WITH_PPO = (*CLAIMS, Claim("NAC faster than PPO", "agent", "nac", "ppo", "condition"))
+BASELINES = {"ppo": "PPO", "cmaes": "CMA-ES"}
+"""The baselines a user would pick instead, and how tables name them."""
+PRIMARY = "task_outcome"
+"""The primary criterion (:mod:`pushpath.metrics.learned`); 'return' is the study's."""
 REFERENCE_COLUMNS = ["r_init", "r_opt", "r_ceiling", "attainable"]
 TRANSFER_MEANS = [
     "predicted_r_stepV",
     "achieved_r_stepV",
-    "straight_r_stepV",
-    "achieved_minus_predicted",
-    "achieved_minus_straight",
+    "end_straight_r_stepV",
+    "same_end_r_stepV",
+    "continuous_r_stepV",
+    "achieved_minus_end_straight",
+    "achieved_minus_continuous",
 ]
 
 
 def label(agent: str, condition: str) -> str:
-    """How tables and figures name a condition: ``'NAC visual-haptic'`` (the registry's
-    label; one line, so CSV cells hold no newline)."""
-    name = "PPO" if agent == BASELINE else (agent_spec(agent).label or agent)
+    """How tables and figures name a condition: ``'NAC visual-haptic'`` (one line)."""
+    name = BASELINES.get(agent) or agent_spec(agent).label or agent
     return f"{name} {condition.replace('_', '-')}"
 
 
@@ -70,151 +88,149 @@ def labelled(table: pd.DataFrame) -> pd.DataFrame:
     )
 
 
-@dataclass
-class Comparison:
-    """Everything the agents' part of the comparison measured."""
-
-    results: dict[str, TrainingResult]
-    """Agent name -> its batched training result (both conditions, all seeds)."""
-    optima: dict[str, Optimum]
-    """Condition -> CEM optimum on the simulator."""
-    log: pd.DataFrame
-    """Tidy learning log of all agents (one row per agent, condition, seed, episode)."""
-    references: pd.DataFrame
-    """R_init, R_opt per learner (columns agent, condition, seed, r_init, r_opt, ...)."""
-    tasks: dict[str, RBFNPushTask]
+def in_label_order(table: pd.DataFrame) -> pd.DataFrame:
+    """``table`` (with a ``label`` column) sorted stably by :func:`label_order`, so that
+    every figure draws the conditions in one order and colour."""
+    rank = {name: i for i, name in enumerate(label_order(table.label))}
+    return table.iloc[table.label.map(rank).argsort(kind="stable")].reset_index(drop=True)
 
 
-def condition_rewards(family: ConfigFamily) -> dict[str, RewardConfig]:
-    """The reward config of each condition under the user's overrides."""
-    return {name: family.variant(reward=name).reward for name in CONDITIONS}
+def label_order(labels: Sequence[str]) -> list[str]:
+    """Condition labels in display order: the study's agents, other agents, the baselines."""
+    agents = [*AGENTS, *(a for a in known_agents() if a not in AGENTS), *BASELINES]
+    present = set(labels)
+    return [name for a in agents for c in CONDITIONS if (name := label(a, c)) in present]
 
 
-def agent_configs(family: ConfigFamily, agents: Sequence[str]) -> dict[str, PushPathConfig]:
-    """Each agent's composed config; a ConfigError unless they share gamma and H (both are
-    normalised against one optimum of one return)."""
+def agent_families(family: ConfigFamily, agents: Sequence[str]) -> dict[str, ConfigFamily]:
+    """Each agent's config family (the user's overrides, that agent); a ConfigError unless
+    the agents share gamma and H (one return, one optimum)."""
     for agent in agents:
         agent_spec(agent)  # an unknown agent: a ConfigError naming the known ones
-    configs = {agent: family.variant(agent=agent) for agent in agents}
+    families = {a: ConfigFamily(family.variant_overrides({"agent": a})) for a in agents}
     for key in ("gamma", "horizon"):
-        values = {agent: getattr(cfg.agent, key) for agent, cfg in configs.items()}
+        values = {a: getattr(f.cfg.agent, key) for a, f in families.items()}
         if len(set(values.values())) > 1:
             raise ConfigError(
-                f"the comparison normalises both agents against one optimum of one "
-                f"return, but agent.{key} differs: {values}; set them equal"
+                f"the comparison measures every agent against one optimum of one return, "
+                f"but agent.{key} differs: {values}; set them equal"
             )
-    return configs
+    return families
 
 
-def train_agents(
-    family: ConfigFamily,
-    surrogate: Surrogate,
-    agents: Sequence[str] = AGENTS,
-    progress: bool = False,
-) -> Comparison:
-    """Train every agent under both conditions, find the optima, compute R_init and R_opt."""
-    with single_thread():  # small tensors: a second thread only adds contention
-        rewards = condition_rewards(family)
-        configs = agent_configs(family, agents)
-        results, tasks, references, logs = {}, {}, [], []
-        optima: dict[str, Optimum] = {}
-        for agent, cfg in configs.items():
-            task = tasks[agent] = RBFNPushTask.from_config(surrogate, cfg)
-            if not optima:
-                for name, reward in rewards.items():
-                    k, end_factor = return_weights(reward)
-                    optima[name] = cem_optimum(task, k, cfg.agent.gamma, end_factor, cfg.metrics)
-            seeds = [cfg.seed + i for i in range(cfg.n_seeds)]
-            learners = Learners.grid(seeds, list(rewards.values()))
-            results[agent] = agent_spec(agent).train(task, cfg.agent, learners, progress)
-            logs.append(results[agent].log)
-            references.append(
-                reference_returns(results[agent], task, optima, cfg.agent.gamma, cfg.metrics)
-            )
-    return Comparison(
-        results,
-        optima,
-        pd.concat(logs, ignore_index=True),
-        pd.concat(references, ignore_index=True),
-        tasks,
+@dataclass
+class Trained:
+    """Every learner of the comparison, measured."""
+
+    cells: dict[str, Cell]
+    """The study's agents: agent -> its cell (training result, evaluations, criteria)."""
+    learned: pd.DataFrame
+    """Both criteria per learner of every agent and baseline (column ``criterion``)."""
+    log: pd.DataFrame
+    """The tidy learning log of every agent and baseline."""
+    references: pd.DataFrame
+    evaluations: pd.DataFrame
+    visual_optimum: Optimum
+    return_optima: dict[str, Optimum]
+
+
+def train_all(
+    family: ConfigFamily, surrogate: Surrogate, agents: Sequence[str] = AGENTS, n_jobs: int = 0
+) -> Trained:
+    """Train the agents (one cell each, sharing the optima) and the two baselines."""
+    families = agent_families(family, agents)
+    cells, optima = {}, None
+    for agent, agent_family in families.items():
+        cells[agent] = cell = run_cell(agent_family, surrogate, optima)
+        optima = (cell.visual_optimum, cell.return_optima)
+    cfg = next(iter(families.values())).cfg
+    task = next(iter(cells.values())).task
+    rewards = {name: family.variant(reward=name).reward for name in CONDITIONS}
+    gamma, seeds = cfg.agent.gamma, [cfg.seed + i for i in range(cfg.n_seeds)]
+    with single_thread():
+        ppo = run_ppo_learners(
+            task,
+            rewards,
+            gamma,
+            cfg.ppo,
+            cfg.metrics,
+            [cfg.seed + i for i in range(cfg.ppo.n_seeds)],
+            n_jobs=n_jobs or -1,
+        )
+        cmaes = train_cmaes(task, rewards, gamma, cfg.blackbox, cfg.metrics, seeds)
+    visual, return_optima = optima
+    r_opt = {name: optimum.nominal_return for name, optimum in return_optima.items()}
+    baselines = []
+    for run in (ppo, cmaes):
+        references = run.references.assign(r_opt=run.references.condition.map(r_opt))
+        baselines.append((run.log, run.evaluations, references))
+    learned = [c.learned.drop(columns=["arm", "visual_unit", "lobe"]) for c in cells.values()]
+    learned += [measure(log, ev, refs, visual, cfg.metrics) for log, ev, refs in baselines]
+    logs = [c.result.log for c in cells.values() if c.result is not None]
+    return Trained(
+        cells=cells,
+        learned=labelled(pd.concat(learned, ignore_index=True)),
+        log=pd.concat([*logs, *(log for log, _, _ in baselines)], ignore_index=True),
+        references=pd.concat(
+            [*(c.references for c in cells.values()), *(r for _, _, r in baselines)],
+            ignore_index=True,
+        ),
+        evaluations=pd.concat(
+            [*(c.evaluations for c in cells.values()), *(e for _, e, _ in baselines)],
+            ignore_index=True,
+        ),
+        visual_optimum=visual,
+        return_optima=return_optima,
     )
-
-
-def _ppo_job(cfg: PushPathConfig, surrogate: Surrogate, reward: RewardConfig, seed: int):
-    from ..baselines.ppo import train_ppo
-
-    task = RBFNPushTask.from_config(surrogate, cfg)
-    metrics = cfg.metrics
-    return train_ppo(
-        task, reward, cfg.agent.gamma, cfg.ppo, [seed], metrics.eval_episodes, metrics.eval_seed
-    )
-
-
-def run_ppo(
-    family: ConfigFamily,
-    surrogate: Surrogate,
-    optima: dict[str, Optimum],
-    n_jobs: int = 0,
-    agents: Sequence[str] = AGENTS,
-) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """PPO learners (``ppo.n_seeds`` per condition), one process per job (joblib).
-
-    PPO gets the agents' gamma and H (their config; the comparison checks they agree).
-    Returns the tidy log and the references (R_init of each initial PPO policy, R_opt
-    of the condition's CEM optimum). Each learner is seeded: the same numbers for
-    any ``n_jobs`` (0: one per core). The jobs get composed configs: none composes.
-    """
-    from joblib import Parallel, delayed
-
-    cfg = agent_configs(family, agents)[agents[-1]]
-    rewards = condition_rewards(family)
-    jobs = [(name, cfg.seed + i) for name in CONDITIONS for i in range(cfg.ppo.n_seeds)]
-    runs = Parallel(n_jobs=n_jobs or -1)(
-        delayed(_ppo_job)(cfg, surrogate, rewards[name], seed) for name, seed in jobs
-    )
-    log = pd.concat([run.log for run in runs], ignore_index=True)
-    references = pd.concat([run.initial_returns for run in runs], ignore_index=True)
-    references["r_opt"] = references.condition.map(
-        {name: optimum.nominal_return for name, optimum in optima.items()}
-    )
-    return log, references
 
 
 def summary_table(learned: pd.DataFrame) -> pd.DataFrame:
-    """The headline table, one row per agent and condition: seeds, fraction learned, median
-    episodes before learned (censored runs at their budget), budget, median final
-    normalised return. ``learned``: :func:`episodes_before_learned`'s rows."""
+    """The headline table, one row per criterion, agent and condition: seeds, share learned,
+    median episodes before learned (censored runs at their budget), budget, median final
+    and area-under-curve normalised task outcome (at the common horizon)."""
+    order = {name: i for i, name in enumerate(label_order(learned.label))}
+    learned = learned.assign(
+        _criterion=learned.criterion != PRIMARY, _label=learned.label.map(order)
+    ).sort_values(["_criterion", "_label"], kind="stable")
     return (
-        learned.groupby(["agent", "condition"])
+        learned.groupby(["criterion", "agent", "condition", "label"], sort=False)
         .agg(
             seeds=("seed", "size"),
             learned=("learned", "mean"),
             median=("episodes_before_learned", "median"),
             budget=("budget", "first"),
-            final_normalised=("final_normalised", "median"),
+            final_outcome=("final_outcome", "median"),
+            auc_outcome=("auc_outcome", "median"),
         )
         .reset_index()
     )
 
 
 def sensitivity_table(
-    log: pd.DataFrame,
-    references: pd.DataFrame,
-    thresholds: Sequence[float],
-    windows: Sequence[int],
-    claims: Sequence[Claim] = CLAIMS_WITH_PPO,
-    seed: int = 0,
+    trained: Trained, thresholds: Sequence[float], windows: Sequence[int], cfg: PushPathConfig
 ) -> pd.DataFrame:
-    """Each claim's verdict (its :meth:`~pushpath.metrics.stats.Verdict.label`) and medians
-    for every learned threshold and window: columns threshold, window, claim, stratum,
+    """Each claim's verdict label and medians for every threshold, under both criteria:
+    the task outcome (``window`` empty: it has ``metrics.eval_keep`` instead) and the return
+    for every moving-average window. Columns: criterion, threshold, window, claim, stratum,
     verdict, median_a, median_b."""
     rows = []
     for threshold in thresholds:
-        for window in windows:
-            learned = episodes_before_learned(log, references, threshold, window)
-            for row in claim_rows(learned, claims=claims, seed=seed):
+        for window in [None, *windows]:
+            changed = {"learned_threshold": threshold, "window": window or cfg.metrics.window}
+            metrics = dataclasses.replace(cfg.metrics, **changed)
+            learned = measure(
+                trained.log,
+                trained.evaluations,
+                trained.references,
+                trained.visual_optimum,
+                metrics,
+            )
+            criterion = PRIMARY if window is None else "return"
+            part = learned[learned.criterion == criterion]
+            for row in claim_rows(part, ALL_CLAIMS, seed=cfg.seed, n_resamples=999):
                 rows.append(
                     {
+                        "criterion": criterion,
                         "threshold": threshold,
                         "window": window,
                         "claim": row["claim"],
@@ -224,29 +240,38 @@ def sensitivity_table(
                         "median_b": row["median_b"],
                     }
                 )
-    return pd.DataFrame(rows)
+    return pd.DataFrame(rows).astype({"window": "Int64"})
 
 
-def transfer(cfg: PushPathConfig, comparison: Comparison, frame: pd.DataFrame) -> pd.DataFrame:
+def transfer(
+    cfg: PushPathConfig, trained: Trained, frame: pd.DataFrame
+) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The learned paths of each agent's first ``metrics.n_transfer`` seeds (per condition)
-    executed in the pybullet scene (:func:`~pushpath.metrics.transfer.transfer_table`)."""
+    in the pybullet scene, against the best continuous straight push found there
+    (:func:`~pushpath.metrics.transfer.search_for_task`): the table and the search's pushes."""
     last_seed = cfg.seed + min(cfg.n_seeds, cfg.metrics.n_transfer)
     tables = []
     with PushScene(cfg.scene, cfg.sensors) as scene:
-        for agent, result in comparison.results.items():
-            picks = [i for i, s in enumerate(result.learners.seeds) if s < last_seed]
-            tables.append(transfer_table(scene, comparison.tasks[agent], result, frame, picks))
-    return labelled(pd.concat(tables, ignore_index=True))
+        task = next(iter(trained.cells.values())).task
+        search = search_for_task(scene, task, frame, cfg.metrics)
+        for cell in trained.cells.values():
+            if cell.result is None:
+                continue
+            picks = [i for i, s in enumerate(cell.result.learners.seeds) if s < last_seed]
+            tables.append(
+                transfer_table(scene, cell.task, cell.result, frame, picks, continuous=search.best)
+            )
+    return labelled(pd.concat(tables, ignore_index=True)), search.evaluations
 
 
 ANIMATION = "push_animation"
-"""``figures/push_animation.gif``: the best transferred learned path beside the best
-straight push of the grid, in the physics scene."""
+"""``figures/push_animation.gif``: the best transferred learned path beside the grid's
+best straight push, in the physics scene."""
 
 
 def animate(
     cfg: PushPathConfig,
-    comparison: Comparison,
+    trained: Trained,
     transferred: pd.DataFrame,
     frame: pd.DataFrame,
     out: Results,
@@ -254,7 +279,8 @@ def animate(
     """Render the learned path that achieved the most in physics and the grid's best
     straight push from the animation camera, side by side (:mod:`pushpath.scene.animation`)."""
     best = transferred.loc[transferred.achieved_r_stepV.idxmax()]
-    result, task = comparison.results[best.agent], comparison.tasks[best.agent]
+    cell = trained.cells[best.agent]
+    result, task = cell.result, cell.task
     directions, _ = learned_directions(task, result.policy, result.params[[int(best.learner)]])
     straight = best_straight_push(frame, task.desired.numpy())
     with PushScene(cfg.scene, cfg.sensors) as scene:
@@ -280,34 +306,37 @@ def animate(
 
 
 def verdict_lines(tests: pd.DataFrame, transferred: pd.DataFrame) -> list[str]:
-    """The verdicts in words: per claim, each stratum's and the pooled; and the physics gain
-    of the learned paths over the best straight push (deg)."""
+    """The verdicts in words, primary criterion first (per claim and stratum), and the
+    physics gain of the learned paths over the best continuous straight push (deg)."""
     lines = []
-    for claim, part in tests.groupby("claim", sort=False):
-        lines.append(f"{claim}:")
-        lines += [f"  {row.stratum}: {row.verdict}" for row in part.itertuples()]
-    gain = transferred.groupby("agent").achieved_minus_straight.mean()
+    for criterion in (PRIMARY, "return"):
+        lines.append(f"criterion {criterion}:")
+        for row in tests[tests.criterion == criterion].itertuples():
+            lines.append(f"  {row.claim} [{row.stratum}]: {row.verdict}")
+    gain = transferred.groupby("agent").achieved_minus_continuous.mean()
     lines.append(
-        "learned paths vs the best straight push in pybullet (deg): "
+        "learned paths vs the best continuous straight push in pybullet (deg): "
         + ", ".join(f"{a} {v:+.2f}" for a, v in gain.items())
     )
     return lines
 
 
 def comparison_metrics(
-    summary: pd.DataFrame, optima: pd.DataFrame, transferred: pd.DataFrame
+    summary: pd.DataFrame, optima: pd.DataFrame, transfer_values: dict, trained: Trained
 ) -> dict:
     """The numbers ``metrics/comparison.json`` records."""
-    keys = [f"{a}/{c}" for a, c in zip(summary.agent, summary.condition, strict=True)]
-    achieved = transferred.groupby("agent").achieved_r_stepV.mean()
-    return {
-        "median_episodes": dict(zip(keys, summary["median"].astype(float), strict=True)),
-        "fraction_learned": dict(zip(keys, summary["learned"].astype(float), strict=True)),
-        "optimum_nominal_return": {
-            r.condition: float(r.nominal_return) for r in optima.itertuples()
-        },
-        "transfer_achieved_r_stepV": {k: float(v) for k, v in achieved.items()},
+    values = {"optimum_visual_outcome_deg": trained.visual_optimum.visual_outcome}
+    for criterion, part in summary.groupby("criterion", sort=False):
+        keys = [f"{a}/{c}" for a, c in zip(part.agent, part.condition, strict=True)]
+        values[criterion] = {
+            "median_episodes": dict(zip(keys, part["median"].astype(float), strict=True)),
+            "fraction_learned": dict(zip(keys, part["learned"].astype(float), strict=True)),
+        }
+    values["optimum_nominal_return"] = {
+        r.condition: float(r.nominal_return) for r in optima.itertuples()
     }
+    values["transfer"] = transfer_values
+    return values
 
 
 @dataclass
@@ -317,12 +346,11 @@ class ComparisonStep:
     header: str
     optima: pd.DataFrame
     references: pd.DataFrame
-    """Means per agent and condition of :data:`REFERENCE_COLUMNS`."""
+    """Means per agent and condition of :data:`REFERENCE_COLUMNS` (the return criterion)."""
     learners: dict
     summary: pd.DataFrame
-    visual: pd.DataFrame
-    """Medians per agent and condition of the first/last visual outcome."""
     tests: pd.DataFrame
+    aggregates: pd.DataFrame
     sensitivity: pd.DataFrame
     transfer: pd.DataFrame
     """Means per condition label of :data:`TRANSFER_MEANS`."""
@@ -333,99 +361,135 @@ class ComparisonStep:
 def run(
     family: ConfigFamily, out: Results, agents: Sequence[str] = AGENTS, n_jobs: int = 0
 ) -> ComparisonStep:
-    """The whole comparison: train, PPO, episodes before learned, claims, physics; writes
-    every table, data and metrics file of notebook 06."""
+    """The whole comparison (module docstring); writes every file of notebook 06."""
     cfg, metrics = family.cfg, family.cfg.metrics
     surrogate = Surrogate.load(out.input("surrogate"))
     frame, _ = load_dataset(out.input("data"), cfg)
-    comparison = train_agents(family, surrogate, agents)
-    optima = optimum_table(comparison.optima)
+    trained = train_all(family, surrogate, agents, n_jobs)
+    optima = optimum_table(trained.return_optima)
+    optima = pd.concat(
+        [optima, optimum_table({"task_outcome": trained.visual_optimum})], ignore_index=True
+    )
     out.table(optima, "comparison_optima")
-    references = comparison.references.groupby(["agent", "condition"])[REFERENCE_COLUMNS].mean()
-    out.table(references.reset_index(), "comparison_reference_returns")
-
-    ppo_log, ppo_refs = run_ppo(family, surrogate, comparison.optima, n_jobs, agents)
-    log = pd.concat([comparison.log, ppo_log], ignore_index=True)
-    refs = pd.concat([comparison.references, ppo_refs], ignore_index=True)
-    threshold, window = metrics.learned_threshold, metrics.window
-    learned = labelled(episodes_before_learned(log, refs, threshold, window))
+    references = trained.references.groupby(["agent", "condition"])
+    out.table(
+        references[[c for c in REFERENCE_COLUMNS if c in trained.references]].mean().reset_index(),
+        "comparison_reference_returns",
+    )
+    learned = trained.learned
     out.data(learned, "comparison_episodes_before_learned")
     summary = summary_table(learned)
     out.table(summary, "comparison_summary")
-    out.data(labelled(normalised_curves(log, refs, window)), "comparison_learning_curves")
-    out.data(
-        pd.DataFrame({"learned_threshold": [threshold], "window": [window]}), "comparison_criterion"
+    curves = not_yet_learned_curves(
+        learned, horizon=metrics.outcome_horizon, confidence=metrics.confidence
     )
-    visual = visual_outcome_summary(log, window)
-    out.table(visual, "comparison_visual_outcome")
-
-    tests = comparison_table(learned, claims=CLAIMS_WITH_PPO, seed=cfg.seed)
+    out.data(in_label_order(labelled(curves)), "comparison_not_yet_learned")
+    outcome = outcome_curves(trained.evaluations, trained.visual_optimum.visual_outcome)
+    out.data(in_label_order(labelled(outcome)), "comparison_task_outcome_curves")
+    returns = normalised_curves(trained.log, trained.references, metrics.window)
+    out.data(in_label_order(labelled(returns)), "comparison_learning_curves")
+    out.data(
+        pd.DataFrame(
+            {
+                "learned_threshold": [metrics.learned_threshold],
+                "window": [metrics.window],
+                "eval_every": [metrics.eval_every],
+                "eval_keep": [metrics.eval_keep],
+                "outcome_horizon": [metrics.outcome_horizon],
+            }
+        ),
+        "comparison_criterion",
+    )
+    options = dict(
+        seed=cfg.seed,
+        n_resamples=metrics.bootstrap_resamples,
+        confidence=metrics.confidence,
+    )
+    tests = claim_family(learned, ALL_CLAIMS, alpha=metrics.test_alpha, **options)
     out.table(tests, "comparison_tests")
+    texts = comparison_table(learned, ALL_CLAIMS, alpha=metrics.test_alpha, **options)
+    aggregates = aggregate_table(learned[learned.criterion == PRIMARY], ALL_CLAIMS, **options)
+    out.table(aggregates, "comparison_aggregates")
     sensitivity = sensitivity_table(
-        log, refs, metrics.sensitivity_thresholds, metrics.sensitivity_windows, seed=cfg.seed
+        trained, metrics.sensitivity_thresholds, metrics.sensitivity_windows, cfg
     )
     out.table(sensitivity, "comparison_sensitivity")
-    transferred = transfer(cfg, comparison, frame)
+    transferred, search = transfer(cfg, trained, frame)
     out.table(transferred, "comparison_transfer")
-    animate(cfg, comparison, transferred, frame, out)
-    values = comparison_metrics(summary, optima, transferred)
+    out.data(search, "comparison_straight_search")
+    animate(cfg, trained, transferred, frame, out)
+    values = comparison_metrics(summary, optima, transfer_metrics(transferred, search), trained)
     out.metrics(values, "comparison")
     return ComparisonStep(
-        header=f"{cfg.n_seeds} seeds per condition; learned: moving average (window {window}) "
-        f"of the normalised return >= {threshold}",
+        header=(
+            f"{cfg.n_seeds} seeds per condition (PPO {cfg.ppo.n_seeds}); primary criterion: "
+            f"the noise-free policy mean's r_stepV(x_H), evaluated every {metrics.eval_every} "
+            f"episodes, normalised to the CEM optimum "
+            f"{trained.visual_optimum.visual_outcome:.2f} deg; learned at >= "
+            f"{metrics.learned_threshold} kept for {metrics.eval_keep} more evaluations; "
+            f"return in {cfg.reward.visual_unit}, lobe {cfg.reward.lobe}"
+        ),
         optima=optima,
-        references=references,
-        learners=log.groupby(["agent", "condition"]).seed.nunique().to_dict(),
-        summary=summary.set_index(["agent", "condition"]),
-        visual=visual.groupby(["agent", "condition"])[["initial", "final", "change"]].median(),
-        tests=tests,
+        references=references[[c for c in REFERENCE_COLUMNS if c in trained.references]].mean(),
+        learners=trained.log.groupby(["agent", "condition"]).seed.nunique().to_dict(),
+        summary=summary.set_index(["criterion", "label"]).drop(columns=["agent", "condition"]),
+        tests=texts,
+        aggregates=aggregates,
         sensitivity=sensitivity.pivot_table(
-            index=["claim", "stratum"],
+            index=["criterion", "claim", "stratum"],
             columns=["threshold", "window"],
             values="verdict",
             aggfunc="first",
+            dropna=False,
         ),
-        transfer=transferred.groupby("label")[TRANSFER_MEANS].mean(),
-        verdicts=verdict_lines(tests, transferred),
+        transfer=transferred.groupby("label")[
+            [c for c in TRANSFER_MEANS if c in transferred]
+        ].mean(),
+        verdicts=verdict_lines(texts, transferred),
         metrics=values,
     )
-
-
-def label_order(labels: Sequence[str]) -> list[str]:
-    """Condition labels in display order: the study's agents, other agents, then PPO."""
-    agents = [*AGENTS, *(a for a in known_agents() if a not in AGENTS), BASELINE]
-    order = [label(a, c) for a in agents for c in CONDITIONS]
-    present = set(labels)
-    return [name for name in order if name in present]
 
 
 def figures(out: Results) -> dict[str, plt.Figure]:
     """Every figure of notebook 06, drawn from the files :func:`run` wrote."""
     data, tables = out.root / "data", out.root / "tables"
     learned = pd.read_csv(data / "comparison_episodes_before_learned.csv")
+    primary = learned[learned.criterion == PRIMARY]
+    km = pd.read_csv(data / "comparison_not_yet_learned.csv")
+    outcome = pd.read_csv(data / "comparison_task_outcome_curves.csv")
     curves = pd.read_csv(data / "comparison_learning_curves.csv")
-    threshold = float(pd.read_csv(data / "comparison_criterion.csv").learned_threshold.iloc[0])
+    criterion = pd.read_csv(data / "comparison_criterion.csv").iloc[0]
+    transferred = pd.read_csv(tables / "comparison_transfer.csv")
     figs = {
         "comparison_episodes_before_learned": plotting.plot_episodes_before_learned(
-            learned, EPISODES_BEFORE_LEARNED_RANGE, label_order(learned.label)
+            primary, EPISODES_BEFORE_LEARNED_RANGE, label_order(primary.label)
+        ),
+        "comparison_not_yet_learned": plotting.plot_not_yet_learned(
+            km[km.criterion == PRIMARY], label_order(km.label)
+        ),
+        "comparison_task_outcome": plotting.plot_median_curves(
+            outcome, "normalised", "normalised task outcome (noise-free policy mean)"
         ),
         "comparison_learning_curves": plotting.plot_median_curves(
             curves, "normalised_ma", "normalised return (moving avg)"
         ),
-        "comparison_visual_outcome": plotting.plot_median_curves(
-            curves, "visual_outcome_ma", "r_stepV(x_H) (deg, moving avg)"
+        "comparison_transfer": plot_transfer(transferred),
+        "comparison_straight_pushes": plot_straight_pushes(
+            transferred, pd.read_csv(data / "comparison_straight_search.csv")
         ),
-        "comparison_transfer": plot_transfer(pd.read_csv(tables / "comparison_transfer.csv")),
     }
-    figs["comparison_learning_curves"].axes[0].axhline(threshold, color="grey", ls="--", lw=0.8)
+    figs["comparison_episodes_before_learned"].axes[0].set_title(
+        "Primary criterion: task outcome", fontsize=9
+    )
+    for name in ("comparison_task_outcome", "comparison_learning_curves"):
+        figs[name].axes[0].axhline(criterion.learned_threshold, color="grey", ls="--", lw=0.8)
     return figs
 
 
 def plot_transfer(transferred: pd.DataFrame) -> plt.Figure:
     """Achieved (pybullet) against predicted (RBFN) r_stepV per learned path, the diagonal,
-    and the best straight push of the grid. Conditions of one agent often learn the same
-    path: colour is the agent, the marker the condition, and the points are open so that
-    one does not hide the other."""
+    and the best continuous straight push found in physics. Conditions of one agent often
+    learn the same path: colour is the agent, the marker the condition, points are open."""
     fig, ax = plt.subplots(figsize=(6.0, 4.5), layout="constrained")
     for (agent, condition), part in transferred.groupby(["agent", "condition"], sort=False):
         ax.scatter(
@@ -438,19 +502,16 @@ def plot_transfer(transferred: pd.DataFrame) -> plt.Figure:
             linewidths=1.3,
             label=label(agent, condition),
         )
-    low = min(transferred.predicted_r_stepV.min(), transferred.achieved_r_stepV.min())
-    high = max(
-        transferred.predicted_r_stepV.max(),
-        transferred.achieved_r_stepV.max(),
-        transferred.straight_r_stepV.max(),
-    )
+    values = [transferred.predicted_r_stepV, transferred.achieved_r_stepV]
+    low = min(v.min() for v in values)
+    high = max(*(v.max() for v in values), transferred.continuous_r_stepV.max())
     ax.plot([low, high], [low, high], color="grey", lw=0.8, label="y = x (achieved = predicted)")
     ax.axhline(
-        transferred.straight_r_stepV.iloc[0],
+        transferred.continuous_r_stepV.iloc[0],
         color="goldenrod",
         ls="--",
         lw=1,
-        label="best straight push of the grid",
+        label="best continuous straight push (physics)",
     )
     ax.set_xlabel("RBFN prediction r_stepV (deg)")
     ax.set_ylabel("achieved in pybullet (deg)")
