@@ -20,7 +20,7 @@ from pushpath.baselines.ppo import (
 )
 from pushpath.config import ConfigError, load_config
 from pushpath.metrics import episodes_before_learned
-from pushpath.surrogate import SurrogatePushEnv
+from pushpath.surrogate.vec_env import SurrogatePushVecEnv
 from pushpath.tasks import StudyReturn
 
 
@@ -135,29 +135,29 @@ def test_evaluating_changes_nothing_training_does(train, learner, rbfn_task, smo
 
 def test_log_return_is_the_study_return_of_the_raw_step_rewards(rbfn_task, monkeypatch):
     cfg = load_config(["profile=smoke", "reward=visual_haptic", "reward.visual_unit=rad"])
-    calls = []  # (env, raw reward, [r_stepV, r_stepH]) of every step, in order
-    original = SurrogatePushEnv.step
+    calls = []  # (raw rewards (n,), [r_stepV, r_stepH] (n, 2)) of every batched step, in order
+    original = SurrogatePushVecEnv.step_wait
 
-    def step(self, action):
-        out = original(self, action)
-        calls.append((id(self), out[1], [out[4]["r_stepV"], out[4]["r_stepH"]]))
+    def step_wait(self):
+        out = original(self)
+        calls.append((out[1], [[i["r_stepV"], i["r_stepH"]] for i in out[3]]))
         return out
 
-    monkeypatch.setattr(SurrogatePushEnv, "step", step)
+    monkeypatch.setattr(SurrogatePushVecEnv, "step_wait", step_wait)
     learner = train_ppo_learner(rbfn_task, cfg.reward, cfg.agent.gamma, cfg.ppo, 3, 0, 10)
     n, horizon = cfg.ppo.rollout_episodes, rbfn_task.horizon
-    envs = list(dict.fromkeys(env for env, _, _ in calls))
-    assert len(envs) == n and len(calls) == cfg.ppo.max_episodes * horizon
-    # step j of the run is step (j // n) % H of copy j % n, in rollout j // (n H)
-    raw = np.array([r for _, r, _ in calls]).reshape(-1, horizon, n).transpose(0, 2, 1)
+    assert len(calls) * n == cfg.ppo.max_episodes * horizon
+    # batched step j is step j % H of every copy, in rollout j // H
+    raw = np.array([r for r, _ in calls]).reshape(-1, horizon, n).transpose(0, 2, 1)
     steps = (
-        torch.tensor([s for _, _, s in calls], dtype=torch.float64)
+        torch.tensor([s for _, s in calls], dtype=torch.float64)
         .reshape(-1, horizon, n, 2)
         .transpose(1, 2)
     )
     expected = StudyReturn.of_reward(cfg.reward, cfg.agent.gamma).total(steps).reshape(-1)
     np.testing.assert_allclose(learner.log["return"], expected.numpy(), rtol=0, atol=1e-12)
-    np.testing.assert_allclose(learner.log["return"], raw.sum(-1).reshape(-1), atol=1e-12)
+    # the env hands SB3 float32 rewards (as DummyVecEnv does): their sum is the return
+    np.testing.assert_allclose(learner.log["return"], raw.sum(-1).reshape(-1), atol=1e-5)
     np.testing.assert_array_equal(learner.log["visual_outcome"], steps[..., -1, 0].reshape(-1))
 
 

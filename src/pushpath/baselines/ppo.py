@@ -1,7 +1,8 @@
 """A modern baseline: PPO (stable-baselines3) on ``pushpath/SurrogatePush-v0``.
 
-One learner is SB3's PPO on a ``DummyVecEnv`` of ``ppo.rollout_episodes`` copies of
-:class:`~pushpath.surrogate.SurrogatePushEnv` (the RBFN simulator, normalised actions
+One learner is SB3's PPO on ``ppo.rollout_episodes`` copies of
+:class:`~pushpath.surrogate.SurrogatePushEnv`, stepped as one batch
+(:class:`~pushpath.surrogate.vec_env.SurrogatePushVecEnv`; the RBFN simulator, normalised actions
 in [-1, 1], per-step rewards whose sum is the study's return in the reward's unit,
 :meth:`~pushpath.tasks.StudyReturn.of_reward`), wrapped in SB3's ``VecNormalize``
 (observations and rewards, its discount = ``ppo.gamma``). ``n_steps = H`` per copy:
@@ -51,12 +52,13 @@ import pandas as pd
 import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
-from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+from stable_baselines3.common.vec_env import VecNormalize
 
 from ..agents import LOG_COLUMNS
 from ..agents.evaluation import EVALUATION_COLUMNS, evaluation_episodes
 from ..metrics.optimum import single_thread
-from ..surrogate import RBFNPushTask, SurrogatePushEnv
+from ..surrogate import RBFNPushTask
+from ..surrogate.vec_env import SurrogatePushVecEnv
 from ..tasks import StudyReturn
 
 DTYPE = torch.float64
@@ -70,9 +72,11 @@ def log_columns(action_dim: int) -> list[str]:
 
 
 def make_vec_env(task: RBFNPushTask, study_return: StudyReturn, ppo_cfg) -> VecNormalize:
-    """``rollout_episodes`` env copies in a ``DummyVecEnv``, normalised (obs and reward)."""
-    copies = [lambda: SurrogatePushEnv(task, study_return) for _ in range(ppo_cfg.rollout_episodes)]
-    return VecNormalize(DummyVecEnv(copies), norm_obs=True, norm_reward=True, gamma=ppo_cfg.gamma)
+    """``rollout_episodes`` env copies stepped as one batch
+    (:class:`~pushpath.surrogate.vec_env.SurrogatePushVecEnv`: the episodes of a
+    ``DummyVecEnv`` of ``SurrogatePushEnv`` copies, ~20x faster), normalised (obs, reward)."""
+    copies = SurrogatePushVecEnv(task, study_return, ppo_cfg.rollout_episodes)
+    return VecNormalize(copies, norm_obs=True, norm_reward=True, gamma=ppo_cfg.gamma)
 
 
 def make_ppo(env: VecNormalize, ppo_cfg, seed: int) -> PPO:
