@@ -44,7 +44,7 @@ numbers for any ``n_jobs``.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -331,7 +331,7 @@ def _learner_frames(task, reward, gamma, ppo_cfg, metrics_cfg, seed):
     return learner.log, learner.reference, learner.evaluations
 
 
-def run_ppo_learners(
+def start_ppo_learners(
     task: RBFNPushTask,
     rewards: Mapping[str, object],
     gamma: float,
@@ -339,25 +339,37 @@ def run_ppo_learners(
     metrics_cfg,
     seeds: Sequence[int],
     n_jobs: int = 1,
-) -> PPORun:
-    """One PPO learner per (condition, seed), one joblib job each, in that order.
+) -> Callable[[], PPORun]:
+    """Start one PPO learner per (condition, seed), one joblib job each, in that order; the
+    returned function waits for them and gives the :class:`PPORun`.
 
-    ``rewards``: condition name -> :class:`~pushpath.config.RewardConfig`; ``gamma``: the
-    study's discount inside the return; ``ppo_cfg``: ``cfg.ppo``; ``metrics_cfg``:
-    ``cfg.metrics`` (``eval_every``; ``eval_episodes`` and ``eval_seed`` for R_init);
-    ``n_jobs`` as joblib's (1: in this process, -1: one per core). Every learner is
-    seeded: the same numbers for any ``n_jobs``.
+    With worker processes (``n_jobs`` != 1) the jobs run in the background from this call
+    on, so the caller can compute something else meanwhile. ``rewards``: condition name ->
+    :class:`~pushpath.config.RewardConfig`; ``gamma``: the study's discount inside the
+    return; ``ppo_cfg``: ``cfg.ppo``; ``metrics_cfg``: ``cfg.metrics`` (``eval_every``;
+    ``eval_episodes`` and ``eval_seed`` for R_init); ``n_jobs`` as joblib's (1: in this
+    process, when the result is asked for; -1: one per core). Every learner is seeded:
+    the same numbers for any ``n_jobs``.
     """
     from joblib import Parallel, delayed
 
     jobs = [(reward, int(seed)) for reward in rewards.values() for seed in seeds]
-    frames = Parallel(n_jobs=n_jobs)(
+    frames = Parallel(n_jobs=n_jobs, return_as="generator")(
         delayed(_learner_frames)(task, reward, gamma, ppo_cfg, metrics_cfg, seed)
         for reward, seed in jobs
     )
-    logs, references, evaluations = zip(*frames, strict=True)
-    return PPORun(
-        log=pd.concat(logs, ignore_index=True),
-        references=pd.DataFrame(list(references)),
-        evaluations=pd.concat(evaluations, ignore_index=True),
-    )
+
+    def result() -> PPORun:
+        logs, references, evaluations = zip(*frames, strict=True)
+        return PPORun(
+            log=pd.concat(logs, ignore_index=True),
+            references=pd.DataFrame(list(references)),
+            evaluations=pd.concat(evaluations, ignore_index=True),
+        )
+
+    return result
+
+
+def run_ppo_learners(*args, **kwargs) -> PPORun:
+    """:func:`start_ppo_learners` (same arguments), waited for."""
+    return start_ppo_learners(*args, **kwargs)()

@@ -23,7 +23,6 @@ The other readings of the open choices are the sweep (:mod:`pushpath.readings`,
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,11 +33,17 @@ import pandas as pd
 from .. import plotting
 from ..agents.registry import agent_spec, known_agents
 from ..baselines.blackbox import train_cmaes
-from ..baselines.ppo import run_ppo_learners
+from ..baselines.ppo import start_ppo_learners
 from ..config import ConfigError, ConfigFamily, PushPathConfig
 from ..density import load_dataset
 from ..metrics.aggregate import aggregate_table
-from ..metrics.learned import normalised_curves, optimum_table, outcome_curves
+from ..metrics.learned import (
+    episodes_before_learned,
+    normalised_curves,
+    optimum_table,
+    outcome_curves,
+    task_outcome_learned,
+)
 from ..metrics.optimum import Optimum, single_thread
 from ..metrics.stats import ALL_CLAIMS, claim_family, claim_rows, comparison_table
 from ..metrics.survival import not_yet_learned_curves
@@ -55,7 +60,7 @@ from ..results import Results
 from ..scene import PushScene
 from ..scene.animation import record_path, side_by_side, write_gif
 from ..study import EPISODES_BEFORE_LEARNED_RANGE
-from ..surrogate import Surrogate
+from ..surrogate import RBFNPushTask, Surrogate
 
 AGENTS = ("reinforce", "nac")
 """The study's agents, in the order the tables and figures show them."""
@@ -139,25 +144,22 @@ def train_all(
 ) -> Trained:
     """Train the agents (one cell each, sharing the optima) and the two baselines."""
     families = agent_families(family, agents)
+    cfg = next(iter(families.values())).cfg
+    task = RBFNPushTask.from_config(surrogate, cfg)
+    rewards = {name: family.variant(reward=name).reward for name in CONDITIONS}
+    gamma, seeds = cfg.agent.gamma, [cfg.seed + i for i in range(cfg.n_seeds)]
+    ppo_seeds = [cfg.seed + i for i in range(cfg.ppo.n_seeds)]
+    # PPO's jobs run in worker processes from here on, while this process trains the rest
+    ppo_result = start_ppo_learners(
+        task, rewards, gamma, cfg.ppo, cfg.metrics, ppo_seeds, n_jobs=n_jobs or -1
+    )
     cells, optima = {}, None
     for agent, agent_family in families.items():
         cells[agent] = cell = run_cell(agent_family, surrogate, optima)
         optima = (cell.visual_optimum, cell.return_optima)
-    cfg = next(iter(families.values())).cfg
-    task = next(iter(cells.values())).task
-    rewards = {name: family.variant(reward=name).reward for name in CONDITIONS}
-    gamma, seeds = cfg.agent.gamma, [cfg.seed + i for i in range(cfg.n_seeds)]
     with single_thread():
-        ppo = run_ppo_learners(
-            task,
-            rewards,
-            gamma,
-            cfg.ppo,
-            cfg.metrics,
-            [cfg.seed + i for i in range(cfg.ppo.n_seeds)],
-            n_jobs=n_jobs or -1,
-        )
         cmaes = train_cmaes(task, rewards, gamma, cfg.blackbox, cfg.metrics, seeds)
+    ppo = ppo_result()
     visual, return_optima = optima
     r_opt = {name: optimum.nominal_return for name, optimum in return_optima.items()}
     baselines = []
@@ -213,21 +215,20 @@ def sensitivity_table(
     the task outcome (``window`` empty: it has ``metrics.eval_keep`` instead) and the return
     for every moving-average window. Columns: criterion, threshold, window, claim, stratum,
     verdict, median_a, median_b."""
+    metrics, visual = cfg.metrics, trained.visual_optimum.visual_outcome
     rows = []
     for threshold in thresholds:
-        for window in [None, *windows]:
-            changed = {"learned_threshold": threshold, "window": window or cfg.metrics.window}
-            metrics = dataclasses.replace(cfg.metrics, **changed)
-            learned = measure(
-                trained.log,
-                trained.evaluations,
-                trained.references,
-                trained.visual_optimum,
-                metrics,
-            )
-            criterion = PRIMARY if window is None else "return"
-            part = learned[learned.criterion == criterion]
-            for row in claim_rows(part, ALL_CLAIMS, seed=cfg.seed, n_resamples=999):
+        points = [(PRIMARY, None)] + [("return", window) for window in windows]
+        for criterion, window in points:
+            if criterion == PRIMARY:
+                learned = task_outcome_learned(
+                    trained.evaluations, visual, threshold, metrics.eval_keep
+                )
+            else:
+                learned = episodes_before_learned(
+                    trained.log, trained.references, threshold, window
+                )
+            for row in claim_rows(learned, ALL_CLAIMS, seed=cfg.seed, n_resamples=999):
                 rows.append(
                     {
                         "criterion": criterion,
