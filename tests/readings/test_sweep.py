@@ -15,6 +15,7 @@ from pushpath.readings.report import (
     IncompleteSweepError,
     cells_of,
     collect,
+    job_grid,
     launcher_override,
     plot_verdicts,
     readings,
@@ -116,3 +117,22 @@ def test_the_verdict_figure_puts_the_primary_reading_first():
     fig = plot_verdicts(pd.DataFrame(rows))
     labels = [t.get_text() for t in fig.axes[0].get_yticklabels()]
     assert labels[0].startswith("* rad, main lobe") and not labels[1].startswith("*")
+
+
+def test_a_launchers_own_folder_is_not_a_job(multirun, tmp_path):
+    import shutil
+
+    jobs = tmp_path / "jobs"
+    shutil.copytree(multirun, jobs)
+    (jobs / ".submitit" / "123").mkdir(parents=True)  # what the SLURM launcher leaves
+    assert len(collect(jobs, expected=4).job.unique()) == 4
+    with pytest.raises(IncompleteSweepError, match="4 job folders for a grid of 16 cells"):
+        collect(jobs, expected=16)
+
+
+def test_the_sweep_command_checks_its_grid_before_any_job():
+    assert job_grid(["lobe=main", "+arm=nac_standard,reinforce_lr_5e-3"])["lobe"] == ["main"]
+    with pytest.raises(ConfigError, match="a NAC arm and a REINFORCE arm"):
+        job_grid(["+arm=nac_standard,nac_scale_free"])
+    with pytest.raises(ConfigError, match="agent.sigma"):
+        job_grid(["agent.sigma=-1"])

@@ -43,6 +43,7 @@ def run_job(overrides: list[str], folder: Path) -> Path:
     """Run the cell of ``overrides`` and write its files to ``folder``; returns cell.json."""
     family = ConfigFamily(overrides)
     arm_of(family.cfg)  # a cell of the sweep trains one of its arms: refuse others now
+    (folder / CELL_NAME).unlink(missing_ok=True)  # a rerun in the same folder is not done yet
     start = time.perf_counter()
     cell = run_cell(family, Surrogate.load(surrogate_folder(family.cfg)))
     seconds = time.perf_counter() - start

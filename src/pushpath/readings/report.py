@@ -24,7 +24,7 @@ from ..metrics.stats import CLAIMS, Claim, claim_family
 from ..results import Results
 from ..surrogate import Surrogate
 from ..surrogate.env import surrogate_folder
-from . import ARMS, PRIMARY
+from . import ARMS, PRIMARY, sweep_grid
 from .app import CELL_NAME, LEARNED_NAME
 from .cell import run_cell
 
@@ -36,14 +36,23 @@ class IncompleteSweepError(RuntimeError):
     """A multirun folder with a job that did not finish."""
 
 
-def collect(sweep_dir: Path) -> pd.DataFrame:
+def collect(sweep_dir: Path, expected: int | None = None) -> pd.DataFrame:
     """Every finished job's ``learned.csv`` of a multirun folder, concatenated.
 
-    Raises :class:`IncompleteSweepError` naming the jobs without ``cell.json`` (a failed or
-    interrupted job), FileNotFoundError for a folder without jobs.
+    Job folders are Hydra's numbered ones (``0``, ``1``, ...; a launcher's own folders such
+    as submitit's ``.submitit`` are not jobs). Raises :class:`IncompleteSweepError` naming
+    the jobs without ``cell.json`` (a failed or interrupted job) or, with ``expected``,
+    when fewer jobs exist than the grid has cells; FileNotFoundError for no jobs at all.
     """
     sweep_dir = Path(sweep_dir)
-    jobs = sorted(p for p in sweep_dir.iterdir() if p.is_dir()) if sweep_dir.is_dir() else []
+    jobs = (
+        sorted(
+            (p for p in sweep_dir.iterdir() if p.is_dir() and p.name.isdigit()),
+            key=lambda p: int(p.name),
+        )
+        if sweep_dir.is_dir()
+        else []
+    )
     if not jobs:
         raise FileNotFoundError(f"{sweep_dir}: no job folders (run pushpath sweep first)")
     unfinished = [p.name for p in jobs if not (p / CELL_NAME).is_file()]
@@ -51,6 +60,10 @@ def collect(sweep_dir: Path) -> pd.DataFrame:
         raise IncompleteSweepError(
             f"{sweep_dir}: job(s) {', '.join(unfinished)} did not finish (no {CELL_NAME}); "
             "rerun the sweep"
+        )
+    if expected is not None and len(jobs) != expected:
+        raise IncompleteSweepError(
+            f"{sweep_dir}: {len(jobs)} job folders for a grid of {expected} cells; rerun the sweep"
         )
     frames = []
     for job in jobs:
@@ -107,6 +120,11 @@ def verdict_table(
     for reading, rows in readings(learned):
         table = claim_family(rows.drop(columns=["criterion"]), claims, seed=seed, **options)
         frames.append(table.assign(**reading))
+    if not frames:
+        raise ValueError(
+            "no reading: a reading needs a NAC arm and a REINFORCE arm of one unit and lobe "
+            f"(cells present: {sorted(set(learned.arm))})"
+        )
     table = pd.concat(frames, ignore_index=True)
     first = [*READING_COLUMNS, "claim", "stratum"]
     return table[[*first, *(c for c in table.columns if c not in first)]]
@@ -121,7 +139,7 @@ def reading_label(row) -> str:
 
 
 def plot_verdicts(verdicts: pd.DataFrame) -> plt.Figure:
-    """One row per reading, one column per claim and stratum: green supported, red
+    """One row per reading, one column per claim and stratum: blue supported, red
     contradicted, grey inconclusive, each cell annotated with the two medians (a / b) and
     the shares learned. The primary reading is marked."""
     frame = verdicts.assign(
@@ -192,6 +210,36 @@ def launcher_override(override: str) -> bool:
     return override.startswith(("hydra/launcher=", "hydra.launcher."))
 
 
+def _key(override: str) -> str:
+    return override.split("=", 1)[0]
+
+
+def job_grid(config_overrides: Sequence[str]) -> dict[str, list[str]]:
+    """The grid a sweep command runs: ``conf/readings.yaml``'s, with the keys the command
+    line sweeps or sets replaced by its values. Every job's config is composed and
+    validated here (a ConfigError names a bad override before any job runs), and the grid
+    must hold a NAC arm and a REINFORCE arm (else no reading: a ConfigError)."""
+    from ..cli import train_jobs
+    from ..config import ConfigError, compose_config, to_validated
+
+    grid = dict(sweep_grid())
+    for override in config_overrides:
+        key, _, value = override.partition("=")
+        if key in grid:
+            grid[key] = value.split(",")
+    fixed = [o for o in config_overrides if _key(o) not in grid]
+    sweep = [f"{key}={','.join(values)}" for key, values in grid.items()]
+    for job in train_jobs([*fixed, *sweep]):
+        to_validated(compose_config(job))
+    agents = {ARMS[arm][0] for arm in grid["+arm"] if arm in ARMS}
+    if agents != {"nac", "reinforce"}:
+        raise ConfigError(
+            f"+arm={','.join(grid['+arm'])}: a reading needs a NAC arm and a REINFORCE arm "
+            f"(arms: {', '.join(ARMS)})"
+        )
+    return grid
+
+
 def run_sweep(overrides: Sequence[str] = (), name: str | None = None) -> tuple[Path, pd.DataFrame]:
     """The whole sweep as a Hydra multirun (joblib launcher unless one is given), then its
     report. Jobs go to ``runs/sweep/<name>/jobs/<n>/`` (``name`` from the overrides), the
@@ -208,7 +256,8 @@ def run_sweep(overrides: Sequence[str] = (), name: str | None = None) -> tuple[P
     from ..runs import COMMITTED_RESULTS, RUNS_DIR, run_name
 
     config_overrides = [o for o in overrides if not launcher_override(o)]
-    family = ConfigFamily(config_overrides)  # a bad override fails here, before any job
+    grid = job_grid(config_overrides)  # a bad override or a grid without a reading fails here
+    family = ConfigFamily([o for o in config_overrides if _key(o) not in grid])
     folder = RUNS_DIR / SWEEP_RESULTS / (name or run_name(config_overrides, prefix="sweep"))
     jobs = folder / "jobs"
     shutil.rmtree(jobs, ignore_errors=True)  # a previous sweep's jobs never mix in
@@ -219,7 +268,10 @@ def run_sweep(overrides: Sequence[str] = (), name: str | None = None) -> tuple[P
     command.append(f"hydra.sweep.dir={jobs}")
     if subprocess.run(command).returncode != 0:
         raise RuntimeError(f"the multirun failed (its jobs are in {jobs}): {' '.join(command)}")
-    learned = collect(jobs)
+    n_cells = 1
+    for values in grid.values():
+        n_cells *= len(values)
+    learned = collect(jobs, expected=n_cells)
     metrics = family.cfg.metrics
     options = dict(
         seed=family.cfg.seed,

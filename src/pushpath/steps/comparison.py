@@ -333,8 +333,10 @@ def comparison_metrics(
             "median_episodes": dict(zip(keys, part["median"].astype(float), strict=True)),
             "fraction_learned": dict(zip(keys, part["learned"].astype(float), strict=True)),
         }
-    values["optimum_nominal_return"] = {
-        r.condition: float(r.nominal_return) for r in optima.itertuples()
+    values["optimum_nominal_return"] = {  # the returns' optima (the task's is in deg, above)
+        r.condition: float(r.nominal_return)
+        for r in optima.itertuples()
+        if r.condition in CONDITIONS
     }
     values["transfer"] = transfer_values
     return values
