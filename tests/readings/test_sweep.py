@@ -14,6 +14,7 @@ from pushpath.readings.cell import LEARNED_COLUMNS, arm_of
 from pushpath.readings.report import (
     IncompleteSweepError,
     cells_of,
+    cells_table,
     collect,
     job_grid,
     launcher_override,
@@ -136,3 +137,9 @@ def test_the_sweep_command_checks_its_grid_before_any_job():
         job_grid(["+arm=nac_standard,nac_scale_free"])
     with pytest.raises(ConfigError, match="agent.sigma"):
         job_grid(["agent.sigma=-1"])
+
+
+def test_the_cells_table_has_one_row_per_job(multirun):
+    cells = cells_table(multirun)
+    assert cells.job.tolist() == [0, 1, 2, 3] and set(cells.arm) == set(CORNER["+arm"])
+    assert (cells.visual_optimum_deg > 0).all() and (cells.n_seeds == 2).all()

@@ -72,6 +72,18 @@ def collect(sweep_dir: Path, expected: int | None = None) -> pd.DataFrame:
     return pd.concat(frames, ignore_index=True)
 
 
+def cells_table(sweep_dir: Path) -> pd.DataFrame:
+    """One row per finished job of a multirun folder: its ``cell.json`` (arm, unit, lobe,
+    seeds, diverged learners, the CEM optimum of r_stepV(x_H) in deg, seconds)."""
+    rows = []
+    for path in sorted(Path(sweep_dir).glob(f"*/{CELL_NAME}"), key=lambda p: int(p.parent.name)):
+        cell = json.loads(path.read_text())
+        rows.append(
+            {"job": int(path.parent.name), **cell, "overrides": " ".join(cell["overrides"])}
+        )
+    return pd.DataFrame(rows)
+
+
 def cells_of(grid: dict[str, Sequence]) -> Iterator[list[str]]:
     """Every cell of a grid (override key -> values) as override strings, in Hydra's order."""
     keys = list(grid)
@@ -242,8 +254,9 @@ def job_grid(config_overrides: Sequence[str]) -> dict[str, list[str]]:
 
 def run_sweep(overrides: Sequence[str] = (), name: str | None = None) -> tuple[Path, pd.DataFrame]:
     """The whole sweep as a Hydra multirun (joblib launcher unless one is given), then its
-    report. Jobs go to ``runs/sweep/<name>/jobs/<n>/`` (``name`` from the overrides), the
-    report to ``runs/sweep/<name>/``; the canonical sweep (no overrides but the launcher's)
+    report (with ``tables/sweep_cells.csv``, one row per cell). Jobs go to
+    ``runs/sweep/<name>/jobs/<n>/`` (``name`` from the overrides), the report to
+    ``runs/sweep/<name>/``; the canonical sweep (no overrides but the launcher's)
     also writes ``results/sweep/``. Returns the report folder and the verdicts.
 
     Raises ConfigError for a bad override (before any job runs), RuntimeError when the
@@ -279,8 +292,10 @@ def run_sweep(overrides: Sequence[str] = (), name: str | None = None) -> tuple[P
         alpha=metrics.test_alpha,
         confidence=metrics.confidence,
     )
-    verdicts = write_report(learned, Results(folder, folder), **options)
-    if not config_overrides:
-        record = COMMITTED_RESULTS / SWEEP_RESULTS
-        write_report(learned, Results(record, record), **options)
+    cells = cells_table(jobs)
+    targets = [folder] + ([] if config_overrides else [COMMITTED_RESULTS / SWEEP_RESULTS])
+    for target in targets:
+        out = Results(target, target)
+        verdicts = write_report(learned, out, **options)
+        out.table(cells, "sweep_cells")
     return folder, verdicts
