@@ -62,7 +62,7 @@ import pandas as pd
 import torch
 
 from ..agents import LOG_COLUMNS
-from ..agents.evaluation import EVALUATION_COLUMNS
+from ..agents.evaluation import EVALUATION_COLUMNS, evaluation_episodes
 from ..metrics.optimum import open_loop_rollout, single_thread
 from ..tasks import BatchedTask, StudyReturn
 
@@ -255,7 +255,7 @@ def _log(task, learners, chunks) -> pd.DataFrame:
 
 def _evaluations(task, learners, history, popsize, blackbox_cfg, metrics_cfg) -> pd.DataFrame:
     """``r_stepV(x_H)`` of the noise-free mean in force at episodes 0, eval_every, .., budget."""
-    schedule = np.arange(0, blackbox_cfg.max_episodes + 1, metrics_cfg.eval_every)
+    schedule = np.asarray(evaluation_episodes(metrics_cfg.eval_every, blackbox_cfg.max_episodes))
     told = np.minimum(schedule // popsize, len(history) - 1)
     points = history[told].transpose(1, 0, 2)  # (L, J, D)
     _, step_rewards = open_loop_rollout(

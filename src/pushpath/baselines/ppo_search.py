@@ -20,8 +20,7 @@ take ~4-7 min on 2 workers.
 
 Score (:func:`search_score`): per learner, its evaluations' ``visual_outcome``
 normalised between its episode-0 evaluation (0) and the CEM optimum of the visual
-outcome (1; :func:`~pushpath.metrics.optimum.cem_optimum` with ``k = [0, 0]``,
-``end_factor = 1``: ``nominal_return`` is ``r_stepV(x_H)`` of the best sequence, deg),
+outcome (1; :func:`~pushpath.metrics.optimum.visual_outcome_optimum`, deg),
 averaged over the evaluation schedule (the area under the normalised task-outcome
 curve); the score is the mean over seeds and conditions. Every job writes into its
 folder (Hydra's job dir, under ``runs/ppo_search/``):
@@ -51,7 +50,8 @@ from omegaconf import DictConfig
 from ..config import CONF_DIR, ConfigFamily, PushPathConfig, to_validated
 from ..config.store import register
 from ..files import write_csv_atomic, write_json_atomic
-from ..metrics.optimum import cem_optimum
+from ..metrics import learned
+from ..metrics.optimum import visual_outcome_optimum
 from ..surrogate import RBFNPushTask, Surrogate
 from ..surrogate.env import surrogate_folder
 from .ppo import run_ppo_learners
@@ -65,10 +65,10 @@ register()  # the structured schemas must be in Hydra's ConfigStore before @hydr
 
 def normalised_outcomes(evaluations: pd.DataFrame, optimum: float) -> pd.Series:
     """Each evaluation's ``visual_outcome`` as a fraction of its learner's way from its
-    episode-0 evaluation to ``optimum`` (deg)."""
-    learner = ["condition", "seed"]
-    first = evaluations.sort_values("episode").groupby(learner).visual_outcome.transform("first")
-    return (evaluations.visual_outcome - first) / (optimum - first)
+    episode-0 evaluation to ``optimum`` (deg): the primary criterion's normalisation
+    (:func:`pushpath.metrics.learned.normalised_outcomes`), in the evaluations' row order."""
+    frame = learned.normalised_outcomes(evaluations.reset_index(names="row"), optimum)
+    return frame.set_index("row")["normalised"].sort_index().rename_axis(evaluations.index.name)
 
 
 def search_score(evaluations: pd.DataFrame, optimum: float) -> float:
@@ -85,7 +85,7 @@ def score_configuration(cfg: PushPathConfig, overrides: list[str], n_jobs: int =
     family = ConfigFamily(overrides)
     rewards = {name: family.variant(reward=name).reward for name in CONDITIONS}
     task = RBFNPushTask.from_config(Surrogate.load(surrogate_folder(cfg)), cfg)
-    optimum = cem_optimum(task, [0.0, 0.0], cfg.agent.gamma, 1.0, cfg.metrics).nominal_return
+    optimum = visual_outcome_optimum(task, cfg.metrics).visual_outcome
     start = time.perf_counter()
     run = run_ppo_learners(
         task, rewards, cfg.agent.gamma, cfg.ppo, cfg.metrics, cfg.ppo.search_seeds, n_jobs

@@ -190,10 +190,8 @@ def summary_table(learned: pd.DataFrame) -> pd.DataFrame:
     """The headline table, one row per criterion, agent and condition: seeds, share learned,
     median episodes before learned (censored runs at their budget), budget, median final
     and area-under-curve normalised task outcome (at the common horizon)."""
-    order = {name: i for i, name in enumerate(label_order(learned.label))}
-    learned = learned.assign(
-        _criterion=learned.criterion != PRIMARY, _label=learned.label.map(order)
-    ).sort_values(["_criterion", "_label"], kind="stable")
+    learned = in_label_order(learned)
+    learned = learned.iloc[(learned.criterion != PRIMARY).argsort(kind="stable")]
     return (
         learned.groupby(["criterion", "agent", "condition", "label"], sort=False)
         .agg(
@@ -374,11 +372,9 @@ def run(
         [optima, optimum_table({"task_outcome": trained.visual_optimum})], ignore_index=True
     )
     out.table(optima, "comparison_optima")
-    references = trained.references.groupby(["agent", "condition"])
-    out.table(
-        references[[c for c in REFERENCE_COLUMNS if c in trained.references]].mean().reset_index(),
-        "comparison_reference_returns",
-    )
+    columns = [c for c in REFERENCE_COLUMNS if c in trained.references]
+    references = trained.references.groupby(["agent", "condition"])[columns].mean()
+    out.table(references.reset_index(), "comparison_reference_returns")
     learned = trained.learned
     out.data(learned, "comparison_episodes_before_learned")
     summary = summary_table(learned)
@@ -433,7 +429,7 @@ def run(
             f"return in {cfg.reward.visual_unit}, lobe {cfg.reward.lobe}"
         ),
         optima=optima,
-        references=references[[c for c in REFERENCE_COLUMNS if c in trained.references]].mean(),
+        references=references,
         learners=trained.log.groupby(["agent", "condition"]).seed.nunique().to_dict(),
         summary=summary.set_index(["criterion", "label"]).drop(columns=["agent", "condition"]),
         tests=texts,
