@@ -23,6 +23,12 @@ def direction(theta_deg: float, alpha_deg: float) -> np.ndarray:
     return np.array([math.cos(a) * math.cos(t), math.cos(a) * math.sin(t), -math.sin(a)])
 
 
+def directions(theta_deg: np.ndarray, alpha_deg: np.ndarray) -> np.ndarray:
+    """:func:`direction` of each (theta, alpha) pair (deg, shape (n,)): shape (n, 3)."""
+    pairs = zip(np.asarray(theta_deg, float), np.asarray(alpha_deg, float), strict=True)
+    return np.array([direction(t, a) for t, a in pairs]).reshape(-1, 3)
+
+
 def push_params(displacement_mm: np.ndarray) -> tuple[float, float, float]:
     """Push parameters (theta_deg, alpha_deg, length_mm) of a cumulative displacement (mm).
 
