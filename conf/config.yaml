@@ -19,6 +19,7 @@ defaults:
   - ppo: default
   - blackbox: default
   - animation: default
+  - robustness: default
   - profile: full  # last: a profile resizes what the groups above set
   - override hydra/job_logging: stdout  # no log file: a run folder holds only finished results
 

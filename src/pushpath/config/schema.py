@@ -23,6 +23,8 @@ from .evolution import EvolutionConfig
 from .fields import ConfigError, param
 from .learning import GROUP_SCHEMAS as LEARNING_SCHEMAS
 from .learning import TrainConfig
+from .robustness import GROUP_SCHEMAS as ROBUSTNESS_SCHEMAS
+from .robustness import RobustnessConfig
 from .scene import GROUP_SCHEMAS as SCENE_SCHEMAS
 from .scene import SceneConfig
 from .sensors import GROUP_SCHEMAS as SENSOR_SCHEMAS
@@ -301,6 +303,7 @@ class PushPathConfig:
     blackbox: BlackboxConfig = MISSING
     profile: ProfileConfig = MISSING
     animation: AnimationConfig = MISSING
+    robustness: RobustnessConfig = MISSING
 
     def check(self, prefix: str) -> None:
         # the agent's state and action sizes are the task's, not settings (study.py keeps
@@ -321,6 +324,7 @@ GROUP_SCHEMAS: list[tuple[str, str, type]] = [
     *EVOLUTION_SCHEMAS,
     *LEARNING_SCHEMAS,
     *COMPARISON_SCHEMAS,
+    *ROBUSTNESS_SCHEMAS,
     *ANIMATION_SCHEMAS,
     ("grid", "schema", GridConfig),
     ("rbfn", "schema", RBFNConfig),

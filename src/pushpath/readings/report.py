@@ -150,12 +150,21 @@ def reading_label(row) -> str:
     )
 
 
-def plot_verdicts(verdicts: pd.DataFrame) -> plt.Figure:
+def plot_verdicts(
+    verdicts: pd.DataFrame, labels: Sequence[str] | None = None, primary: str | None = None
+) -> plt.Figure:
     """One row per reading, one column per claim and stratum: blue supported, red
     contradicted, grey inconclusive, each cell annotated with the two medians (a / b) and
-    the shares learned. The primary reading is marked."""
+    the shares learned. The primary reading is marked and first.
+
+    ``labels``: each verdict row's reading, in the order shown (default
+    :func:`reading_label` of the sweep's columns, sorted); ``primary``: the label of the
+    primary reading (default the sweep's)."""
+    primary = reading_label(pd.Series(PRIMARY)) if primary is None else primary
+    given = labels is not None  # given labels keep their order; the sweep's are sorted
+    labels = labels if given else [reading_label(r) for r in verdicts.itertuples()]
     frame = verdicts.assign(
-        reading=[reading_label(r) for r in verdicts.itertuples()],
+        reading=list(labels),
         column=[f"{r.claim}\n[{r.stratum}]" for r in verdicts.itertuples()],
         code=verdicts.verdict.map(VERDICT_CODES),
         text=[
@@ -163,7 +172,7 @@ def plot_verdicts(verdicts: pd.DataFrame) -> plt.Figure:
             for r in verdicts.itertuples()
         ],
     )
-    order = sorted(dict.fromkeys(frame.reading), key=lambda s: (not _is_primary(s), s))
+    order = sorted(dict.fromkeys(frame.reading), key=lambda s: (s != primary, "" if given else s))
     codes = frame.pivot_table(index="reading", columns="column", values="code", aggfunc="first")
     texts = frame.pivot_table(index="reading", columns="column", values="text", aggfunc="first")
     codes, texts = codes.reindex(order), texts.reindex(order)
@@ -185,18 +194,14 @@ def plot_verdicts(verdicts: pd.DataFrame) -> plt.Figure:
     ax.set_xlabel("")
     ax.set_ylabel("")
     ax.tick_params(axis="both", labelsize=7)
-    labels = [t.get_text() for t in ax.get_yticklabels()]
-    ax.set_yticklabels([f"* {t}" if _is_primary(t) else t for t in labels])
+    ax_labels = [t.get_text() for t in ax.get_yticklabels()]
+    ax.set_yticklabels([f"* {t}" if t == primary else t for t in ax_labels])
     ax.set_title(
         "Verdict per reading: blue supported, red contradicted, grey inconclusive "
         "(cells: median episodes a / b, share learned a / b; * the primary reading)",
         fontsize=8,
     )
     return fig
-
-
-def _is_primary(label: str) -> bool:
-    return label == reading_label(pd.Series(PRIMARY))
 
 
 def write_report(learned: pd.DataFrame, out: Results, seed: int = 0, **options) -> pd.DataFrame:

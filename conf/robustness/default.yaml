@@ -1,0 +1,25 @@
+# Notebook 07 (issue 12): how far the conclusions carry. Every variant is the canonical config
+# with scene overrides; nothing here is tuned to make a claim hold.
+defaults:
+  - schema
+  - _self_
+
+# decided here: the scene's 300 N/m and two stiffer mounts; 3000 N/m is the stiffest the
+# explicit mount spring allows at the 2 ms step (dt sqrt(k/m) = 0.69 on the 25 g fingertip)
+pusher_stiffnesses_n_per_m: [300.0, 1000.0, 3000.0]
+# the study's default (fixed + spring) against its "enhanced" hybrid rule P2 = -S_O2
+support_models: [fixed_spring, hybrid]
+objects: [box, bottle, coffee_pack, foam, remote]
+object_support: hybrid  # the study's enhanced support model
+reading_arms: [nac_standard, reinforce_lr_5e-3]  # the primary reading's arms (issue 11)
+# decided here: 10 learners per arm and condition (the canonical comparison has 30), so that
+# step 07's 8 readings fit its time goal; the verdicts say when 10 learners do not decide
+n_seeds: 10
+# REINFORCE visual-only is the arm and condition that learns the task in the primary reading
+transfer_agent: reinforce
+transfer_condition: visual
+surrogates: [rbfn]
+offgrid_pushes: 100  # decided here: 100 fresh pushes give RMSEs to about +-7% (1/sqrt(2N))
+offgrid_seed: 12  # decided here: apart from the learners' seeds 0..29
+fine_step_deg: 7.5  # half the study's 15 deg: the peak lies between the 15 deg nodes
+n_workers: 0

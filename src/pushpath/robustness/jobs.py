@@ -1,0 +1,252 @@
+"""The worker jobs of notebook 07: each deterministic, each cached on disk when it finishes.
+
+A job runs in a worker process (joblib's loky) on one torch thread, so its numbers do not
+depend on how many workers ran or in which order (tested). A finished job's result is kept
+in ``$PUSHPATH_CACHE/robustness`` (default ``.cache/robustness``), keyed by the job's
+arguments and the package's code: a step interrupted and started again reruns only the jobs
+that had not finished; the density grids also resume push by push
+(:func:`pushpath.density.run_grid`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import joblib
+import numpy as np
+import pandas as pd
+import torch
+
+from ..config import REPO_ROOT, ConfigError, ConfigFamily
+from ..density import load_dataset, run_grid
+from ..density.dataset import result_row
+from ..density.grid import GridPush
+from ..files import tree_sha256
+from ..metrics.transfer import VISUAL, learned_directions
+from ..readings import ARMS
+from ..readings.cell import run_cell
+from ..scene import PushScene
+from ..study import HAPTIC
+from ..surrogate import Surrogate, fit_surrogate
+from .variants import Variant
+
+PACKAGE = Path(__file__).resolve().parents[1]
+
+
+@dataclass
+class LearnedPaths:
+    """The noise-free mean paths of one arm and condition's learners, to execute in physics."""
+
+    seeds: np.ndarray
+    """``(L,)``"""
+    directions_deg: np.ndarray
+    """``(L, H, 2)``: (theta, alpha) of each segment, deg, clipped to the action box."""
+    step_mm: float
+    """Length of every segment, mm (``P_max / H``)."""
+    predicted_r_stepV_deg: np.ndarray
+    """``(L,)``: the simulator's r_stepV at each path's final state."""
+
+
+@dataclass
+class VariantResult:
+    """One variant's grid, and its simulator and reading if it has them."""
+
+    variant: Variant
+    frame: pd.DataFrame
+    """Its density-push data set."""
+    seconds: float
+    simulator: object | None = None
+    cv_scores: pd.DataFrame | None = None
+    learned: pd.DataFrame | None = None
+    """:data:`pushpath.readings.cell.LEARNED_COLUMNS` of every arm of the reading."""
+    optimum_deg: float | None = None
+    """The CEM optimum of r_stepV(x_H) on its simulator (deg)."""
+    paths: LearnedPaths | None = None
+
+
+def cache_dir() -> Path:
+    return Path(os.environ.get("PUSHPATH_CACHE", REPO_ROOT / ".cache")) / "robustness"
+
+
+def cached(name: str, inputs: dict, compute: Callable[[], object]) -> object:
+    """``compute()``, or its result from a previous run with the same ``inputs`` and code.
+
+    Written to a temporary file and renamed: a job killed mid-write leaves no result.
+    """
+    text = json.dumps(inputs, sort_keys=True, default=str) + tree_sha256(PACKAGE)
+    path = cache_dir() / f"{name}-{hashlib.sha256(text.encode()).hexdigest()[:16]}.joblib"
+    if path.is_file():
+        return joblib.load(path)
+    torch.set_num_threads(1)
+    result = compute()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    partial = path.with_suffix(f".{os.getpid()}.partial")
+    joblib.dump(result, partial)
+    partial.replace(path)
+    return result
+
+
+def transfer_arm(rb) -> str:
+    """The reading arm that trains ``rb.transfer_agent``: the one a simulator without a
+    reading trains, for its learned paths."""
+    for arm in rb.reading_arms:
+        if ARMS[arm][0] == rb.transfer_agent:
+            return arm
+    raise ConfigError(
+        f"robustness.reading_arms={list(rb.reading_arms)} has no arm of "
+        f"robustness.transfer_agent={rb.transfer_agent}: add one (conf/arm names)"
+    )
+
+
+def pk_reference(frame: pd.DataFrame) -> np.ndarray:
+    """pK' of the initial grasp ``(3,)`` (PDC), as the data set records it."""
+    return np.array([float(frame[f"{name}_initial"].iloc[0]) for name in HAPTIC])
+
+
+def learned_paths(cell, agent: str, condition: str) -> LearnedPaths:
+    """The mean paths of ``cell``'s learners of ``condition`` (``cell`` trained ``agent``)."""
+    result = cell.result
+    index = [i for i, c in enumerate(result.learners.conditions) if c == condition]
+    directions, finals = learned_directions(cell.task, result.policy, result.params[index])
+    predicted = cell.task.surrogate.visual(torch.as_tensor(finals, dtype=torch.float64))
+    return LearnedPaths(
+        seeds=np.array([result.learners.seeds[i] for i in index]),
+        directions_deg=directions,
+        step_mm=float(cell.task.step_mm),
+        predicted_r_stepV_deg=(predicted @ cell.task.desired).numpy(),
+    )
+
+
+def train_reading(
+    overrides: Sequence[str], simulator, arms: Sequence[str], n_seeds: int, transfer: tuple
+) -> tuple[pd.DataFrame, float, LearnedPaths | None]:
+    """Every arm under both conditions on ``simulator``: the learned rows, the CEM optimum of
+    r_stepV(x_H) (deg) and the learned paths of ``transfer = (agent, condition)``.
+
+    The arms share the task, rewards and gamma, so the CEM optima are found once."""
+    frames, shared, paths = [], None, None
+    for arm in arms:
+        family = ConfigFamily([*overrides, f"+arm={arm}", f"n_seeds={n_seeds}"])
+        gamma = family.cfg.agent.gamma
+        cell = run_cell(family, simulator, shared[1] if shared and shared[0] == gamma else None)
+        shared = (gamma, (cell.visual_optimum, cell.return_optima))
+        frames.append(cell.learned)
+        if family.cfg.agent.name == transfer[0] and cell.result is not None:
+            paths = learned_paths(cell, *transfer)
+    return pd.concat(frames, ignore_index=True), float(shared[1][0].visual_outcome), paths
+
+
+def measure_variant(
+    family_overrides: Sequence[str],
+    variant: Variant,
+    overrides: Sequence[str],
+    canonical_inputs: tuple[Path, Path] | None,
+) -> VariantResult:
+    """Run (or, canonical, load) the variant's grid; fit its simulator and train its reading.
+
+    ``overrides``: the variant's config (:meth:`Variant.overrides`); ``canonical_inputs``:
+    steps 02's data and 03's simulator folders, used for the canonical variant.
+    """
+    inputs = {"variant": variant.name, "overrides": list(overrides), "base": list(family_overrides)}
+    if variant.canonical:
+        data_dir, surrogate_dir = canonical_inputs
+        inputs["data"] = json.loads((Path(data_dir) / "density_push.meta.json").read_text())
+        inputs["simulator"] = json.loads((Path(surrogate_dir) / "rbfn_card.json").read_text())
+
+    def compute() -> VariantResult:
+        start = time.perf_counter()
+        family = ConfigFamily(overrides)
+        cfg, rb = family.cfg, family.cfg.robustness
+        if variant.canonical:
+            frame, _ = load_dataset(canonical_inputs[0], cfg)
+        else:
+            frame = run_grid(cfg, n_workers=1, progress=False)
+        result = VariantResult(variant, frame, 0.0)
+        if variant.simulator:
+            if variant.canonical:
+                result.simulator = Surrogate.load(canonical_inputs[1])
+            else:
+                result.simulator, report = fit_surrogate(frame, pk_reference(frame), cfg.rbfn)
+                result.cv_scores = report.scores
+        if variant.simulator:
+            transfer = (rb.transfer_agent, rb.transfer_condition)
+            arms = rb.reading_arms if variant.reading else [transfer_arm(rb)]
+            result.learned, result.optimum_deg, result.paths = train_reading(
+                overrides, result.simulator, arms, rb.n_seeds, transfer
+            )
+        result.seconds = time.perf_counter() - start
+        return result
+
+    return cached(f"variant-{variant.name}", inputs, compute)
+
+
+def push_rows(
+    overrides: Sequence[str], pushes: Sequence[tuple[float, float, float]]
+) -> pd.DataFrame:
+    """Straight pushes ``(theta deg, alpha deg, P_l mm)`` on the scene of ``overrides``, from the
+    saved grasp: one data-set row each (:func:`pushpath.density.dataset.result_row`)."""
+
+    def compute() -> pd.DataFrame:
+        cfg = ConfigFamily(overrides).cfg
+        with PushScene(cfg.scene, cfg.sensors) as scene:
+            rows = [
+                result_row(GridPush(i, *push, 0), scene.push(*push))
+                for i, push in enumerate(pushes)
+            ]
+        return pd.DataFrame(rows)
+
+    inputs = {"overrides": list(overrides), "pushes": [list(map(float, p)) for p in pushes]}
+    return cached("pushes", inputs, compute)
+
+
+def execute_paths(
+    overrides: Sequence[str], sources: dict[str, LearnedPaths], desired: Sequence[float]
+) -> pd.DataFrame:
+    """Every learned path of every source executed on the scene of ``overrides``: one row
+    per path (source, seed, the achieved V_r and r_stepV deg, valid)."""
+    desired = np.asarray(desired, float) / np.linalg.norm(desired)
+
+    def compute() -> pd.DataFrame:
+        cfg = ConfigFamily(overrides).cfg
+        rows = []
+        with PushScene(cfg.scene, cfg.sensors) as scene:
+            for source, paths in sources.items():
+                for seed, directions in zip(paths.seeds, paths.directions_deg, strict=True):
+                    pushed = scene.push_path([tuple(d) for d in directions], paths.step_mm)
+                    rotation = np.asarray(pushed.visual_rotvec_deg, float)
+                    rows.append(
+                        {
+                            "source": source,
+                            "seed": int(seed),
+                            **{v: float(rotation[j]) for j, v in enumerate(VISUAL)},
+                            "r_stepV": float(rotation @ desired),
+                            "valid": bool(pushed.valid),
+                        }
+                    )
+        return pd.DataFrame(rows)
+
+    inputs = {
+        "overrides": list(overrides),
+        "desired": desired.tolist(),
+        "sources": {
+            name: [p.seeds.tolist(), p.directions_deg.tolist(), p.step_mm]
+            for name, p in sources.items()
+        },
+    }
+    return cached("paths", inputs, compute)
+
+
+def offgrid_pushes(grid, n: int, seed: int) -> list[tuple[float, float, float]]:
+    """``n`` seeded pushes, uniform in the grid's theta and alpha bounds (deg) and between its
+    shortest and longest ``P_l`` (mm): almost surely off every grid node."""
+    rng = np.random.default_rng(seed)
+    theta = rng.uniform(grid.theta_min_deg, grid.theta_max_deg, n)
+    alpha = rng.uniform(grid.alpha_min_deg, grid.alpha_max_deg, n)
+    length = rng.uniform(min(grid.lengths_mm), max(grid.lengths_mm), n)
+    return [(float(t), float(a), float(p)) for t, a, p in zip(theta, alpha, length, strict=True)]

@@ -1,0 +1,487 @@
+"""Notebook 07: how far the conclusions carry — pusher compliance, the hybrid model, the five
+objects, the simulator's fit (issue 12).
+
+:func:`run` measures every scene variant of ``robustness`` (:mod:`pushpath.robustness`) in
+worker processes: its density grid, and where asked its RBFN simulator and the primary
+comparison reading (``robustness.reading_arms``, ``robustness.n_seeds`` learners per arm
+and condition, the task-outcome criterion). Then it executes each object's learned paths
+on every object (the transfer matrix) and scores the simulators on fresh off-grid physics
+pushes. :func:`figures` draws every figure from the files ``run`` wrote.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+import seaborn as sns
+import torch
+from joblib import Parallel, delayed
+from tqdm.auto import tqdm
+
+from ..config import ConfigFamily
+from ..metrics.stats import CLAIMS, claim_family
+from ..readings.report import plot_verdicts
+from ..results import Results
+from ..robustness.jobs import (
+    VariantResult,
+    execute_paths,
+    measure_variant,
+    offgrid_pushes,
+    push_rows,
+)
+from ..robustness.summaries import grid_row
+from ..robustness.variants import Variant, variants
+from ..scene.travel import push_travel
+from ..surrogate import APPROXIMATORS
+
+OUTPUTS = tuple(c for columns in APPROXIMATORS.values() for c in columns)
+"""The simulator's outputs scored off the grid: roll, pitch, yaw (deg), pk1, pk2, pk4 (PDC)."""
+PRIMARY_CRITERION = "task_outcome"
+
+
+@dataclass(frozen=True)
+class RobustnessResult:
+    """What notebook 07 shows (each a table ``run`` wrote)."""
+
+    variants: pd.DataFrame
+    compliance: pd.DataFrame
+    hybrid: pd.DataFrame
+    learning: pd.DataFrame
+    verdicts: pd.DataFrame
+    transfer_matrix: pd.DataFrame
+    simulators: pd.DataFrame
+    metrics: dict
+
+
+def n_jobs(setting: int) -> int:
+    return setting or os.cpu_count() or 1
+
+
+def parallel(calls: Sequence, workers: int, desc: str, progress: bool) -> list:
+    """Run ``delayed`` calls in worker processes (in order of the returned list)."""
+    generator = Parallel(n_jobs=workers, return_as="generator")(calls)
+    return list(tqdm(generator, total=len(calls), desc=desc, disable=not progress))
+
+
+def variant_table(results: Sequence[VariantResult], desired) -> pd.DataFrame:
+    """One row per variant: its name, scene, grid summary, CEM optimum and seconds."""
+    rows = []
+    for r in results:
+        v = r.variant
+        rows.append(
+            {
+                "variant": v.name,
+                "support": v.support,
+                "object": v.object,
+                "pusher_stiffness_n_per_m": v.stiffness_n_per_m,
+                "grid_step_deg": v.grid_step_deg,
+                "reading": v.reading,
+                "canonical": v.canonical,
+                **grid_row(r.frame, desired),
+                "optimum_r_stepV_deg": r.optimum_deg,
+                "seconds": round(r.seconds, 1),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def learned_table(results: Sequence[VariantResult]) -> pd.DataFrame:
+    """Every learner of every reading, with its variant's columns."""
+    frames = [
+        r.learned.assign(
+            variant=r.variant.name,
+            support=r.variant.support,
+            object=r.variant.object,
+            pusher_stiffness_n_per_m=r.variant.stiffness_n_per_m,
+        )
+        for r in results
+        if r.learned is not None and r.variant.reading
+    ]
+    return pd.concat(frames, ignore_index=True)
+
+
+def learning_summary(learned: pd.DataFrame) -> pd.DataFrame:
+    """Per variant, agent and condition under the primary criterion: learners, share
+    learned, median episodes before learned (censored at the budget) and median final
+    task outcome (normalised)."""
+    primary = learned[learned.criterion == PRIMARY_CRITERION]
+    return (
+        primary.groupby(["variant", "agent", "condition"], sort=False)
+        .agg(
+            learners=("seed", "size"),
+            share_learned=("learned", "mean"),
+            median_episodes=("episodes_before_learned", "median"),
+            median_final_outcome=("final_outcome", "median"),
+        )
+        .reset_index()
+    )
+
+
+def verdicts_table(learned: pd.DataFrame, cfg) -> pd.DataFrame:
+    """The study's two claims per variant under the primary criterion
+    (:func:`~pushpath.metrics.stats.claim_family`: Holm within each variant)."""
+    metrics = cfg.metrics
+    frames = []
+    for name, rows in learned[learned.criterion == PRIMARY_CRITERION].groupby(
+        "variant", sort=False
+    ):
+        table = claim_family(
+            rows.drop(columns=["criterion"]),
+            CLAIMS,
+            seed=cfg.seed,
+            n_resamples=metrics.bootstrap_resamples,
+            alpha=metrics.test_alpha,
+            confidence=metrics.confidence,
+        )
+        frames.append(table.assign(variant=name))
+    table = pd.concat(frames, ignore_index=True)
+    return table[["variant", *(c for c in table.columns if c != "variant")]]
+
+
+def transfer_frames(
+    paths_on: dict[str, pd.DataFrame], objects: dict[str, VariantResult], desired
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The executed paths (one row per source object, target object and learner) and the
+    matrix: mean achieved r_stepV (deg) per source (rows) and target (columns), with each
+    target's best straight push of its grid and its own simulator's CEM optimum."""
+    executed = pd.concat(
+        [frame.assign(target=target) for target, frame in paths_on.items()], ignore_index=True
+    )
+    names = list(objects)
+    matrix = (
+        executed.groupby(["source", "target"]).r_stepV.mean().unstack("target").reindex(names)
+    )[names]
+    matrix.loc["best straight push (grid)"] = [
+        grid_row(objects[t].frame, desired)["best_straight_r_stepV_deg"] for t in names
+    ]
+    matrix.loc["simulator optimum (CEM)"] = [objects[t].optimum_deg for t in names]
+    return executed, matrix.rename_axis(index="learned on", columns="executed on").reset_index()
+
+
+def offgrid_scores(pushes: pd.DataFrame, simulators: dict[str, object]) -> pd.DataFrame:
+    """RMSE per simulator and output on the valid off-grid pushes (deg, PDC)."""
+    valid = pushes[pushes.valid.astype(bool)]
+    x = torch.as_tensor(valid[["theta_deg", "alpha_deg", "length_mm"]].to_numpy(float))
+    rows = []
+    for name, simulator in simulators.items():
+        with torch.no_grad():
+            predicted = torch.cat([simulator.visual(x), simulator.haptic(x)], dim=1).numpy()
+        for k, output in enumerate(OUTPUTS):
+            error = predicted[:, k] - valid[output].to_numpy(float)
+            rows.append(
+                {
+                    "simulator": name,
+                    "output": output,
+                    "pushes": len(valid),
+                    "rmse": float(np.sqrt((error**2).mean())),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def straight_peak(simulator, desired, bounds, length_mm: float, step_deg: float = 1.0) -> dict:
+    """The simulator's best straight push at ``length_mm`` over a ``step_deg`` sweep of
+    (theta, alpha) within ``bounds`` (deg): where it puts the peak, and its predicted r_stepV."""
+    thetas = np.arange(bounds[0], bounds[1] + 1e-9, step_deg)
+    alphas = np.arange(bounds[2], bounds[3] + 1e-9, step_deg)
+    t, a = np.meshgrid(thetas, alphas, indexing="ij")
+    x = np.stack([t.ravel(), a.ravel(), np.full(t.size, length_mm)], axis=1)
+    with torch.no_grad():
+        visual = simulator.visual(torch.as_tensor(x)).numpy()
+    r_step = visual @ (np.asarray(desired, float) / np.linalg.norm(desired))
+    best = int(np.argmax(r_step))
+    return {
+        "peak_theta_deg": float(x[best, 0]),
+        "peak_alpha_deg": float(x[best, 1]),
+        "peak_predicted_r_stepV_deg": float(r_step[best]),
+    }
+
+
+def simulator_table(
+    scores: pd.DataFrame,
+    simulators: dict[str, VariantResult],
+    executed: pd.DataFrame,
+    peaks: dict[str, dict],
+    peak_pushes: pd.DataFrame,
+    desired,
+) -> pd.DataFrame:
+    """One row per simulator: off-grid RMSE per output, its CEM optimum, its learned paths'
+    r_stepV in physics and on itself (median over learners), and its straight-push peak
+    predicted and in physics (deg)."""
+    rmse = scores.pivot(index="simulator", columns="output", values="rmse")
+    rmse = rmse[list(OUTPUTS)].add_prefix("offgrid_rmse_")
+    unit = np.asarray(desired, float) / np.linalg.norm(desired)
+    rows = []
+    for (name, result), push in zip(simulators.items(), peak_pushes.itertuples(), strict=True):
+        achieved = executed[executed.source == name]
+        rotation = np.array([push.roll_deg, push.pitch_deg, push.yaw_deg])
+        rows.append(
+            {
+                "simulator": name,
+                "optimum_r_stepV_deg": result.optimum_deg,
+                "path_predicted_r_stepV_deg": float(np.median(result.paths.predicted_r_stepV_deg)),
+                "path_physics_r_stepV_deg": float(achieved.r_stepV.median()),
+                "path_physics_valid": int(achieved.valid.sum()),
+                **peaks[name],
+                "peak_physics_r_stepV_deg": float(rotation @ unit),
+            }
+        )
+    return pd.DataFrame(rows).set_index("simulator").join(rmse).reset_index()
+
+
+def compliance_table(table: pd.DataFrame, verdicts: pd.DataFrame, support: str, obj: str):
+    """The stiffness series of the user's support model and object: travel, validity,
+    rotation range and each claim's verdict (columns ``<claim> [<stratum>]``)."""
+    rows = table[(table.support == support) & (table.object == obj) & table.grid_step_deg.isna()]
+    wide = verdicts.assign(column=verdicts.claim + " [" + verdicts.stratum + "]").pivot(
+        index="variant", columns="column", values="verdict"
+    )
+    return (
+        rows.set_index("variant").join(wide).reset_index().sort_values("pusher_stiffness_n_per_m")
+    )
+
+
+def hybrid_table(table: pd.DataFrame, supports: Sequence[str], obj: str) -> pd.DataFrame:
+    """Each support model at each stiffness (the user's object, study grid): the straight-ahead
+    push's yaw and forces, yaw's range and the best straight push's r_stepV."""
+    rows = table[table.support.isin(supports) & (table.object == obj) & table.grid_step_deg.isna()]
+    columns = [
+        "pusher_stiffness_n_per_m",
+        "support",
+        "valid",
+        *(c for c in rows.columns if c.startswith("straight_")),
+        "yaw_min_deg",
+        "yaw_max_deg",
+        "best_straight_r_stepV_deg",
+        "best_straight_theta_deg",
+        "best_straight_alpha_deg",
+    ]
+    return rows[columns].sort_values(["pusher_stiffness_n_per_m", "support"])
+
+
+def travel_data(results: Sequence[VariantResult], obj: str) -> pd.DataFrame:
+    """Per push of every study-grid variant of object ``obj``: commanded and actual travel."""
+    frames = []
+    for r in results:
+        v = r.variant
+        if v.grid_step_deg is None and v.object == obj:
+            travel = push_travel(r.frame)
+            frames.append(
+                travel[["theta_deg", "alpha_deg", "length_mm", "tip_travel_mm", "valid"]].assign(
+                    support=v.support, object=v.object, pusher_stiffness_n_per_m=v.stiffness_n_per_m
+                )
+            )
+    return pd.concat(frames, ignore_index=True)
+
+
+def run(family: ConfigFamily, out: Results, progress: bool = True) -> RobustnessResult:
+    """Measure every variant and write every table of notebook 07."""
+    start = time.perf_counter()
+    cfg, rb = family.cfg, family.cfg.robustness
+    desired = list(cfg.reward.desired_rotation)
+    workers = n_jobs(rb.n_workers)
+    listed = variants(family)
+    canonical = next(v for v in listed if v.canonical)
+    fine = next(v for v in listed if v.grid_step_deg is not None)
+    canonical_inputs = (out.input("data"), out.input("surrogate"))
+    # the finer grid and the readings first: the longest jobs, so the workers finish together
+    order = sorted(listed, key=lambda v: (v.grid_step_deg is None, not v.reading))
+    calls = [
+        delayed(measure_variant)(family.overrides, v, v.overrides(family), canonical_inputs)
+        for v in order
+    ]
+    pushes = offgrid_pushes(cfg.grid, rb.offgrid_pushes, rb.offgrid_seed)
+    calls.append(delayed(push_rows)(canonical.overrides(family), pushes))
+    *measured, offgrid = parallel(calls, workers, "variants (grid, simulator, reading)", progress)
+    by_name = {r.variant.name: r for r in measured}
+    results = {v.name: by_name[v.name] for v in listed}
+
+    scene_k = float(cfg.scene.physics.pusher_stiffness_n_per_m)
+    objects = {
+        v.object: results[v.name]
+        for v in listed
+        if v.reading
+        and v.support == rb.object_support
+        and v.grid_step_deg is None
+        and v.stiffness_n_per_m == scene_k
+    }
+    objects = {o: objects[o] for o in rb.objects}
+    sources = {o: r.paths for o, r in objects.items() if r.paths is not None}
+    simulators = {
+        "rbfn": results[canonical.name],
+        f"rbfn_step{fine.grid_step_deg:g}": results[fine.name],
+    }
+    bounds = (
+        cfg.grid.theta_min_deg,
+        cfg.grid.theta_max_deg,
+        cfg.grid.alpha_min_deg,
+        cfg.grid.alpha_max_deg,
+    )
+    p_max = float(max(cfg.grid.lengths_mm))
+    peaks = {n: straight_peak(r.simulator, desired, bounds, p_max) for n, r in simulators.items()}
+    peak_pushes = [(p["peak_theta_deg"], p["peak_alpha_deg"], p_max) for p in peaks.values()]
+    calls = [
+        delayed(execute_paths)(
+            Variant(rb.object_support, o, scene_k).overrides(family), sources, desired
+        )
+        for o in objects
+    ]
+    calls.append(
+        delayed(execute_paths)(
+            canonical.overrides(family), {n: r.paths for n, r in simulators.items()}, desired
+        )
+    )
+    calls.append(delayed(push_rows)(canonical.overrides(family), peak_pushes))
+    *on_objects, on_scene, peak_rows = parallel(
+        calls, workers, "learned paths in physics", progress
+    )
+
+    table = variant_table(results.values(), desired)
+    out.table(table, "robustness_variants")
+    learned = learned_table(results.values())
+    out.data(learned, "robustness_learned", compress=True)
+    learning = learning_summary(learned)
+    out.table(learning, "robustness_learning")
+    verdicts = verdicts_table(learned, cfg)
+    out.table(verdicts, "robustness_verdicts")
+    compliance = compliance_table(table, verdicts, cfg.scene.support.name, cfg.scene.object.name)
+    out.table(compliance, "robustness_compliance")
+    hybrid = hybrid_table(table, rb.support_models, cfg.scene.object.name)
+    out.table(hybrid, "robustness_hybrid")
+    out.data(travel_data(results.values(), cfg.scene.object.name), "robustness_travel")
+    executed, matrix = transfer_frames(
+        dict(zip(objects, on_objects, strict=True)), objects, desired
+    )
+    out.data(executed, "robustness_transfer_paths")
+    out.table(matrix, "robustness_transfer_matrix")
+    out.data(offgrid, "robustness_offgrid_pushes")
+    scores = offgrid_scores(offgrid, {n: r.simulator for n, r in simulators.items()})
+    sims = simulator_table(scores, simulators, on_scene, peaks, peak_rows, desired)
+    out.table(sims, "robustness_simulators")
+    seconds = time.perf_counter() - start
+    metrics = robustness_metrics(compliance, hybrid, matrix, sims, seconds)
+    out.metrics(metrics, "robustness")
+    return RobustnessResult(table, compliance, hybrid, learning, verdicts, matrix, sims, metrics)
+
+
+def robustness_metrics(compliance, hybrid, matrix, sims, seconds: float) -> dict:
+    """The headline numbers: per stiffness the tip's mean fraction and valid pushes; per
+    stiffness the hybrid minus fixed+spring straight-ahead yaw; the transfer matrix's
+    diagonal and off-diagonal means; each simulator's off-grid yaw RMSE; wall seconds."""
+    metrics = {"seconds": round(seconds, 1)}
+    for row in compliance.itertuples():
+        k = f"k{row.pusher_stiffness_n_per_m:g}"
+        metrics[f"tip_fraction_mean_{k}"] = float(row.travel_mean_fraction)
+        metrics[f"valid_{k}"] = int(row.valid)
+    yaw = hybrid.pivot(
+        index="pusher_stiffness_n_per_m", columns="support", values="straight_yaw_deg"
+    )
+    for k, row in yaw.iterrows():
+        metrics[f"straight_yaw_deg_k{k:g}"] = {s: float(v) for s, v in row.items()}
+    names = [c for c in matrix.columns if c != "learned on"]
+    square = matrix.set_index("learned on").loc[names, names].to_numpy(float)
+    metrics["transfer_diagonal_mean_deg"] = float(np.diag(square).mean())
+    metrics["transfer_off_diagonal_mean_deg"] = float(
+        square[~np.eye(len(names), dtype=bool)].mean()
+    )
+    for row in sims.itertuples():
+        metrics[f"offgrid_rmse_yaw_deg_{row.simulator}"] = float(row.offgrid_rmse_yaw_deg)
+    return metrics
+
+
+def travel_figure(travel: pd.DataFrame) -> plt.Figure:
+    """The tip's travel against the commanded P_l (mean and sd over directions), one line per
+    stiffness, one panel per support model; the dashed line is a tip that follows exactly."""
+    grid = sns.relplot(
+        data=travel,
+        x="length_mm",
+        y="tip_travel_mm",
+        hue="pusher_stiffness_n_per_m",
+        col="support",
+        kind="line",
+        marker="o",
+        errorbar="sd",
+        palette="viridis",
+        height=3.0,
+    )
+    for ax in grid.axes.flat:
+        top = travel.length_mm.max()
+        ax.plot([0, top], [0, top], "k--", lw=0.8)
+    grid.set_axis_labels("commanded P_l (mm)", "tip travel along d (mm)")
+    return grid.figure
+
+
+def hybrid_figure(hybrid: pd.DataFrame) -> plt.Figure:
+    """Straight-ahead yaw and the best straight push's r_stepV per support model and stiffness."""
+    fig, axes = plt.subplots(1, 2, figsize=(8, 3), layout="constrained")
+    for ax, (column, label) in zip(
+        axes,
+        (
+            ("straight_yaw_deg", "yaw, straight ahead at P_max (deg)"),
+            ("best_straight_r_stepV_deg", "best straight push r_stepV (deg)"),
+        ),
+        strict=True,
+    ):
+        sns.barplot(data=hybrid, x="pusher_stiffness_n_per_m", y=column, hue="support", ax=ax)
+        ax.set_xlabel("pusher stiffness (N/m)")
+        ax.set_ylabel(label)
+    return fig
+
+
+def transfer_figure(matrix: pd.DataFrame) -> plt.Figure:
+    """The transfer matrix as a heat map (deg), with each target's references below."""
+    square = matrix.set_index("learned on")
+    fig, ax = plt.subplots(figsize=(1.3 * square.shape[1] + 2.5, 0.5 * len(square) + 1.5))
+    sns.heatmap(square.astype(float), annot=True, fmt=".2f", cmap="vlag", center=0.0, ax=ax)
+    ax.set_title("learned path's r_stepV in physics (deg)", fontsize=9)
+    return fig
+
+
+def simulators_figure(simulators: pd.DataFrame) -> plt.Figure:
+    """Off-grid physics RMSE of each simulator, one panel per output."""
+    long = simulators.melt(
+        id_vars="simulator",
+        value_vars=[f"offgrid_rmse_{o}" for o in OUTPUTS],
+        var_name="output",
+        value_name="rmse",
+    ).assign(output=lambda f: f.output.str.removeprefix("offgrid_rmse_"))
+    grid = sns.catplot(
+        data=long,
+        x="simulator",
+        y="rmse",
+        col="output",
+        kind="bar",
+        sharey=False,
+        height=2.6,
+        col_wrap=3,
+    )
+    grid.set_axis_labels("", "off-grid RMSE (deg | PDC)")
+    for ax in grid.axes.flat:
+        ax.tick_params(axis="x", labelrotation=30, labelsize=7)
+    return grid.figure
+
+
+def figures(out: Results) -> dict[str, plt.Figure]:
+    """Travel, hybrid vs fixed+spring, the transfer matrix, the simulators' off-grid error and
+    the verdicts per variant."""
+    tables, data = out.root / "tables", out.root / "data"
+    variants_ = pd.read_csv(tables / "robustness_variants.csv")
+    verdicts = pd.read_csv(tables / "robustness_verdicts.csv")
+    primary = variants_.loc[variants_.canonical, "variant"].iloc[0]
+    return {
+        "robustness_travel": travel_figure(pd.read_csv(data / "robustness_travel.csv")),
+        "robustness_hybrid": hybrid_figure(pd.read_csv(tables / "robustness_hybrid.csv")),
+        "robustness_transfer_matrix": transfer_figure(
+            pd.read_csv(tables / "robustness_transfer_matrix.csv")
+        ),
+        "robustness_simulators": simulators_figure(
+            pd.read_csv(tables / "robustness_simulators.csv")
+        ),
+        "robustness_verdicts": plot_verdicts(verdicts, list(verdicts.variant), primary),
+    }
