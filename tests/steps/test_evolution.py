@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import matplotlib.pyplot as plt
@@ -11,6 +12,7 @@ import pytest
 
 from pushpath.config import ConfigFamily
 from pushpath.results import Results
+from pushpath.scene.travel import TRAVEL_COLUMNS, push_travel, travel_summary
 from pushpath.steps import evolution as step
 
 PUSHES = [(30.0, 0.0, 4.0), (-30.0, 15.0, 8.0), (0.0, 0.0, 10.0)]
@@ -253,6 +255,8 @@ def test_run_writes_every_output_and_figures_redraw_from_them(family, tmp_path):
         "data/evolution_support_pushes.csv",
         "data/evolution_hybrid_trace.csv",
         "data/evolution_scene_overview.png",
+        "data/evolution_push_travel.csv",
+        "tables/evolution_push_travel_summary.csv",
         "metrics/evolution.json",
     ):
         assert name in written, name
@@ -264,6 +268,7 @@ def test_run_writes_every_output_and_figures_redraw_from_them(family, tmp_path):
         "evolution_scene",
         "evolution_support_rotation_per_mm",
         "evolution_support_summary",
+        "evolution_push_travel",
         "evolution_push_and_roll",
         "evolution_hybrid",
         "evolution_objects",
@@ -271,8 +276,33 @@ def test_run_writes_every_output_and_figures_redraw_from_them(family, tmp_path):
     }
     for fig in figures.values():
         plt.close(fig)
+    travel = result.travel_shown()
+    assert travel.index.tolist() == ["fixed", "fixed_spring", "hybrid"]
+    assert (travel.n_pushes == 2).all() and (travel.longest_mm == 10.0).all()
+    # the compliant tip moves forwards but never past its set-point (TINY has theta 0, alpha 0)
+    assert ((travel.mean_fraction > 0) & (travel.mean_fraction <= 1)).all()
+    straight = travel.straight_tip_travel_at_longest_mm
+    assert ((straight > 0) & (straight <= 10.0)).all()
+    assert "travel" not in json.dumps(result.metrics)  # metrics/evolution.json is unchanged
     image = step._read_png(tmp_path / "data" / "evolution_scene_overview.png")
     assert image.dtype == np.uint8 and image.ndim == 3
+
+
+def test_travel_by_support_summarises_each_model(supports_table):
+    travel, summary = step.travel_by_support(supports_table)
+    assert list(travel.columns) == [*step.TRAVEL_KEYS, *TRAVEL_COLUMNS]
+    assert len(travel) == len(supports_table)
+    assert summary.support.tolist() == ["fixed", "fixed_spring", "hybrid"]
+    for support, row in summary.set_index("support").iterrows():
+        part = supports_table[supports_table.support == support]
+        assert row.to_dict() == travel_summary(part)
+        # the straight 10 mm push of PUSHES, read back from its row
+        straight = push_travel(part).query("theta_deg == 0 and alpha_deg == 0").iloc[0]
+        assert row.straight_tip_travel_at_longest_mm == straight.tip_travel_mm
+        assert 0 < straight.tip_travel_mm <= 10.0
+    fig = step.travel_figure(travel)
+    assert len(fig.axes) == 2
+    plt.close(fig)
 
 
 def test_tag_figure_jitter_is_seeded_and_stays_by_its_object():

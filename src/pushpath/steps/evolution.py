@@ -1,13 +1,15 @@
 """Notebook 01: the study's model evolution, measured and read.
 
 :func:`run` gives every support model of ``evolution.supports`` the same straight pushes
-(each model a config variant of the family, ``family.variant(support=...)``), sweeps the
-push-and-roll model over alpha, sets the enhanced hybrid model beside its reference (push by
-push and one push traced step by step), runs the hybrid and its reference on every object,
-measures the AprilTag error, and reads the numbers into a :class:`Conclusion`: which model
-the density push experiment should use. The pushes themselves are
-:mod:`pushpath.scene.evolution`'s. :func:`figures` draws every figure from the files ``run``
-wrote (tables, data and the two scene images, stored losslessly as PNG under ``data/``).
+(each model a config variant of the family, ``family.variant(support=...)``), measures the
+pusher fingertip's actual travel along each of them against the commanded ``P_l``
+(:mod:`pushpath.scene.travel`), sweeps the push-and-roll model over alpha, sets the enhanced
+hybrid model beside its reference (push by push and one push traced step by step), runs the
+hybrid and its reference on every object, measures the AprilTag error, and reads the numbers
+into a :class:`Conclusion`: which model the density push experiment should use. The pushes
+themselves are :mod:`pushpath.scene.evolution`'s. :func:`figures` draws every figure from the
+files ``run`` wrote (tables, data and the two scene images, stored losslessly as PNG under
+``data/``).
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from ..results import Results
 from ..scene import PushScene, check_push_input
 from ..scene import evolution as measure
 from ..scene.evolution import AXES, Push
+from ..scene.travel import TRAVEL_COLUMNS, push_travel, travel_summary
 from ..study import HAPTIC
 
 COMPONENTS = ("yaw", "pitch", "roll")
@@ -90,6 +93,8 @@ SUPPORT_METRICS = (
 )
 """Columns of the support summary that ``metrics/evolution.json`` holds per model."""
 PAIRED_COLUMNS = ("yaw_deg", "pitch_deg", "roll_deg", "slip_mm", *(f"peak_{pk}" for pk in HAPTIC))
+TRAVEL_KEYS = ("support", "object", "theta_deg", "alpha_deg", "length_mm", "valid")
+"""Columns of the support push table kept beside the travel in ``data/evolution_push_travel``."""
 SCENE_IMAGES = ("overview", "tag_camera")
 THEME = {"context": "notebook", "style": "whitegrid"}
 """The seaborn theme of notebook 01's figures."""
@@ -272,6 +277,23 @@ def summary_plot_data(summary: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame
     peaks["rise"] = peaks.peak - initial.initial.to_numpy()
     peaks["finger"] = peaks.finger.str.removeprefix("peak_")
     return rotation, peaks
+
+
+def travel_by_support(table: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Actual vs commanded travel of the support models' pushes.
+
+    ``table``: push rows with a ``support`` column (:func:`compare_supports`). Returns the
+    travel push by push (:data:`TRAVEL_KEYS` and :data:`~pushpath.scene.travel.TRAVEL_COLUMNS`,
+    mm) and one :func:`~pushpath.scene.travel.travel_summary` row per support model.
+    """
+    travel = push_travel(table)[[*TRAVEL_KEYS, *TRAVEL_COLUMNS]]
+    summary = pd.DataFrame(
+        [
+            {"support": support, **travel_summary(group)}
+            for support, group in travel.groupby("support", sort=False)
+        ]
+    )
+    return travel, summary
 
 
 def tag_summary(tags: pd.DataFrame) -> pd.DataFrame:
@@ -539,6 +561,11 @@ class EvolutionResult:
     tag_summary: pd.DataFrame
     conclusion: Conclusion
     metrics: dict
+    travel_summary: pd.DataFrame
+
+    def travel_shown(self) -> pd.DataFrame:
+        """The pusher tip's travel along the push against the commanded ``P_l``, by model."""
+        return self.travel_summary.set_index("support")
 
     def summary_shown(self) -> pd.DataFrame:
         return self.summary[list(SUMMARY_SHOWN)]
@@ -621,6 +648,9 @@ def run(family: ConfigFamily, out: Results) -> EvolutionResult:
         ignore_index=True,
     )
     out.data(plot_data, "evolution_support_summary_plot")
+    travel, travel_summary_ = travel_by_support(table)
+    out.data(travel, "evolution_push_travel")
+    out.table(travel_summary_, "evolution_push_travel_summary")
 
     roll = compare_supports(family, [ev.roll_support], measure.roll_pushes(ev))
     out.data(roll, "evolution_push_and_roll")
@@ -655,7 +685,7 @@ def run(family: ConfigFamily, out: Results) -> EvolutionResult:
     metrics = evolution_metrics(summary, conclusion, len(pushes))
     out.metrics(metrics, "evolution")
     return EvolutionResult(
-        len(pushes), summary, roll, diff, osum, tags_summary, conclusion, metrics
+        len(pushes), summary, roll, diff, osum, tags_summary, conclusion, metrics, travel_summary_
     )
 
 
@@ -787,6 +817,42 @@ def support_summary_figure(summary: pd.DataFrame) -> plt.Figure:
     for i, has_s2 in enumerate(summary.has_s2.astype(bool)):
         if not has_s2:
             ax.text(i + 0.27, 0, "no s2", ha="center", va="bottom", fontsize=8, rotation=90)
+    fig.tight_layout()
+    return fig
+
+
+def travel_figure(travel: pd.DataFrame) -> plt.Figure:
+    """Actual vs commanded travel along the push direction: the pusher fingertip's (left) and
+    the object's (right) over ``P_l``, one colour per support model (points: pushes, line:
+    mean), beside the identity line a rigid pusher would follow."""
+    supports = list(travel.support.unique())
+    longest = float(travel.length_mm.max())
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.6), sharex=True, sharey=True)
+    panels = (
+        ("tip_travel_mm", "pusher fingertip travel along d, mm"),
+        ("object_travel_mm", "object travel along d, mm"),
+    )
+    for ax, (col, label) in zip(axes, panels, strict=True):
+        ax.plot([0, longest], [0, longest], "--", color="0.4", lw=1, label="commanded (rigid)")
+        sns.scatterplot(
+            travel, x="length_mm", y=col, hue="support", hue_order=supports, ax=ax, alpha=0.5
+        )
+        sns.lineplot(
+            travel,
+            x="length_mm",
+            y=col,
+            hue="support",
+            hue_order=supports,
+            errorbar=None,
+            ax=ax,
+            legend=False,
+        )
+        ax.set(xlabel="commanded set-point travel P_l, mm", ylabel=label)
+        ax.legend(fontsize=8)
+    lowest = min(0.0, float(travel[[c for c, _ in panels]].min().min()) * 1.1)
+    axes[0].set(xlim=(0, longest * 1.05), ylim=(lowest, longest * 1.05))
+    axes[0].set_title("pusher fingertip vs its set-point")
+    axes[1].set_title("object centre vs the pusher's set-point")
     fig.tight_layout()
     return fig
 
@@ -971,6 +1037,7 @@ def figures(out: Results) -> dict[str, plt.Figure]:
         "evolution_support_summary": support_summary_figure(
             pd.read_csv(tables / "evolution_support_summary.csv")
         ),
+        "evolution_push_travel": travel_figure(read("evolution_push_travel")),
         "evolution_push_and_roll": roll_figure(read("evolution_push_and_roll")),
         "evolution_hybrid": hybrid_figure(
             read("evolution_hybrid_difference"), read("evolution_hybrid_trace"), setup
