@@ -128,6 +128,36 @@ STEPS: tuple[Step, ...] = (
         ),
         module="comparison",
     ),
+    Step(
+        "07",
+        "07_robustness.ipynb",
+        config_sections=(
+            "scene",
+            "sensors",
+            "grid",
+            "rbfn",
+            "reward",
+            "agent",
+            "metrics",
+            "robustness",
+            "profile",
+            "seed",
+        ),
+        needs=("02", "03"),
+        sources=(
+            "steps/__init__.py",
+            "steps/robustness.py",
+            "robustness",
+            "readings",
+            "agents",
+            "metrics",
+            "surrogate",
+            "tasks",
+            "scene",
+            "density",
+        ),
+        module="robustness",
+    ),
 )
 
 

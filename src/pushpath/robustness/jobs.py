@@ -2,9 +2,9 @@
 
 A job runs in a worker process (joblib's loky) on one torch thread, so its numbers do not
 depend on how many workers ran or in which order (tested). A finished job's result is kept
-in ``$PUSHPATH_CACHE/robustness`` (default ``.cache/robustness``), keyed by the job's
-arguments and the package's code: a step interrupted and started again reruns only the jobs
-that had not finished; the density grids also resume push by push
+in the run's cache folder (:func:`run_cache`), keyed by the job's arguments: a step
+interrupted and started again reruns only the jobs that had not finished (the step removes
+the cache when it has written its results); the density grids also resume push by push
 (:func:`pushpath.density.run_grid`).
 """
 
@@ -70,17 +70,20 @@ class VariantResult:
     paths: LearnedPaths | None = None
 
 
-def cache_dir() -> Path:
-    return Path(os.environ.get("PUSHPATH_CACHE", REPO_ROOT / ".cache")) / "robustness"
+def run_cache(overrides: Sequence[str]) -> Path:
+    """The cache folder of one step run: per user overrides and package code, under
+    ``$PUSHPATH_CACHE/robustness`` (default ``.cache/robustness``). The step removes it when
+    it has written its results."""
+    root = Path(os.environ.get("PUSHPATH_CACHE", REPO_ROOT / ".cache")) / "robustness"
+    key = json.dumps(list(overrides)) + tree_sha256(PACKAGE)
+    return root / hashlib.sha256(key.encode()).hexdigest()[:16]
 
 
-def cached(name: str, inputs: dict, compute: Callable[[], object]) -> object:
-    """``compute()``, or its result from a previous run with the same ``inputs`` and code.
-
-    Written to a temporary file and renamed: a job killed mid-write leaves no result.
-    """
-    text = json.dumps(inputs, sort_keys=True, default=str) + tree_sha256(PACKAGE)
-    path = cache_dir() / f"{name}-{hashlib.sha256(text.encode()).hexdigest()[:16]}.joblib"
+def cached(cache: Path, name: str, inputs: dict, compute: Callable[[], object]) -> object:
+    """``compute()``, or its result kept in ``cache`` by an interrupted run with the same
+    ``inputs``. Written to a temporary file and renamed: a job killed mid-write leaves none."""
+    text = json.dumps(inputs, sort_keys=True, default=str)
+    path = Path(cache) / f"{name}-{hashlib.sha256(text.encode()).hexdigest()[:16]}.joblib"
     if path.is_file():
         return joblib.load(path)
     torch.set_num_threads(1)
@@ -143,7 +146,7 @@ def train_reading(
 
 
 def measure_variant(
-    family_overrides: Sequence[str],
+    cache: Path,
     variant: Variant,
     overrides: Sequence[str],
     canonical_inputs: tuple[Path, Path] | None,
@@ -153,7 +156,7 @@ def measure_variant(
     ``overrides``: the variant's config (:meth:`Variant.overrides`); ``canonical_inputs``:
     steps 02's data and 03's simulator folders, used for the canonical variant.
     """
-    inputs = {"variant": variant.name, "overrides": list(overrides), "base": list(family_overrides)}
+    inputs = {"variant": variant.name, "overrides": list(overrides)}
     if variant.canonical:
         data_dir, surrogate_dir = canonical_inputs
         inputs["data"] = json.loads((Path(data_dir) / "density_push.meta.json").read_text())
@@ -183,11 +186,11 @@ def measure_variant(
         result.seconds = time.perf_counter() - start
         return result
 
-    return cached(f"variant-{variant.name}", inputs, compute)
+    return cached(cache, f"variant-{variant.name}", inputs, compute)
 
 
 def push_rows(
-    overrides: Sequence[str], pushes: Sequence[tuple[float, float, float]]
+    cache: Path, overrides: Sequence[str], pushes: Sequence[tuple[float, float, float]]
 ) -> pd.DataFrame:
     """Straight pushes ``(theta deg, alpha deg, P_l mm)`` on the scene of ``overrides``, from the
     saved grasp: one data-set row each (:func:`pushpath.density.dataset.result_row`)."""
@@ -202,11 +205,14 @@ def push_rows(
         return pd.DataFrame(rows)
 
     inputs = {"overrides": list(overrides), "pushes": [list(map(float, p)) for p in pushes]}
-    return cached("pushes", inputs, compute)
+    return cached(cache, "pushes", inputs, compute)
 
 
 def execute_paths(
-    overrides: Sequence[str], sources: dict[str, LearnedPaths], desired: Sequence[float]
+    cache: Path,
+    overrides: Sequence[str],
+    sources: dict[str, LearnedPaths],
+    desired: Sequence[float],
 ) -> pd.DataFrame:
     """Every learned path of every source executed on the scene of ``overrides``: one row
     per path (source, seed, the achieved V_r and r_stepV deg, valid)."""
@@ -239,7 +245,7 @@ def execute_paths(
             for name, p in sources.items()
         },
     }
-    return cached("paths", inputs, compute)
+    return cached(cache, "paths", inputs, compute)
 
 
 def offgrid_pushes(grid, n: int, seed: int) -> list[tuple[float, float, float]]:

@@ -12,6 +12,7 @@ pushes. :func:`figures` draws every figure from the files ``run`` wrote.
 from __future__ import annotations
 
 import os
+import shutil
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -34,6 +35,7 @@ from ..robustness.jobs import (
     measure_variant,
     offgrid_pushes,
     push_rows,
+    run_cache,
 )
 from ..robustness.summaries import grid_row
 from ..robustness.variants import Variant, variants
@@ -290,14 +292,14 @@ def run(family: ConfigFamily, out: Results, progress: bool = True) -> Robustness
     canonical = next(v for v in listed if v.canonical)
     fine = next(v for v in listed if v.grid_step_deg is not None)
     canonical_inputs = (out.input("data"), out.input("surrogate"))
+    cache = run_cache(family.overrides)
     # the finer grid and the readings first: the longest jobs, so the workers finish together
     order = sorted(listed, key=lambda v: (v.grid_step_deg is None, not v.reading))
     calls = [
-        delayed(measure_variant)(family.overrides, v, v.overrides(family), canonical_inputs)
-        for v in order
+        delayed(measure_variant)(cache, v, v.overrides(family), canonical_inputs) for v in order
     ]
     pushes = offgrid_pushes(cfg.grid, rb.offgrid_pushes, rb.offgrid_seed)
-    calls.append(delayed(push_rows)(canonical.overrides(family), pushes))
+    calls.append(delayed(push_rows)(cache, canonical.overrides(family), pushes))
     *measured, offgrid = parallel(calls, workers, "variants (grid, simulator, reading)", progress)
     by_name = {r.variant.name: r for r in measured}
     results = {v.name: by_name[v.name] for v in listed}
@@ -328,16 +330,16 @@ def run(family: ConfigFamily, out: Results, progress: bool = True) -> Robustness
     peak_pushes = [(p["peak_theta_deg"], p["peak_alpha_deg"], p_max) for p in peaks.values()]
     calls = [
         delayed(execute_paths)(
-            Variant(rb.object_support, o, scene_k).overrides(family), sources, desired
+            cache, Variant(rb.object_support, o, scene_k).overrides(family), sources, desired
         )
         for o in objects
     ]
     calls.append(
         delayed(execute_paths)(
-            canonical.overrides(family), {n: r.paths for n, r in simulators.items()}, desired
+            cache, canonical.overrides(family), {n: r.paths for n, r in simulators.items()}, desired
         )
     )
-    calls.append(delayed(push_rows)(canonical.overrides(family), peak_pushes))
+    calls.append(delayed(push_rows)(cache, canonical.overrides(family), peak_pushes))
     *on_objects, on_scene, peak_rows = parallel(
         calls, workers, "learned paths in physics", progress
     )
@@ -367,6 +369,7 @@ def run(family: ConfigFamily, out: Results, progress: bool = True) -> Robustness
     seconds = time.perf_counter() - start
     metrics = robustness_metrics(compliance, hybrid, matrix, sims, seconds)
     out.metrics(metrics, "robustness")
+    shutil.rmtree(cache, ignore_errors=True)  # written: nothing left to resume
     return RobustnessResult(table, compliance, hybrid, learning, verdicts, matrix, sims, metrics)
 
 
@@ -485,3 +488,101 @@ def figures(out: Results) -> dict[str, plt.Figure]:
         ),
         "robustness_verdicts": plot_verdicts(verdicts, list(verdicts.variant), primary),
     }
+
+
+def _verdict_text(compliance: pd.DataFrame) -> list[str]:
+    claims = [c for c in compliance.columns if " [" in c]
+    lines = []
+    for claim in claims:
+        per_k = ", ".join(
+            f"{k:g} N/m: {verdict}"
+            for k, verdict in zip(
+                compliance.pusher_stiffness_n_per_m, compliance[claim], strict=True
+            )
+        )
+        lines.append(f"  - {claim}: {per_k}")
+    return lines
+
+
+def answers(result: RobustnessResult) -> str:
+    """A short written answer per question, every number read from the result's tables."""
+    c, h, sims = result.compliance, result.hybrid, result.simulators
+    lines = ["**Pusher compliance.**"]
+    for row in c.itertuples(index=False):
+        invalid = {
+            k.removeprefix("invalid_"): v
+            for k, v in row._asdict().items()
+            if k.startswith("invalid_") and pd.notna(v) and v
+        }
+        reasons = ", ".join(f"{k} {int(v)}" for k, v in invalid.items()) or "none invalid"
+        lines.append(
+            f"- {row.pusher_stiffness_n_per_m:g} N/m: the tip follows "
+            f"{row.travel_mean_fraction:.0%} of P_l on average (at {row.travel_longest_mm:g} mm: "
+            f"mean {row.travel_mean_tip_travel_at_longest_mm:.2f}, max "
+            f"{row.travel_max_tip_travel_at_longest_mm:.2f}, straight ahead "
+            f"{row.travel_straight_tip_travel_at_longest_mm:.2f} mm); {row.valid} of "
+            f"{row.pushes} pushes valid ({reasons}); yaw {row.yaw_min_deg:.2f} to "
+            f"{row.yaw_max_deg:.2f} deg; best straight push r_stepV "
+            f"{row.best_straight_r_stepV_deg:.2f} deg, simulator optimum "
+            f"{row.optimum_r_stepV_deg:.2f} deg."
+        )
+    lines.append("- The claims' verdicts (task outcome, Holm within each stiffness):")
+    lines += _verdict_text(c)
+    lines.append("\n**The hybrid model** (straight-ahead push at P_max; forces in N).")
+    wide = h.set_index(["pusher_stiffness_n_per_m", "support"])
+    stiffnesses = sorted(set(h.pusher_stiffness_n_per_m))
+    supports = list(dict.fromkeys(h.support))
+    enhanced = []
+    for k in stiffnesses:
+        parts = []
+        for s in supports:
+            row = wide.loc[(k, s)]
+            parts.append(
+                f"{s} yaw {row.straight_yaw_deg:.2f} deg (s1 {row.straight_force_s1_n:.2f}, "
+                f"s2 {row.straight_force_s2_n:.2f}, s2 mount along the push "
+                f"{row.straight_mount_force_s2_x_n:.2f}; best r_stepV "
+                f"{row.best_straight_r_stepV_deg:.2f} deg)"
+            )
+        lines.append(f"- {k:g} N/m: " + "; ".join(parts) + ".")
+        if "hybrid" in supports and len(supports) > 1:
+            other = [s for s in supports if s != "hybrid"][0]
+            if abs(wide.loc[(k, "hybrid")].straight_yaw_deg) > abs(
+                wide.loc[(k, other)].straight_yaw_deg
+            ):
+                enhanced.append(f"{k:g}")
+    lines.append(
+        "- Hybrid enhances the straight push's |yaw| at: "
+        + (", ".join(enhanced) + " N/m." if enhanced else "none of the stiffnesses.")
+    )
+    m = result.transfer_matrix.set_index("learned on")
+    names = list(m.columns)
+    square = m.loc[names, names].astype(float)
+    lines.append("\n**The five objects** (learned on the row's object, executed on the column's).")
+    lines.append(
+        f"- Own object (diagonal) mean r_stepV {np.diag(square).mean():.2f} deg; on another "
+        f"object {square.to_numpy()[~np.eye(len(names), dtype=bool)].mean():.2f} deg."
+    )
+    for target in names:
+        lines.append(
+            f"- {target}: own path {square.loc[target, target]:.2f}, best other "
+            f"{square[target].drop(target).max():.2f}, worst other "
+            f"{square[target].drop(target).min():.2f}, its grid's best straight push "
+            f"{m.loc['best straight push (grid)', target]:.2f} deg."
+        )
+    learning = result.learning
+    for (agent, condition), part in learning.groupby(["agent", "condition"], sort=False):
+        shares = ", ".join(f"{r.variant} {r.share_learned:.0%}" for r in part.itertuples())
+        lines.append(f"- share learned, {agent} {condition}: {shares}.")
+    lines.append("\n**The simulator's fit** (fresh off-grid physics pushes; deg).")
+    for row in sims.itertuples(index=False):
+        lines.append(
+            f"- {row.simulator}: RMSE yaw {row.offgrid_rmse_yaw_deg:.3f}, roll "
+            f"{row.offgrid_rmse_roll_deg:.3f}, pitch {row.offgrid_rmse_pitch_deg:.3f} deg, "
+            f"pk1 {row.offgrid_rmse_pk1:.2f} PDC; learned path r_stepV "
+            f"{row.path_predicted_r_stepV_deg:.2f} predicted vs "
+            f"{row.path_physics_r_stepV_deg:.2f} in physics; its straight-push peak at "
+            f"({row.peak_theta_deg:g}, {row.peak_alpha_deg:g}) deg: "
+            f"{row.peak_predicted_r_stepV_deg:.2f} predicted vs "
+            f"{row.peak_physics_r_stepV_deg:.2f} in physics."
+        )
+    return "\n".join(lines)

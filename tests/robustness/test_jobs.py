@@ -1,0 +1,87 @@
+"""The worker jobs: cached only when finished, deterministic in any process."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+from joblib import Parallel, delayed
+
+from pushpath.config import ConfigFamily
+from pushpath.robustness import jobs
+from pushpath.robustness.variants import Variant
+
+TINY = ["profile=smoke", "grid.lengths_mm=[4.0]", "robustness.n_seeds=1"]
+
+
+def test_cached_computes_once_and_ignores_a_partial_file(tmp_path):
+    calls = []
+
+    def compute():
+        calls.append(1)
+        return {"value": 1}
+
+    assert jobs.cached(tmp_path, "job", {"a": 1}, compute) == {"value": 1}
+    assert jobs.cached(tmp_path, "job", {"a": 1}, compute) == {"value": 1}
+    assert len(calls) == 1
+    jobs.cached(tmp_path, "job", {"a": 2}, compute)  # other inputs: computed
+    assert len(calls) == 2
+    for path in tmp_path.glob("*.joblib"):  # an interrupted write leaves only a .partial
+        path.rename(path.with_suffix(".123.partial"))
+    jobs.cached(tmp_path, "job", {"a": 1}, compute)
+    assert len(calls) == 3
+
+
+def test_run_cache_depends_on_the_overrides():
+    assert jobs.run_cache(["a=1"]) != jobs.run_cache(["a=2"])
+    assert jobs.run_cache(["a=1"]) == jobs.run_cache(["a=1"])
+
+
+def test_offgrid_pushes_are_seeded_and_inside_the_grid():
+    grid = ConfigFamily().cfg.grid
+    pushes = np.array(jobs.offgrid_pushes(grid, 200, 12))
+    assert np.array_equal(pushes, np.array(jobs.offgrid_pushes(grid, 200, 12)))
+    assert not np.array_equal(pushes, np.array(jobs.offgrid_pushes(grid, 200, 13)))
+    assert pushes[:, :2].min() >= -60.0 and pushes[:, :2].max() <= 60.0
+    assert pushes[:, 2].min() >= 2.0 and pushes[:, 2].max() <= 10.0
+    nodes = np.arange(-60.0, 61.0, 15.0)
+    assert not np.isin(pushes[:, 0], nodes).any()
+
+
+@pytest.fixture(scope="module")
+def tiny_variant():
+    family = ConfigFamily(TINY)
+    variant = Variant("fixed_spring", "box", 1000.0, reading=True)
+    return variant, variant.overrides(family)
+
+
+def test_a_variant_job_gives_the_same_numbers_in_a_worker_process(tmp_path, tiny_variant):
+    variant, overrides = tiny_variant
+    here = jobs.measure_variant(tmp_path / "here", variant, overrides, None)
+    [there] = Parallel(n_jobs=2)(
+        [delayed(jobs.measure_variant)(tmp_path / "there", variant, overrides, None)]
+    )
+    pd.testing.assert_frame_equal(here.frame, there.frame)
+    pd.testing.assert_frame_equal(here.learned, there.learned)
+    assert here.optimum_deg == there.optimum_deg
+    assert np.array_equal(here.paths.directions_deg, there.paths.directions_deg)
+    # the reading: both arms, both conditions, both criteria, one learner each
+    assert set(here.learned.arm) == {"nac_standard", "reinforce_lr_5e-3"}
+    assert len(here.learned) == 2 * 2 * 2
+    # a stiffer mount: the grid is pushed with it (the variant's own data set)
+    assert len(here.frame) == 9 and here.frame.valid.all()
+
+
+def test_executed_paths_repeat_exactly(tmp_path, tiny_variant):
+    variant, overrides = tiny_variant
+    paths = jobs.LearnedPaths(
+        seeds=np.array([0, 1]),
+        directions_deg=np.array([[[0.0, 0.0]] * 4, [[30.0, -10.0]] * 4]),
+        step_mm=1.0,
+        predicted_r_stepV_deg=np.zeros(2),
+    )
+    first = jobs.execute_paths(tmp_path / "a", overrides, {"box": paths}, [0, 0, -1])
+    second = jobs.execute_paths(tmp_path / "b", overrides, {"box": paths}, [0, 0, -1])
+    pd.testing.assert_frame_equal(first, second)
+    assert list(first.seed) == [0, 1] and first.valid.all()
+    assert np.allclose(first.r_stepV, -first.yaw_deg)  # V_r' = -z
