@@ -169,7 +169,7 @@ def transfer_frames(
 def offgrid_scores(pushes: pd.DataFrame, simulators: dict[str, object]) -> pd.DataFrame:
     """RMSE per simulator and output on the valid off-grid pushes (deg, PDC)."""
     valid = pushes[pushes.valid.astype(bool)]
-    x = torch.as_tensor(valid[["theta_deg", "alpha_deg", "length_mm"]].to_numpy(float))
+    x = torch.tensor(valid[["theta_deg", "alpha_deg", "length_mm"]].to_numpy(float))
     rows = []
     for name, simulator in simulators.items():
         with torch.no_grad():

@@ -1,0 +1,97 @@
+"""Notebook 07's step on the tiny grid: every table, physics invariants, the figures."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from pushpath.config import ConfigFamily
+from pushpath.density import load_dataset
+from pushpath.results import Results
+from pushpath.robustness.jobs import pk_reference
+from pushpath.steps import robustness
+from pushpath.surrogate import fit_surrogate
+
+from .conftest import TINY_GRID
+
+TINY = [*TINY_GRID, "robustness.n_seeds=2", "robustness.objects=[box,remote]"]
+VERDICTS = {"supported", "contradicted", "inconclusive"}
+
+
+@pytest.fixture(scope="module")
+def step(density_run, tmp_path_factory):
+    cfg, inputs, _ = density_run
+    frame, _ = load_dataset(inputs.root / "data", cfg)
+    surrogate, _ = fit_surrogate(frame, pk_reference(frame), cfg.rbfn)
+    surrogate.save(inputs.root / "surrogate")
+    out = Results(tmp_path_factory.mktemp("robustness"), inputs.root)
+    return out, robustness.run(ConfigFamily(TINY), out, progress=False)
+
+
+def test_a_stiffer_pusher_follows_its_set_point_more_closely(step):
+    _, result = step
+    compliance = result.compliance.sort_values("pusher_stiffness_n_per_m")
+    assert list(compliance.pusher_stiffness_n_per_m) == [300.0, 3000.0]
+    fraction = compliance.travel_mean_fraction.to_numpy()
+    assert 0.0 < fraction[0] < fraction[1] <= 1.0 + 1e-9
+    claims = [c for c in compliance.columns if " [" in c]
+    assert len(claims) == 4 and set(compliance[claims].to_numpy().ravel()) <= VERDICTS
+
+
+def test_hybrid_table_has_both_models_at_every_stiffness(step):
+    _, result = step
+    pairs = set(zip(result.hybrid.pusher_stiffness_n_per_m, result.hybrid.support, strict=True))
+    assert pairs == {(k, s) for k in (300.0, 3000.0) for s in ("fixed_spring", "hybrid")}
+    assert np.isfinite(result.hybrid.straight_yaw_deg).all()
+
+
+def test_transfer_matrix_is_square_with_the_references(step):
+    out, result = step
+    matrix = result.transfer_matrix.set_index("learned on")
+    assert list(matrix.columns) == ["box", "remote"]
+    assert list(matrix.index) == [
+        "box",
+        "remote",
+        "best straight push (grid)",
+        "simulator optimum (CEM)",
+    ]
+    executed = pd.read_csv(out.root / "data" / "robustness_transfer_paths.csv")
+    assert len(executed) == 2 * 2 * 2  # sources x targets x learners
+    means = executed.groupby(["source", "target"]).r_stepV.mean()
+    assert means[("box", "remote")] == pytest.approx(matrix.loc["box", "remote"])
+
+
+def test_simulators_are_scored_on_the_fresh_pushes(step):
+    out, result = step
+    pushes = pd.read_csv(out.root / "data" / "robustness_offgrid_pushes.csv")
+    assert len(pushes) == 5
+    sims = result.simulators
+    assert list(sims.simulator) == ["rbfn", "rbfn_step30"]
+    rmse = sims[[c for c in sims.columns if c.startswith("offgrid_rmse_")]]
+    assert rmse.shape[1] == 6 and (rmse.to_numpy() > 0).all()
+
+
+def test_verdicts_and_learning_cover_every_reading(step):
+    _, result = step
+    readings = set(result.variants.variant[result.variants.reading])
+    assert set(result.verdicts.variant) == readings
+    assert set(result.verdicts.verdict) <= VERDICTS
+    assert set(result.learning.variant) == readings
+    assert (result.learning.learners == 2).all()
+
+
+def test_answers_and_figures_are_drawn_from_the_files(step):
+    out, result = step
+    text = robustness.answers(result)
+    for heading in ("Pusher compliance", "hybrid model", "five objects", "simulator's fit"):
+        assert heading in text
+    assert f"{result.compliance.travel_mean_fraction.iloc[0]:.0%}" in text
+    figures = robustness.figures(out)
+    assert set(figures) == {
+        "robustness_travel",
+        "robustness_hybrid",
+        "robustness_transfer_matrix",
+        "robustness_simulators",
+        "robustness_verdicts",
+    }
