@@ -6,14 +6,14 @@ straddle a training and a held-out fold.
 
 from __future__ import annotations
 
-import itertools
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 from sklearn.model_selection import GroupKFold
 
+from .grid_fit import candidate_grid, closed_form_held_out
 from .rbfn import RBFNHyper, finetune, fit_rbfn
 
 Predictor = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
@@ -85,11 +85,13 @@ class Search:
     best: RBFNHyper
     table: pd.DataFrame
     """One row per candidate: n_centres, beta, ridge, cv_rmse (mean over outputs)."""
+    held_out: np.ndarray
+    """The best candidate's held-out predictions ``(n_scored, K)`` of the scored rows."""
 
 
-def search_rbfn(
+def search_rbfns(
     x: np.ndarray,
-    y: np.ndarray,
+    targets: Mapping[str, np.ndarray],
     splits,
     low,
     high,
@@ -99,23 +101,55 @@ def search_rbfn(
     seed: int,
     n_scored: int | None = None,
     finetune_epochs: int = 0,
-) -> Search:
-    """Grid search of (n_centres, beta, ridge) by held-out RMSE, on the given folds.
+) -> dict[str, Search]:
+    """Grid search of (n_centres, beta, ridge) by held-out RMSE per target set, same folds.
 
-    Only the first ``n_scored`` rows (default: all) are ever held out and scored. Each
-    candidate is fitted as the final model will be (``finetune_epochs`` included).
+    Each target set ``(N, K)`` is searched on its own. Only the first ``n_scored`` rows
+    (default: all) are ever held out and scored. Each candidate is fitted as the final model
+    will be (``finetune_epochs`` included). The closed-form fit (``finetune_epochs == 0``)
+    shares centres, Gram matrices and LU factors across candidates and target sets
+    (:func:`~pushpath.surrogate.grid_fit.closed_form_held_out`), bit for bit the
+    per-candidate fits.
     """
     n_scored = len(x) if n_scored is None else n_scored
-    y = y.reshape(len(x), -1)
+    targets = {name: y.reshape(len(x), -1) for name, y in targets.items()}
+    candidates = candidate_grid(centre_counts, betas, ridges)
+    if finetune_epochs == 0:
+        held_outs = closed_form_held_out(
+            x, list(targets.values()), splits, low, high, centre_counts, betas, ridges, seed
+        )
+    else:
+        held_outs = [
+            [
+                out_of_fold(rbfn_predictor(hyper, low, high, seed, finetune_epochs), x, y, splits)
+                for hyper in candidates
+            ]
+            for y in targets.values()
+        ]
+    return {
+        name: best_candidate(candidates, held_out, y[:n_scored])
+        for (name, y), held_out in zip(targets.items(), held_outs, strict=True)
+    }
+
+
+def search_rbfn(x: np.ndarray, y: np.ndarray, *args, **kwargs) -> Search:
+    """:func:`search_rbfns` of one target set ``y`` ``(N, K)``."""
+    return search_rbfns(x, {"y": y}, *args, **kwargs)["y"]
+
+
+def best_candidate(candidates: list[RBFNHyper], held_outs: list[np.ndarray], y) -> Search:
+    """The candidate of least held-out RMSE (mean over outputs) on the scored rows ``y``.
+
+    ``held_outs``: one ``(N, K)`` prediction per candidate, of which the first ``len(y)``
+    rows are scored.
+    """
     rows = []
-    for n_centres, beta, ridge in itertools.product(centre_counts, betas, ridges):
-        hyper = RBFNHyper(int(n_centres), float(beta), float(ridge))
-        predict = rbfn_predictor(hyper, low, high, seed, finetune_epochs)
-        predicted = out_of_fold(predict, x, y, splits)[:n_scored]
-        rmse = np.sqrt(((predicted - y[:n_scored]) ** 2).mean(0)).mean()
+    for hyper, held_out in zip(candidates, held_outs, strict=True):
+        predicted = held_out[: len(y)]
+        rmse = np.sqrt(((predicted - y) ** 2).mean(0)).mean()
         rows.append(
             dict(n_centres=hyper.n_centres, beta=hyper.beta, ridge=hyper.ridge, cv_rmse=float(rmse))
         )
     table = pd.DataFrame(rows)
-    best = table.loc[table.cv_rmse.idxmin()]
-    return Search(RBFNHyper(int(best.n_centres), float(best.beta), float(best.ridge)), table)
+    best = int(table.cv_rmse.idxmin())
+    return Search(candidates[best], table, held_outs[best][: len(y)])

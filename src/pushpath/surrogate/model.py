@@ -19,8 +19,8 @@ import torch
 
 from ..files import file_sha256, write_bytes_atomic, write_json_atomic
 from ..study import HAPTIC
-from .crossval import Search, folds, out_of_fold, rbfn_predictor, scores, search_rbfn
-from .rbfn import RBFN, finetune, fit_rbfn
+from .crossval import Search, folds, scores, search_rbfns
+from .rbfn import RBFN, finetune, fit_rbfns
 
 INPUTS = ("theta_deg", "alpha_deg", "length_mm")
 VISUAL = ("roll_deg", "pitch_deg", "yaw_deg")
@@ -168,18 +168,15 @@ def fit_surrogate(
     low = np.array([x[:, 0].min(), x[:, 1].min(), 0.0])
     high = x.max(0)
     splits = folds(x, rbfn_cfg.folds, rbfn_cfg.fit_seed)
-    searches, models, score_rows, held_rows = {}, {}, [], []
+    targets = {name: valid[list(c)].to_numpy(float) for name, c in APPROXIMATORS.items()}
+    anchor_targets = {name: anchors[list(c)].to_numpy(float) for name, c in APPROXIMATORS.items()}
+    # the anchors follow the measured pushes: rows len(x) on, in every training set
+    x_all = np.vstack([x, x_anchor])
+    all_targets = {name: np.vstack([y, anchor_targets[name]]) for name, y in targets.items()}
+    searches = search_rbfns_anchored(x_all, all_targets, len(x), splits, low, high, rbfn_cfg)
+    score_rows, held_rows = [], []
     for name, columns in APPROXIMATORS.items():
-        y = valid[list(columns)].to_numpy(float)
-        y_anchor = anchors[list(columns)].to_numpy(float)
-        search = search_rbfn_anchored(x, y, x_anchor, y_anchor, splits, low, high, rbfn_cfg)
-        searches[name] = search
-        predict = with_anchors(
-            rbfn_predictor(search.best, low, high, rbfn_cfg.fit_seed, rbfn_cfg.finetune_epochs),
-            x_anchor,
-            y_anchor,
-        )
-        held_out = out_of_fold(predict, x, y, splits)
+        y, held_out = targets[name], searches[name].held_out
         score_rows.append(scores(y, held_out, list(columns)).assign(approximator=name))
         for k, column in enumerate(columns):
             held_rows.append(
@@ -192,11 +189,11 @@ def fit_surrogate(
                     }
                 )
             )
-        x_all, y_all = np.vstack([x, x_anchor]), np.vstack([y, y_anchor])
-        model = fit_rbfn(x_all, y_all, search.best, low, high, rbfn_cfg.fit_seed)
-        models[name] = finetune(
-            model, x_all, y_all, search.best.ridge, rbfn_cfg.finetune_epochs
-        ).requires_grad_(False)
+    hypers = {name: search.best for name, search in searches.items()}
+    models = fit_rbfns(x_all, all_targets, hypers, low, high, rbfn_cfg.fit_seed)
+    for name, model in models.items():
+        finetune(model, x_all, all_targets[name], hypers[name].ridge, rbfn_cfg.finetune_epochs)
+        model.requires_grad_(False)
     table = pd.concat(score_rows, ignore_index=True)[["approximator", "output", "rmse", "r2"]]
     card = {
         "inputs": {
@@ -226,16 +223,17 @@ def with_anchors(predict, x_anchor: np.ndarray, y_anchor: np.ndarray):
     return anchored
 
 
-def search_rbfn_anchored(x, y, x_anchor, y_anchor, splits, low, high, rbfn_cfg) -> Search:
-    """:func:`search_rbfn` with the anchor rows added to every training fold."""
-    n = len(x)
-    x_all, y_all = np.vstack([x, x_anchor]), np.vstack([y, y_anchor])
-    anchor_index = np.arange(n, len(x_all))
+def search_rbfns_anchored(
+    x_all, all_targets, n_measured, splits, low, high, rbfn_cfg
+) -> dict[str, Search]:
+    """:func:`search_rbfns` with the anchor rows (all rows from ``n_measured`` on) added to
+    every training fold of ``splits`` (folds of the measured rows)."""
+    anchor_index = np.arange(n_measured, len(x_all))
     anchored_splits = [(np.concatenate([train, anchor_index]), test) for train, test in splits]
     # held-out rows are measured pushes only: the anchors are in every training set
-    return search_rbfn(
+    return search_rbfns(
         x_all,
-        y_all,
+        all_targets,
         anchored_splits,
         low,
         high,
@@ -243,6 +241,6 @@ def search_rbfn_anchored(x, y, x_anchor, y_anchor, splits, low, high, rbfn_cfg) 
         rbfn_cfg.betas,
         rbfn_cfg.ridges,
         rbfn_cfg.fit_seed,
-        n_scored=n,
+        n_scored=n_measured,
         finetune_epochs=rbfn_cfg.finetune_epochs,
     )

@@ -9,6 +9,7 @@ fine-tuning of all parameters (centres, log beta, weights) follows.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -77,6 +78,44 @@ def kmeans_centres(z: np.ndarray, n_centres: int, seed: int) -> np.ndarray:
     return centres
 
 
+def normalised_inputs(x: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """Push parameters ``x`` ``(N, 3)`` in the network's [-1, 1]^3 units ``(N, 3)``."""
+    probe = RBFN(torch.zeros(1, 3), 1.0, 1, torch.as_tensor(low), torch.as_tensor(high))
+    return probe.normalise(torch.as_tensor(x, dtype=torch.float64)).numpy()
+
+
+def design_matrix(model: RBFN, x: torch.Tensor) -> torch.Tensor:
+    """``[Phi, 1]`` ``(N, J + 1)`` of push parameters ``(N, 3)``: basis, then a bias column."""
+    return torch.cat([model.features(x), torch.ones(len(x), 1, dtype=torch.float64)], 1)
+
+
+def ridge_factor(gram: torch.Tensor, ridge: float) -> tuple[torch.Tensor, torch.Tensor]:
+    """LU factors of ``gram + ridge I'`` (``I'``: the identity without its bias entry).
+
+    ``gram`` ``(J + 1, J + 1)`` is ``D^T D`` of a design matrix ``D`` (:func:`design_matrix`);
+    the bias is not shrunk. One factorisation serves every target fitted on ``D``.
+    """
+    with torch.no_grad():
+        penalty = torch.eye(gram.shape[1], dtype=torch.float64) * ridge
+        penalty[-1, -1] = 0.0
+        return torch.linalg.lu_factor(gram + penalty)
+
+
+def set_ridge_solution(
+    model: RBFN, factor: tuple[torch.Tensor, torch.Tensor], rhs: torch.Tensor
+) -> RBFN:
+    """Set ``model``'s weights and bias to the ridge solution for ``rhs = D^T y`` ``(J + 1, K)``.
+
+    ``factor`` is :func:`ridge_factor`'s; LU-factor then LU-solve is what
+    ``torch.linalg.solve`` does, so the weights are those of solving directly.
+    """
+    with torch.no_grad():
+        solution = torch.linalg.lu_solve(*factor, rhs)
+        model.weights.copy_(solution[:-1])
+        model.bias.copy_(solution[-1])
+    return model
+
+
 def fit_rbfn(
     x: np.ndarray, y: np.ndarray, hyper: RBFNHyper, low: np.ndarray, high: np.ndarray, seed: int = 0
 ) -> RBFN:
@@ -85,27 +124,35 @@ def fit_rbfn(
     ``x`` ``(N, 3)`` push parameters, ``y`` ``(N, n_out)`` targets. The bias is
     not penalised. Deterministic for a given seed.
     """
+    return fit_rbfns(x, {"y": y}, {"y": hyper}, low, high, seed)["y"]
+
+
+def fit_rbfns(
+    x: np.ndarray,
+    targets: Mapping[str, np.ndarray],
+    hypers: Mapping[str, RBFNHyper],
+    low: np.ndarray,
+    high: np.ndarray,
+    seed: int = 0,
+) -> dict[str, RBFN]:
+    """:func:`fit_rbfn` of each target set ``(N, K)`` on the same inputs, with its own hyper.
+
+    The k-means centres (which depend only on ``x``, ``n_centres`` and the seed) are
+    computed once per distinct ``n_centres``: the networks are those of separate fits.
+    """
     x_t = torch.as_tensor(x, dtype=torch.float64)
-    y_t = torch.as_tensor(y, dtype=torch.float64).reshape(len(x_t), -1)
-    probe = RBFN(
-        torch.zeros(1, 3), hyper.beta, y_t.shape[1], torch.as_tensor(low), torch.as_tensor(high)
-    )
-    z = probe.normalise(x_t).numpy()
-    model = RBFN(
-        torch.as_tensor(kmeans_centres(z, hyper.n_centres, seed)),
-        hyper.beta,
-        y_t.shape[1],
-        probe.low,
-        probe.high,
-    )
-    with torch.no_grad():
-        design = torch.cat([model.features(x_t), torch.ones(len(x_t), 1, dtype=torch.float64)], 1)
-        penalty = torch.eye(design.shape[1], dtype=torch.float64) * hyper.ridge
-        penalty[-1, -1] = 0.0  # the bias is not shrunk
-        solution = torch.linalg.solve(design.T @ design + penalty, design.T @ y_t)
-        model.weights.copy_(solution[:-1])
-        model.bias.copy_(solution[-1])
-    return model
+    z = normalised_inputs(x, low, high)
+    centres = {n: kmeans_centres(z, n, seed) for n in {h.n_centres for h in hypers.values()}}
+    models = {}
+    for name, y in targets.items():
+        hyper = hypers[name]
+        y_t = torch.as_tensor(y, dtype=torch.float64).reshape(len(x_t), -1)
+        model = RBFN(torch.as_tensor(centres[hyper.n_centres]), hyper.beta, y_t.shape[1], low, high)
+        with torch.no_grad():
+            design = design_matrix(model, x_t)
+            factor = ridge_factor(design.T @ design, hyper.ridge)
+            models[name] = set_ridge_solution(model, factor, design.T @ y_t)
+    return models
 
 
 def finetune(
