@@ -119,17 +119,30 @@ def search_rbfns(
             x, list(targets.values()), splits, low, high, centre_counts, betas, ridges, seed
         )
     else:
-        held_outs = [
-            [
-                out_of_fold(rbfn_predictor(hyper, low, high, seed, finetune_epochs), x, y, splits)
-                for hyper in candidates
-            ]
-            for y in targets.values()
-        ]
+        held_outs = per_candidate_held_out(
+            x, list(targets.values()), splits, low, high, candidates, seed, finetune_epochs
+        )
     return {
         name: best_candidate(candidates, held_out, y[:n_scored])
         for (name, y), held_out in zip(targets.items(), held_outs, strict=True)
     }
+
+
+def per_candidate_held_out(
+    x, targets, splits, low, high, candidates, seed: int, finetune_epochs: int = 0
+) -> list[list[np.ndarray]]:
+    """Per target set, per candidate: :func:`out_of_fold` of a separate fit of each.
+
+    The shape of :func:`~pushpath.surrogate.grid_fit.closed_form_held_out`'s answer; no
+    work is shared (fine-tuning moves the centres, so none can be).
+    """
+    return [
+        [
+            out_of_fold(rbfn_predictor(hyper, low, high, seed, finetune_epochs), x, y, splits)
+            for hyper in candidates
+        ]
+        for y in targets
+    ]
 
 
 def search_rbfn(x: np.ndarray, y: np.ndarray, *args, **kwargs) -> Search:
