@@ -24,30 +24,11 @@ import torch
 from pushpath.config import ConfigFamily
 from pushpath.density import load_dataset
 from pushpath.surrogate import fit_surrogate
-from pushpath.surrogate.crossval import best_candidate, folds, per_candidate_held_out
+from pushpath.surrogate.crossval import best_candidate, per_candidate_held_out
 from pushpath.surrogate.grid_fit import candidate_grid, closed_form_held_out
-from pushpath.surrogate.model import APPROXIMATORS, INPUTS, anchor_rows
+from pushpath.surrogate.model import anchored_data
 
 DATA, WEIGHTS = Path("results/data"), Path("results/surrogate/rbfn.pt")
-
-
-def anchored_problem(frame, pk_ref, rbfn_cfg):
-    """(x_all, targets, anchored splits, n measured, low, high) as ``fit_surrogate`` builds them."""
-    valid = frame[frame["valid"].astype(bool)].reset_index(drop=True)
-    anchors = anchor_rows(valid, pk_ref)
-    x = valid[list(INPUTS)].to_numpy(float)
-    x_all = np.vstack([x, anchors[list(INPUTS)].to_numpy(float)])
-    targets = {
-        name: np.vstack([valid[list(c)].to_numpy(float), anchors[list(c)].to_numpy(float)])
-        for name, c in APPROXIMATORS.items()
-    }
-    anchor_index = np.arange(len(x), len(x_all))
-    splits = [
-        (np.concatenate([train, anchor_index]), test)
-        for train, test in folds(x, rbfn_cfg.folds, rbfn_cfg.fit_seed)
-    ]
-    low = np.array([x[:, 0].min(), x[:, 1].min(), 0.0])
-    return x_all, targets, splits, len(x), low, x.max(0)
 
 
 def timed(function, *args):
@@ -69,7 +50,10 @@ def main() -> None:
     rbfn_cfg = ConfigFamily().cfg.rbfn
     frame, meta = load_dataset(DATA)
     pk_ref = np.array(meta["pk_ref"])
-    x, targets, splits, n, low, high = anchored_problem(frame, pk_ref, rbfn_cfg)
+    valid = frame[frame["valid"].astype(bool)].reset_index(drop=True)
+    data = anchored_data(valid, pk_ref, rbfn_cfg.folds, rbfn_cfg.fit_seed)
+    x, splits, n, low, high = data.x, data.splits, data.n_measured, data.low, data.high
+    targets = data.targets
     grid = (rbfn_cfg.centre_counts, rbfn_cfg.betas, rbfn_cfg.ridges)
     candidates, seed = candidate_grid(*grid), rbfn_cfg.fit_seed
     y = list(targets.values())

@@ -15,9 +15,15 @@ import pytest
 import torch
 
 from pushpath.surrogate import fit_surrogate
-from pushpath.surrogate.crossval import folds, out_of_fold, search_rbfn, search_rbfns
-from pushpath.surrogate.model import APPROXIMATORS, INPUTS, anchor_rows, with_anchors
-from pushpath.surrogate.rbfn import RBFN, RBFNHyper, finetune, fit_rbfns, kmeans_centres
+from pushpath.surrogate.crossval import (
+    folds,
+    out_of_fold,
+    rbfn_predictor,
+    search_rbfn,
+    search_rbfns,
+)
+from pushpath.surrogate.model import APPROXIMATORS, INPUTS, anchor_rows, anchored_data, with_anchors
+from pushpath.surrogate.rbfn import RBFN, RBFNHyper, fit_rbfns, kmeans_centres
 from pushpath.surrogate.synthetic import PK_REF, synthetic_frame
 
 LOW, HIGH = np.array([-60.0, -60.0, 0.0]), np.array([60.0, 60.0, 10.0])
@@ -48,23 +54,13 @@ def reference_fit_rbfn(x, y, hyper, low, high, seed=0) -> RBFN:
     return model
 
 
-def reference_predictor(hyper, low, high, seed, finetune_epochs=0):
-    def predict(x_train, y_train, x_test):
-        model = reference_fit_rbfn(x_train, y_train, hyper, low, high, seed)
-        finetune(model, x_train, y_train, hyper.ridge, finetune_epochs)
-        with torch.no_grad():
-            return model(torch.as_tensor(x_test, dtype=torch.float64)).numpy()
-
-    return predict
-
-
 def reference_search(x, y, splits, low, high, grid, seed, n_scored, finetune_epochs=0):
     """(table, best, best's held-out rows): every candidate fitted on its own."""
     y = y.reshape(len(x), -1)
     rows, held_outs = [], []
     for n_centres, beta, ridge in itertools.product(*grid):
         hyper = RBFNHyper(int(n_centres), float(beta), float(ridge))
-        predict = reference_predictor(hyper, low, high, seed, finetune_epochs)
+        predict = rbfn_predictor(hyper, low, high, seed, finetune_epochs, reference_fit_rbfn)
         predicted = out_of_fold(predict, x, y, splits)[:n_scored]
         held_outs.append(predicted)
         rmse = np.sqrt(((predicted - y[:n_scored]) ** 2).mean(0)).mean()
@@ -79,16 +75,9 @@ def reference_search(x, y, splits, low, high, grid, seed, n_scored, finetune_epo
 def anchored():
     """A small noisy grid (30 deg steps, two repeats) with its zero-push anchor rows last."""
     frame = synthetic_frame(noise=1.0, repeats=2, step=30.0)
-    anchors = anchor_rows(frame, PK_REF)
-    x = frame[list(INPUTS)].to_numpy(float)
-    x_all = np.vstack([x, anchors[list(INPUTS)].to_numpy(float)])
-    targets = {
-        name: np.vstack([frame[list(c)].to_numpy(float), anchors[list(c)].to_numpy(float)])
-        for name, c in APPROXIMATORS.items()
-    }
-    anchor_index = np.arange(len(x), len(x_all))
-    splits = [(np.concatenate([tr, anchor_index]), te) for tr, te in folds(x, 3, seed=0)]
-    return x_all, targets, splits, len(x)
+    data = anchored_data(frame, PK_REF, n_folds=3, seed=0)
+    assert data.n_measured == 250 and len(data.x) == 250 + 25
+    return data.x, data.targets, data.splits, data.n_measured
 
 
 GRIDS = [
@@ -181,7 +170,9 @@ def test_fit_surrogate_equals_the_per_candidate_fit():
         )
         search = report.searches[name]
         assert search.best == best and search.table.equals(table)
-        predict = with_anchors(reference_predictor(best, low, high, seed), x_anchor, y_anchor)
+        predict = with_anchors(
+            rbfn_predictor(best, low, high, seed, fit=reference_fit_rbfn), x_anchor, y_anchor
+        )
         held_out = out_of_fold(predict, x, y, splits)
         rows = report.held_out[report.held_out.output.isin(columns)]
         assert np.array_equal(rows.predicted.to_numpy(), held_out.T.ravel())

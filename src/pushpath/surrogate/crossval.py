@@ -64,13 +64,19 @@ def scores(y: np.ndarray, predicted: np.ndarray, names: list[str]) -> pd.DataFra
 
 
 def rbfn_predictor(
-    hyper: RBFNHyper, low: np.ndarray, high: np.ndarray, seed: int, finetune_epochs: int = 0
+    hyper: RBFNHyper,
+    low: np.ndarray,
+    high: np.ndarray,
+    seed: int,
+    finetune_epochs: int = 0,
+    fit=fit_rbfn,
 ) -> Predictor:
-    """Fit-and-predict with an RBFN of fixed hyper-parameters."""
+    """Fit-and-predict with an RBFN of fixed hyper-parameters (``fit``: a closed-form fit
+    with :func:`~pushpath.surrogate.rbfn.fit_rbfn`'s signature)."""
     import torch
 
     def predict(x_train, y_train, x_test):
-        model = fit_rbfn(x_train, y_train, hyper, low, high, seed)
+        model = fit(x_train, y_train, hyper, low, high, seed)
         finetune(model, x_train, y_train, hyper.ridge, finetune_epochs)
         with torch.no_grad():
             return model(torch.as_tensor(x_test, dtype=torch.float64)).numpy()

@@ -162,21 +162,11 @@ def fit_surrogate(
             "NaN or inf in the valid pushes' inputs or outputs: the data set is "
             "corrupt; regenerate it with `pushpath reproduce --only 02 --force`"
         )
-    anchors = anchor_rows(valid, pk_ref)
-    x = valid[list(INPUTS)].to_numpy(float)
-    x_anchor = anchors[list(INPUTS)].to_numpy(float)
-    low = np.array([x[:, 0].min(), x[:, 1].min(), 0.0])
-    high = x.max(0)
-    splits = folds(x, rbfn_cfg.folds, rbfn_cfg.fit_seed)
-    targets = {name: valid[list(c)].to_numpy(float) for name, c in APPROXIMATORS.items()}
-    anchor_targets = {name: anchors[list(c)].to_numpy(float) for name, c in APPROXIMATORS.items()}
-    # the anchors follow the measured pushes: rows len(x) on, in every training set
-    x_all = np.vstack([x, x_anchor])
-    all_targets = {name: np.vstack([y, anchor_targets[name]]) for name, y in targets.items()}
-    searches = search_rbfns_anchored(x_all, all_targets, len(x), splits, low, high, rbfn_cfg)
-    score_rows, held_rows = [], []
+    data = anchored_data(valid, pk_ref, rbfn_cfg.folds, rbfn_cfg.fit_seed)
+    searches = search_rbfns_anchored(data, rbfn_cfg)
+    x, score_rows, held_rows = data.x[: data.n_measured], [], []
     for name, columns in APPROXIMATORS.items():
-        y, held_out = targets[name], searches[name].held_out
+        y, held_out = data.targets[name][: data.n_measured], searches[name].held_out
         score_rows.append(scores(y, held_out, list(columns)).assign(approximator=name))
         for k, column in enumerate(columns):
             held_rows.append(
@@ -190,17 +180,17 @@ def fit_surrogate(
                 )
             )
     hypers = {name: search.best for name, search in searches.items()}
-    models = fit_rbfns(x_all, all_targets, hypers, low, high, rbfn_cfg.fit_seed)
+    models = fit_rbfns(data.x, data.targets, hypers, data.low, data.high, rbfn_cfg.fit_seed)
     for name, model in models.items():
-        finetune(model, x_all, all_targets[name], hypers[name].ridge, rbfn_cfg.finetune_epochs)
+        finetune(model, data.x, data.targets[name], hypers[name].ridge, rbfn_cfg.finetune_epochs)
         model.requires_grad_(False)
     table = pd.concat(score_rows, ignore_index=True)[["approximator", "output", "rmse", "r2"]]
     card = {
         "inputs": {
             "names": list(INPUTS),
             "units": ["deg", "deg", "mm"],
-            "low": low.tolist(),
-            "high": high.tolist(),
+            "low": data.low.tolist(),
+            "high": data.high.tolist(),
         },
         "outputs": {name: list(columns) for name, columns in APPROXIMATORS.items()},
         "units": {"visual": "deg (rotation vector)", "haptic": "PDC counts"},
@@ -210,7 +200,7 @@ def fit_surrogate(
         "n_valid_pushes": len(valid),
         "data_hash": data_hash,
     }
-    surrogate = Surrogate(models, low, high, np.asarray(pk_ref, float), card)
+    surrogate = Surrogate(models, data.low, data.high, np.asarray(pk_ref, float), card)
     return surrogate, FitReport(searches, table, pd.concat(held_rows, ignore_index=True))
 
 
@@ -223,24 +213,51 @@ def with_anchors(predict, x_anchor: np.ndarray, y_anchor: np.ndarray):
     return anchored
 
 
-def search_rbfns_anchored(
-    x_all, all_targets, n_measured, splits, low, high, rbfn_cfg
-) -> dict[str, Search]:
-    """:func:`search_rbfns` with the anchor rows (all rows from ``n_measured`` on) added to
-    every training fold of ``splits`` (folds of the measured rows)."""
-    anchor_index = np.arange(n_measured, len(x_all))
-    anchored_splits = [(np.concatenate([train, anchor_index]), test) for train, test in splits]
-    # held-out rows are measured pushes only: the anchors are in every training set
+@dataclass(frozen=True)
+class AnchoredData:
+    """The valid pushes, then their zero-push anchor rows, and push-grouped folds."""
+
+    x: np.ndarray
+    """``(N + A, 3)`` push parameters: the N measured pushes, then the A anchors."""
+    targets: dict[str, np.ndarray]
+    """Approximator -> its outputs ``(N + A, K)``, rows as in ``x``."""
+    n_measured: int
+    splits: list[tuple[np.ndarray, np.ndarray]]
+    """(train, test) index pairs: every anchor is in every training set, tests are measured."""
+    low: np.ndarray
+    high: np.ndarray
+    """``(3,)`` each: the input range the networks are trusted on (P_l from 0)."""
+
+
+def anchored_data(valid: pd.DataFrame, pk_ref: np.ndarray, n_folds: int, seed: int) -> AnchoredData:
+    """:class:`AnchoredData` of the valid pushes (density-push columns) and pK' ``(3,)``."""
+    anchors = anchor_rows(valid, pk_ref)
+    x = valid[list(INPUTS)].to_numpy(float)
+    x_all = np.vstack([x, anchors[list(INPUTS)].to_numpy(float)])
+    targets = {
+        name: np.vstack([valid[list(c)].to_numpy(float), anchors[list(c)].to_numpy(float)])
+        for name, c in APPROXIMATORS.items()
+    }
+    anchor_index = np.arange(len(x), len(x_all))
+    splits = [
+        (np.concatenate([train, anchor_index]), test) for train, test in folds(x, n_folds, seed)
+    ]
+    low = np.array([x[:, 0].min(), x[:, 1].min(), 0.0])
+    return AnchoredData(x_all, targets, len(x), splits, low, x.max(0))
+
+
+def search_rbfns_anchored(data: AnchoredData, rbfn_cfg) -> dict[str, Search]:
+    """:func:`search_rbfns` of every approximator on ``data``'s folds, scoring measured rows."""
     return search_rbfns(
-        x_all,
-        all_targets,
-        anchored_splits,
-        low,
-        high,
+        data.x,
+        data.targets,
+        data.splits,
+        data.low,
+        data.high,
         rbfn_cfg.centre_counts,
         rbfn_cfg.betas,
         rbfn_cfg.ridges,
         rbfn_cfg.fit_seed,
-        n_scored=n_measured,
+        n_scored=data.n_measured,
         finetune_epochs=rbfn_cfg.finetune_epochs,
     )
