@@ -23,7 +23,7 @@ from pushpath.surrogate.crossval import (
     search_rbfns,
 )
 from pushpath.surrogate.model import APPROXIMATORS, INPUTS, anchor_rows, anchored_data, with_anchors
-from pushpath.surrogate.rbfn import RBFN, RBFNHyper, fit_rbfns, kmeans_centres
+from pushpath.surrogate.rbfn import RBFN, RBFNHyper, finetune, fit_rbfns, kmeans_centres
 from pushpath.surrogate.synthetic import PK_REF, synthetic_frame
 
 LOW, HIGH = np.array([-60.0, -60.0, 0.0]), np.array([60.0, 60.0, 10.0])
@@ -142,11 +142,12 @@ def test_fits_sharing_centres_equal_separate_fits(anchored):
             assert torch.equal(models[name].state_dict()[key], value), (name, key)
 
 
-def test_fit_surrogate_equals_the_per_candidate_fit():
+@pytest.mark.parametrize("epochs", [0, 2])
+def test_fit_surrogate_equals_the_per_candidate_fit(epochs):
     """Hyper-parameters, CV table, held-out predictions and weights of the fit as it was."""
     from pushpath.config import load_config
 
-    rbfn_cfg = load_config(["profile=smoke"]).rbfn
+    rbfn_cfg = load_config(["profile=smoke", f"rbfn.finetune_epochs={epochs}"]).rbfn
     frame = synthetic_frame(noise=1.0, repeats=2, step=30.0)
     frame.loc[[5, 77], "valid"] = False  # invalid pushes are left out
     surrogate, report = fit_surrogate(frame, PK_REF, rbfn_cfg)
@@ -166,16 +167,17 @@ def test_fit_surrogate_equals_the_per_candidate_fit():
         y, y_anchor = valid[list(columns)].to_numpy(float), anchors[list(columns)].to_numpy(float)
         y_all = np.vstack([y, y_anchor])
         table, best, _ = reference_search(
-            x_all, y_all, anchored_splits, low, high, grid, seed, len(x)
+            x_all, y_all, anchored_splits, low, high, grid, seed, len(x), epochs
         )
         search = report.searches[name]
         assert search.best == best and search.table.equals(table)
         predict = with_anchors(
-            rbfn_predictor(best, low, high, seed, fit=reference_fit_rbfn), x_anchor, y_anchor
+            rbfn_predictor(best, low, high, seed, epochs, reference_fit_rbfn), x_anchor, y_anchor
         )
         held_out = out_of_fold(predict, x, y, splits)
         rows = report.held_out[report.held_out.output.isin(columns)]
         assert np.array_equal(rows.predicted.to_numpy(), held_out.T.ravel())
         reference = reference_fit_rbfn(x_all, y_all, best, low, high, seed)
+        finetune(reference, x_all, y_all, best.ridge, epochs)
         for key, value in reference.state_dict().items():
             assert torch.equal(surrogate.models[name].state_dict()[key], value), (name, key)
