@@ -6,14 +6,14 @@ straddle a training and a held-out fold.
 
 from __future__ import annotations
 
-import itertools
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 from sklearn.model_selection import GroupKFold
 
+from .grid_fit import candidate_grid, closed_form_held_out
 from .rbfn import RBFNHyper, finetune, fit_rbfn
 
 Predictor = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
@@ -64,13 +64,19 @@ def scores(y: np.ndarray, predicted: np.ndarray, names: list[str]) -> pd.DataFra
 
 
 def rbfn_predictor(
-    hyper: RBFNHyper, low: np.ndarray, high: np.ndarray, seed: int, finetune_epochs: int = 0
+    hyper: RBFNHyper,
+    low: np.ndarray,
+    high: np.ndarray,
+    seed: int,
+    finetune_epochs: int = 0,
+    fit=fit_rbfn,
 ) -> Predictor:
-    """Fit-and-predict with an RBFN of fixed hyper-parameters."""
+    """Fit-and-predict with an RBFN of fixed hyper-parameters (``fit``: a closed-form fit
+    with :func:`~pushpath.surrogate.rbfn.fit_rbfn`'s signature)."""
     import torch
 
     def predict(x_train, y_train, x_test):
-        model = fit_rbfn(x_train, y_train, hyper, low, high, seed)
+        model = fit(x_train, y_train, hyper, low, high, seed)
         finetune(model, x_train, y_train, hyper.ridge, finetune_epochs)
         with torch.no_grad():
             return model(torch.as_tensor(x_test, dtype=torch.float64)).numpy()
@@ -85,11 +91,13 @@ class Search:
     best: RBFNHyper
     table: pd.DataFrame
     """One row per candidate: n_centres, beta, ridge, cv_rmse (mean over outputs)."""
+    held_out: np.ndarray
+    """The best candidate's held-out predictions ``(n_scored, K)`` of the scored rows."""
 
 
-def search_rbfn(
+def search_rbfns(
     x: np.ndarray,
-    y: np.ndarray,
+    targets: Mapping[str, np.ndarray],
     splits,
     low,
     high,
@@ -99,23 +107,68 @@ def search_rbfn(
     seed: int,
     n_scored: int | None = None,
     finetune_epochs: int = 0,
-) -> Search:
-    """Grid search of (n_centres, beta, ridge) by held-out RMSE, on the given folds.
+) -> dict[str, Search]:
+    """Grid search of (n_centres, beta, ridge) by held-out RMSE per target set, same folds.
 
-    Only the first ``n_scored`` rows (default: all) are ever held out and scored. Each
-    candidate is fitted as the final model will be (``finetune_epochs`` included).
+    Each target set ``(N, K)`` is searched on its own. Only the first ``n_scored`` rows
+    (default: all) are ever held out and scored. Each candidate is fitted as the final model
+    will be (``finetune_epochs`` included). The closed-form fit (``finetune_epochs == 0``)
+    shares centres, Gram matrices and LU factors across candidates and target sets
+    (:func:`~pushpath.surrogate.grid_fit.closed_form_held_out`), bit for bit the
+    per-candidate fits.
     """
     n_scored = len(x) if n_scored is None else n_scored
-    y = y.reshape(len(x), -1)
+    targets = {name: y.reshape(len(x), -1) for name, y in targets.items()}
+    candidates = candidate_grid(centre_counts, betas, ridges)
+    if finetune_epochs == 0:
+        held_outs = closed_form_held_out(
+            x, list(targets.values()), splits, low, high, centre_counts, betas, ridges, seed
+        )
+    else:
+        held_outs = per_candidate_held_out(
+            x, list(targets.values()), splits, low, high, candidates, seed, finetune_epochs
+        )
+    return {
+        name: best_candidate(candidates, held_out, y[:n_scored])
+        for (name, y), held_out in zip(targets.items(), held_outs, strict=True)
+    }
+
+
+def per_candidate_held_out(
+    x, targets, splits, low, high, candidates, seed: int, finetune_epochs: int = 0
+) -> list[list[np.ndarray]]:
+    """Per target set, per candidate: :func:`out_of_fold` of a separate fit of each.
+
+    The shape of :func:`~pushpath.surrogate.grid_fit.closed_form_held_out`'s answer; no
+    work is shared (fine-tuning moves the centres, so none can be).
+    """
+    return [
+        [
+            out_of_fold(rbfn_predictor(hyper, low, high, seed, finetune_epochs), x, y, splits)
+            for hyper in candidates
+        ]
+        for y in targets
+    ]
+
+
+def search_rbfn(x: np.ndarray, y: np.ndarray, *args, **kwargs) -> Search:
+    """:func:`search_rbfns` of one target set ``y`` ``(N, K)``."""
+    return search_rbfns(x, {"y": y}, *args, **kwargs)["y"]
+
+
+def best_candidate(candidates: list[RBFNHyper], held_outs: list[np.ndarray], y) -> Search:
+    """The candidate of least held-out RMSE (mean over outputs) on the scored rows ``y``.
+
+    ``held_outs``: one ``(N, K)`` prediction per candidate, of which the first ``len(y)``
+    rows are scored.
+    """
     rows = []
-    for n_centres, beta, ridge in itertools.product(centre_counts, betas, ridges):
-        hyper = RBFNHyper(int(n_centres), float(beta), float(ridge))
-        predict = rbfn_predictor(hyper, low, high, seed, finetune_epochs)
-        predicted = out_of_fold(predict, x, y, splits)[:n_scored]
-        rmse = np.sqrt(((predicted - y[:n_scored]) ** 2).mean(0)).mean()
+    for hyper, held_out in zip(candidates, held_outs, strict=True):
+        predicted = held_out[: len(y)]
+        rmse = np.sqrt(((predicted - y) ** 2).mean(0)).mean()
         rows.append(
             dict(n_centres=hyper.n_centres, beta=hyper.beta, ridge=hyper.ridge, cv_rmse=float(rmse))
         )
     table = pd.DataFrame(rows)
-    best = table.loc[table.cv_rmse.idxmin()]
-    return Search(RBFNHyper(int(best.n_centres), float(best.beta), float(best.ridge)), table)
+    best = int(table.cv_rmse.idxmin())
+    return Search(candidates[best], table, held_outs[best][: len(y)])
