@@ -28,9 +28,10 @@ def grid_frame() -> pd.DataFrame:
             "force_pusher_n",
             "force_s1_n",
             "force_s2_n",
+            "mount_force_s1_x_n",
             "mount_force_s2_x_n",
+            "mount_force_s1_y_n",
             "mount_force_s2_y_n",
-            "mount_force_s2_z_n",
             "displacement_x_mm",
         ]
     ):
@@ -51,6 +52,7 @@ def test_rotation_range_and_best_straight_push_use_valid_pushes_only():
     row = rotation_row(grid_frame(), [0.0, 0.0, -1.0])
     assert row["yaw_min_deg"] == -6.0 and row["yaw_max_deg"] == 3.0
     assert row["rotation_max_deg"] == 6.0
+    assert row["straight_r_stepV_deg"] == 2.0  # the 10 mm push at theta = alpha = 0
     # the invalid -9 deg push is not the best; only the longest length counts
     assert row["best_straight_r_stepV_deg"] == 6.0
     assert (row["best_straight_theta_deg"], row["best_straight_alpha_deg"]) == (45.0, 0.0)
@@ -61,7 +63,7 @@ def test_straight_ahead_row_is_the_longest_zero_direction_push():
     row = straight_ahead_row(grid_frame())
     assert row["straight_yaw_deg"] == -2.0
     assert row["straight_force_pusher_n"] == 1.0
-    assert row["straight_displacement_x_mm"] == 7.0
+    assert row["straight_displacement_x_mm"] == 8.0
     assert row["straight_valid"] is True
 
 

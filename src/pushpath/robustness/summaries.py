@@ -17,8 +17,9 @@ from ..scene.travel import travel_summary
 
 FORCES = ("force_pusher_n", "force_s1_n", "force_s2_n")
 """Normal contact forces at the pusher and the two supports (N)."""
-S2_MOUNT = ("mount_force_s2_x_n", "mount_force_s2_y_n", "mount_force_s2_z_n")
-"""The spring support's mount force in the palm frame (N): x is along the push, y its normal."""
+MOUNTS = ("mount_force_s1_x_n", "mount_force_s2_x_n", "mount_force_s1_y_n", "mount_force_s2_y_n")
+"""The supports' mount forces in the palm frame (N): x along the straight push (the
+tangential load on the fingers that pinch the object across y), y their normal."""
 
 
 def travel_row(frame: pd.DataFrame) -> dict:
@@ -36,11 +37,17 @@ def validity_row(frame: pd.DataFrame) -> dict:
 
 
 def rotation_row(frame: pd.DataFrame, desired_rotation: Sequence[float]) -> dict:
-    """Over the valid pushes: yaw's range and the largest |V_r| (deg); the grid's best straight
-    push for ``V_r'`` (:func:`~pushpath.metrics.transfer.best_straight_push`)."""
+    """The straight-ahead push's r_stepV at the longest ``P_l``; over the valid pushes, yaw's
+    range and the largest |V_r| (deg); the grid's best straight push for ``V_r'``
+    (:func:`~pushpath.metrics.transfer.best_straight_push`)."""
     valid = frame[frame.valid.astype(bool)]
     best = best_straight_push(frame, desired_rotation)
+    unit = np.asarray(desired_rotation, float) / np.linalg.norm(desired_rotation)
+    longest = frame[frame.length_mm == frame.length_mm.max()]
+    ahead = longest[(longest.theta_deg == 0.0) & (longest.alpha_deg == 0.0)]
+    straight = float((ahead[list(VISUAL)].to_numpy() @ unit).mean()) if len(ahead) else np.nan
     return {
+        "straight_r_stepV_deg": straight,
         "yaw_min_deg": float(valid.yaw_deg.min()),
         "yaw_max_deg": float(valid.yaw_deg.max()),
         "rotation_max_deg": float(np.linalg.norm(valid[list(VISUAL)].to_numpy(), axis=1).max()),
@@ -52,13 +59,13 @@ def rotation_row(frame: pd.DataFrame, desired_rotation: Sequence[float]) -> dict
 
 def straight_ahead_row(frame: pd.DataFrame) -> dict:
     """The straight-ahead push (theta = alpha = 0) at the longest ``P_l``: yaw (deg), the
-    normal forces at pusher and supports and the spring support's mount force (N), the
+    normal forces at pusher and supports and the supports' mount forces (N), the
     object's displacement along the push (mm), mean over repeats."""
     longest = frame[frame.length_mm == frame.length_mm.max()]
     ahead = longest[(longest.theta_deg == 0.0) & (longest.alpha_deg == 0.0)]
     if ahead.empty:
         return {}
-    columns = ["yaw_deg", *FORCES, *S2_MOUNT, "displacement_x_mm"]
+    columns = ["yaw_deg", *FORCES, *MOUNTS, "displacement_x_mm"]
     return {f"straight_{c}": float(ahead[c].mean()) for c in columns} | {
         "straight_valid": bool(ahead.valid.astype(bool).all())
     }

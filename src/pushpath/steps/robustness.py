@@ -504,9 +504,61 @@ def _verdict_text(compliance: pd.DataFrame) -> list[str]:
     return lines
 
 
+def hybrid_lines(hybrid: pd.DataFrame, rule: str = "hybrid") -> list[str]:
+    """The hybrid rule against the other support model at each stiffness, in the task's
+    direction (r_stepV, deg), with the supports' forces (N)."""
+    supports = list(dict.fromkeys(hybrid.support))
+    others = [s for s in supports if s != rule]
+    if rule not in supports or not others:
+        return []
+    other = others[0]
+    wide = hybrid.set_index(["pusher_stiffness_n_per_m", "support"])
+    lines = [
+        f"\n**The hybrid model** against {other}: the straight-ahead push at P_max and the "
+        "grid's best straight push, as r_stepV (the rotation along V_r', deg); forces in N."
+    ]
+    straight, best, pairs = [], [], []
+    for k in sorted(set(hybrid.pusher_stiffness_n_per_m)):
+        f, h = wide.loc[(k, other)], wide.loc[(k, rule)]
+        lines.append(
+            f"- {k:g} N/m: straight ahead {f.straight_r_stepV_deg:.2f} vs "
+            f"{h.straight_r_stepV_deg:.2f} (yaw {f.straight_yaw_deg:.2f} vs "
+            f"{h.straight_yaw_deg:.2f}); best straight push {f.best_straight_r_stepV_deg:.2f} vs "
+            f"{h.best_straight_r_stepV_deg:.2f}. Thumb (s1) normal force "
+            f"{f.straight_force_s1_n:.2f} vs {h.straight_force_s1_n:.2f}; tangential mount "
+            f"force s1 {f.straight_mount_force_s1_x_n:.2f} vs {h.straight_mount_force_s1_x_n:.2f}, "
+            f"s2 {f.straight_mount_force_s2_x_n:.2f} vs {h.straight_mount_force_s2_x_n:.2f}."
+        )
+        for row in (f, h):
+            imbalance = row.straight_mount_force_s1_x_n - row.straight_mount_force_s2_x_n
+            pairs.append((imbalance, row.straight_yaw_deg))
+        if h.straight_r_stepV_deg > f.straight_r_stepV_deg:
+            straight.append(f"{k:g}")
+        if h.best_straight_r_stepV_deg > f.best_straight_r_stepV_deg:
+            best.append(f"{k:g}")
+    same_sign = sum(np.sign(imbalance) == np.sign(yaw) for imbalance, yaw in pairs)
+    lines.append(
+        "- Mechanism: the straight push's yaw has the sign of the supports' tangential "
+        f"imbalance (s1 minus s2 mount force along the push) in {same_sign} of {len(pairs)} "
+        "cases above (imbalance, yaw: "
+        + "; ".join(f"{i:+.2f} N, {y:+.2f} deg" for i, y in pairs)
+        + (
+            "): yaw follows the tangential balance of the two pinching fingers."
+            if same_sign == len(pairs)
+            else "): the imbalance does not explain every case."
+        )
+    )
+    lines.append(
+        f"- P2 = -S_O2 enhances the rotation the task asks for, straight ahead at: "
+        f"{', '.join(straight) + ' N/m' if straight else 'no stiffness'}; at the best straight "
+        f"push at: {', '.join(best) + ' N/m' if best else 'no stiffness'}."
+    )
+    return lines
+
+
 def answers(result: RobustnessResult) -> str:
     """A short written answer per question, every number read from the result's tables."""
-    c, h, sims = result.compliance, result.hybrid, result.simulators
+    c, sims = result.compliance, result.simulators
     lines = ["**Pusher compliance.**"]
     for row in c.itertuples(index=False):
         invalid = {
@@ -528,32 +580,7 @@ def answers(result: RobustnessResult) -> str:
         )
     lines.append("- The claims' verdicts (task outcome, Holm within each stiffness):")
     lines += _verdict_text(c)
-    lines.append("\n**The hybrid model** (straight-ahead push at P_max; forces in N).")
-    wide = h.set_index(["pusher_stiffness_n_per_m", "support"])
-    stiffnesses = sorted(set(h.pusher_stiffness_n_per_m))
-    supports = list(dict.fromkeys(h.support))
-    enhanced = []
-    for k in stiffnesses:
-        parts = []
-        for s in supports:
-            row = wide.loc[(k, s)]
-            parts.append(
-                f"{s} yaw {row.straight_yaw_deg:.2f} deg (s1 {row.straight_force_s1_n:.2f}, "
-                f"s2 {row.straight_force_s2_n:.2f}, s2 mount along the push "
-                f"{row.straight_mount_force_s2_x_n:.2f}; best r_stepV "
-                f"{row.best_straight_r_stepV_deg:.2f} deg)"
-            )
-        lines.append(f"- {k:g} N/m: " + "; ".join(parts) + ".")
-        if "hybrid" in supports and len(supports) > 1:
-            other = [s for s in supports if s != "hybrid"][0]
-            if abs(wide.loc[(k, "hybrid")].straight_yaw_deg) > abs(
-                wide.loc[(k, other)].straight_yaw_deg
-            ):
-                enhanced.append(f"{k:g}")
-    lines.append(
-        "- Hybrid enhances the straight push's |yaw| at: "
-        + (", ".join(enhanced) + " N/m." if enhanced else "none of the stiffnesses.")
-    )
+    lines += hybrid_lines(result.hybrid)
     m = result.transfer_matrix.set_index("learned on")
     names = list(m.columns)
     square = m.loc[names, names].astype(float)
