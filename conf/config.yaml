@@ -9,6 +9,7 @@ defaults:
   - sensors: default
   - grid: study
   - rbfn: default
+  - surrogate: rbfn  # the simulator the learners train on: rbfn | gp | thin_plate
   - reward: visual
   - lobe: main  # after reward: sets reward.desired_rotation for every condition
   - agent: reinforce

@@ -5,3 +5,4 @@ defaults:
 
 name: rbfn
 surrogate_dir: ""  # '' = results/surrogate (written by notebook 03)
+data_dir: ""  # '' = results/data (written by notebook 02): surrogate=gp|thin_plate fit on it

@@ -33,6 +33,10 @@ class RBFNTaskConfig:
     ACTION_DIM: ClassVar[int] = 2  # the next increment's direction (theta, alpha)
     name: str = param("task the learners train on", choices=TASKS)
     surrogate_dir: str = param("folder of rbfn.pt and rbfn_card.json; '' = results/surrogate")
+    data_dir: str = param(
+        "folder of the density data set a gp or thin_plate simulator is fitted on; "
+        "'' = results/data"
+    )
 
 
 @dataclass

@@ -27,6 +27,7 @@ from .scene import GROUP_SCHEMAS as SCENE_SCHEMAS
 from .scene import SceneConfig
 from .sensors import GROUP_SCHEMAS as SENSOR_SCHEMAS
 from .sensors import SensorsConfig
+from .surrogate import GROUP_SCHEMAS as SURROGATE_SCHEMAS
 
 ANGLE_LIMIT_DEG = 90.0
 
@@ -291,6 +292,7 @@ class PushPathConfig:
     sensors: SensorsConfig = MISSING
     grid: GridConfig = MISSING
     rbfn: RBFNConfig = MISSING
+    surrogate: Any = MISSING  # RBFN-, GP- or ThinPlateSurrogateConfig, chosen by the group
     reward: RewardConfig = MISSING
     agent: Any = MISSING  # ReinforceConfig | NACConfig, chosen by the agent group
     metrics: MetricsConfig = MISSING
@@ -322,6 +324,7 @@ GROUP_SCHEMAS: list[tuple[str, str, type]] = [
     *LEARNING_SCHEMAS,
     *COMPARISON_SCHEMAS,
     *ANIMATION_SCHEMAS,
+    *SURROGATE_SCHEMAS,
     ("grid", "schema", GridConfig),
     ("rbfn", "schema", RBFNConfig),
     ("reward", "schema", RewardConfig),

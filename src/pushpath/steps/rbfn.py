@@ -210,7 +210,8 @@ def run(family: ConfigFamily, out: Results) -> RBFNResult:
     surrogate, report = fit_surrogate(frame, pk_ref, cfg.rbfn, meta["content_sha256"])
     surrogate.save(out.root / "surrogate")
     out.data(cv_curves(report), "rbfn_cv_curves")
-    comparison = compare_regressors(frame, pk_ref, cfg.rbfn, report, surrogate.low, surrogate.high)
+    gp_cfg = family.variant(surrogate="gp").surrogate  # the GP simulator's settings
+    comparison = compare_regressors(frame, pk_ref, cfg.rbfn, report, gp_cfg)
     out.table(comparison, "rbfn_vs_baselines")
     out.data(report.held_out, "rbfn_parity")
     step = cfg.rbfn.surface_step_deg

@@ -1,45 +1,83 @@
-"""Standard regressors on the same folds as the RBFN: scipy's RBFInterpolator and a GP."""
+"""Standard regressors, one construction for notebook 03's comparison and the simulators.
+
+scipy's ``RBFInterpolator`` (thin-plate spline) and scikit-learn's
+``GaussianProcessRegressor``, both on inputs normalised to [-1, 1] per dimension
+(the RBFN's normalisation, over the fit's ``low``/``high``).
+"""
 
 from __future__ import annotations
 
 import warnings
 
 import numpy as np
+import pandas as pd
 from scipy.interpolate import RBFInterpolator
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.gaussian_process import GaussianProcessRegressor
 from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
 
-from .crossval import Predictor
+from .crossval import Predictor, out_of_fold, scores
 
 
-def _normaliser(low: np.ndarray, high: np.ndarray):
+def normaliser(low: np.ndarray, high: np.ndarray):
+    """``x (N, 3) -> z (N, 3)``: ``low`` maps to -1, ``high`` to 1, per dimension."""
     return lambda x: 2.0 * (x - low) / (high - low) - 1.0
 
 
+def fit_thin_plate(z: np.ndarray, y: np.ndarray, smoothing: float) -> RBFInterpolator:
+    """scipy's thin-plate ``RBFInterpolator`` of ``y (N, K)`` at normalised inputs ``z (N, 3)``."""
+    return RBFInterpolator(z, y, smoothing=smoothing, kernel="thin_plate_spline")
+
+
+def fit_gp(z: np.ndarray, y: np.ndarray, gp_cfg) -> GaussianProcessRegressor:
+    """scikit-learn's GP (``gp_cfg``: conf/surrogate/gp.yaml) fitted by likelihood to
+    ``y (N, K)`` at normalised inputs ``z (N, 3)``: constant x anisotropic RBF + white noise."""
+    kernel = ConstantKernel(gp_cfg.constant_value) * RBF(
+        length_scale=list(gp_cfg.length_scales)
+    ) + WhiteKernel(gp_cfg.noise_level)
+    model = GaussianProcessRegressor(
+        kernel=kernel,
+        normalize_y=gp_cfg.normalize_y,
+        n_restarts_optimizer=gp_cfg.restarts,
+        random_state=gp_cfg.seed,
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ConvergenceWarning)  # bounds hit: reported by score
+        return model.fit(z, y)
+
+
 def rbf_interpolator(smoothing: float, low: np.ndarray, high: np.ndarray) -> Predictor:
-    """scipy ``RBFInterpolator`` (thin-plate spline) with ``smoothing``, on normalised inputs."""
-    normalise = _normaliser(low, high)
+    """Fit-and-predict with :func:`fit_thin_plate` of ``smoothing``."""
+    normalise = normaliser(low, high)
 
     def predict(x_train, y_train, x_test):
-        model = RBFInterpolator(
-            normalise(x_train), y_train, smoothing=smoothing, kernel="thin_plate_spline"
-        )
-        return model(normalise(x_test))
+        return fit_thin_plate(normalise(x_train), y_train, smoothing)(normalise(x_test))
 
     return predict
 
 
-def gaussian_process(low: np.ndarray, high: np.ndarray, seed: int) -> Predictor:
-    """scikit-learn GP: constant x anisotropic RBF + white noise, hyper-parameters by likelihood."""
-    normalise = _normaliser(low, high)
+def gaussian_process(low: np.ndarray, high: np.ndarray, gp_cfg) -> Predictor:
+    """Fit-and-predict with :func:`fit_gp`."""
+    normalise = normaliser(low, high)
 
     def predict(x_train, y_train, x_test):
-        kernel = ConstantKernel(1.0) * RBF(length_scale=[0.5, 0.5, 0.5]) + WhiteKernel(1e-2)
-        model = GaussianProcessRegressor(kernel=kernel, normalize_y=True, random_state=seed)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", ConvergenceWarning)  # bounds hit: reported by score
-            model.fit(normalise(x_train), y_train)
-        return model.predict(normalise(x_test))
+        return fit_gp(normalise(x_train), y_train, gp_cfg).predict(normalise(x_test))
 
     return predict
+
+
+def best_smoothing(
+    smoothings, low, high, anchored, x, y, splits, columns
+) -> tuple[float, pd.DataFrame]:
+    """The smoothing with the least mean held-out RMSE on ``splits``, and its scores.
+
+    ``anchored``: wraps a predictor to train on the anchor rows too
+    (:func:`~pushpath.surrogate.model.with_anchors`); ties keep the first candidate.
+    """
+    best = None
+    for smoothing in smoothings:
+        predict = anchored(rbf_interpolator(smoothing, low, high))
+        table = scores(y, out_of_fold(predict, x, y, splits), list(columns))
+        if best is None or table.rmse.mean() < best[1].rmse.mean():
+            best = (float(smoothing), table)
+    return best

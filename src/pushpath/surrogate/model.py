@@ -142,18 +142,42 @@ class FitReport:
     """Measured and held-out predicted value per valid push and output."""
 
 
-def fit_surrogate(
-    frame: pd.DataFrame, pk_ref: np.ndarray, rbfn_cfg, data_hash: str = ""
-) -> tuple[Surrogate, FitReport]:
-    """Fit the four approximators on the valid pushes of ``frame``, hyper-parameters by CV.
+@dataclass(frozen=True)
+class TrainingSet:
+    """What every simulator is fitted on: the valid pushes and the zero-push anchors.
 
-    ``frame`` has the density-push columns (INPUTS, VISUAL, HAPTIC, ``valid``).
-    Zero-push anchor rows join every training set; scores are on measured pushes only.
+    ``x`` ``(N, 3)`` and ``x_anchor`` ``(M, 3)``: push parameters (deg, deg, mm);
+    ``low``/``high`` ``(3,)``: the trusted input range (P_l from 0).
+    """
+
+    valid: pd.DataFrame
+    anchors: pd.DataFrame
+    x: np.ndarray
+    x_anchor: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+
+    def targets(self, columns) -> tuple[np.ndarray, np.ndarray]:
+        """Measured ``(N, K)`` and anchor ``(M, K)`` values of ``columns``."""
+        return (
+            self.valid[list(columns)].to_numpy(float),
+            self.anchors[list(columns)].to_numpy(float),
+        )
+
+    def folds(self, n_folds: int, seed: int) -> list[tuple[np.ndarray, np.ndarray]]:
+        """The push-grouped folds of the measured pushes (anchors are never held out)."""
+        return folds(self.x, n_folds, seed)
+
+
+def training_set(frame: pd.DataFrame, pk_ref: np.ndarray) -> TrainingSet:
+    """The :class:`TrainingSet` of a density-push frame (INPUTS, VISUAL, HAPTIC, ``valid``).
+
+    Refuses a frame without valid pushes or with NaN/inf in them, naming the fix.
     """
     valid = frame[frame["valid"].astype(bool)].reset_index(drop=True)
     if valid.empty:
         raise ValueError(
-            "no valid pushes to fit the RBFN simulator on: rerun step 02 and check "
+            "no valid pushes to fit the simulator on: rerun step 02 and check "
             "its invalid-push reasons"
         )
     values = valid[list(INPUTS) + list(VISUAL) + list(HAPTIC)].to_numpy(dtype=float)
@@ -164,14 +188,42 @@ def fit_surrogate(
         )
     anchors = anchor_rows(valid, pk_ref)
     x = valid[list(INPUTS)].to_numpy(float)
-    x_anchor = anchors[list(INPUTS)].to_numpy(float)
     low = np.array([x[:, 0].min(), x[:, 1].min(), 0.0])
-    high = x.max(0)
-    splits = folds(x, rbfn_cfg.folds, rbfn_cfg.fit_seed)
+    return TrainingSet(valid, anchors, x, anchors[list(INPUTS)].to_numpy(float), low, x.max(0))
+
+
+def simulator_card(data: TrainingSet, pk_ref: np.ndarray, data_hash: str, **extra) -> dict:
+    """The card every simulator carries: inputs, outputs, units, pK', data, then ``extra``."""
+    return {
+        "inputs": {
+            "names": list(INPUTS),
+            "units": ["deg", "deg", "mm"],
+            "low": data.low.tolist(),
+            "high": data.high.tolist(),
+        },
+        "outputs": {name: list(columns) for name, columns in APPROXIMATORS.items()},
+        "units": {"visual": "deg (rotation vector)", "haptic": "PDC counts"},
+        "pk_ref": [float(v) for v in pk_ref],
+        **extra,
+        "n_valid_pushes": len(data.valid),
+        "data_hash": data_hash,
+    }
+
+
+def fit_surrogate(
+    frame: pd.DataFrame, pk_ref: np.ndarray, rbfn_cfg, data_hash: str = ""
+) -> tuple[Surrogate, FitReport]:
+    """Fit the four approximators on the valid pushes of ``frame``, hyper-parameters by CV.
+
+    ``frame`` has the density-push columns (INPUTS, VISUAL, HAPTIC, ``valid``).
+    Zero-push anchor rows join every training set; scores are on measured pushes only.
+    """
+    data = training_set(frame, pk_ref)
+    x, x_anchor, low, high = data.x, data.x_anchor, data.low, data.high
+    splits = data.folds(rbfn_cfg.folds, rbfn_cfg.fit_seed)
     searches, models, score_rows, held_rows = {}, {}, [], []
     for name, columns in APPROXIMATORS.items():
-        y = valid[list(columns)].to_numpy(float)
-        y_anchor = anchors[list(columns)].to_numpy(float)
+        y, y_anchor = data.targets(columns)
         search = search_rbfn_anchored(x, y, x_anchor, y_anchor, splits, low, high, rbfn_cfg)
         searches[name] = search
         predict = with_anchors(
@@ -198,21 +250,13 @@ def fit_surrogate(
             model, x_all, y_all, search.best.ridge, rbfn_cfg.finetune_epochs
         ).requires_grad_(False)
     table = pd.concat(score_rows, ignore_index=True)[["approximator", "output", "rmse", "r2"]]
-    card = {
-        "inputs": {
-            "names": list(INPUTS),
-            "units": ["deg", "deg", "mm"],
-            "low": low.tolist(),
-            "high": high.tolist(),
-        },
-        "outputs": {name: list(columns) for name, columns in APPROXIMATORS.items()},
-        "units": {"visual": "deg (rotation vector)", "haptic": "PDC counts"},
-        "pk_ref": [float(v) for v in pk_ref],
-        "hyper": {name: vars(s.best) for name, s in searches.items()},
-        "cv_scores": table.to_dict(orient="records"),
-        "n_valid_pushes": len(valid),
-        "data_hash": data_hash,
-    }
+    card = simulator_card(
+        data,
+        pk_ref,
+        data_hash,
+        hyper={name: vars(s.best) for name, s in searches.items()},
+        cv_scores=table.to_dict(orient="records"),
+    )
     surrogate = Surrogate(models, low, high, np.asarray(pk_ref, float), card)
     return surrogate, FitReport(searches, table, pd.concat(held_rows, ignore_index=True))
 

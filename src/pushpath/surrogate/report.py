@@ -6,9 +6,9 @@ import numpy as np
 import pandas as pd
 import torch
 
-from .baselines import gaussian_process, rbf_interpolator
-from .crossval import folds, out_of_fold, scores
-from .model import APPROXIMATORS, INPUTS, FitReport, Surrogate, anchor_rows, with_anchors
+from .baselines import best_smoothing, gaussian_process
+from .crossval import out_of_fold, scores
+from .model import APPROXIMATORS, FitReport, Surrogate, training_set, with_anchors
 from .simulator import RBFNPushTask
 
 
@@ -17,32 +17,30 @@ def compare_regressors(
     pk_ref: np.ndarray,
     rbfn_cfg,
     report: FitReport,
-    low: np.ndarray,
-    high: np.ndarray,
+    gp_cfg,
 ) -> pd.DataFrame:
     """Held-out RMSE and R^2 per output for the RBFN and two standard regressors, same folds.
 
     The baselines train on the same anchored folds as the RBFN; scipy's RBFInterpolator
     gets the best of ``rbfn_cfg.interpolator_smoothings`` (chosen on those folds, which
-    favours it). Columns: ``output, method, rmse, r2, rbfn_vs_best`` (RBFN RMSE / best other).
+    favours it); the GP is ``gp_cfg``'s (conf/surrogate/gp.yaml). Columns: ``output,
+    method, rmse, r2, rbfn_vs_best`` (RBFN RMSE / best other).
     """
-    valid = frame[frame["valid"].astype(bool)].reset_index(drop=True)
-    anchors = anchor_rows(valid, pk_ref)
-    x = valid[list(INPUTS)].to_numpy(float)
-    x_anchor = anchors[list(INPUTS)].to_numpy(float)
-    splits = folds(x, rbfn_cfg.folds, rbfn_cfg.fit_seed)
+    data = training_set(frame, pk_ref)
+    x, low, high = data.x, data.low, data.high
+    splits = data.folds(rbfn_cfg.folds, rbfn_cfg.fit_seed)
     rows = [report.scores.assign(method="rbfn")]
     for columns in APPROXIMATORS.values():
-        y = valid[list(columns)].to_numpy(float)
-        y_anchor = anchors[list(columns)].to_numpy(float)
-        best = None
-        for smoothing in rbfn_cfg.interpolator_smoothings:
-            predict = with_anchors(rbf_interpolator(smoothing, low, high), x_anchor, y_anchor)
-            table = scores(y, out_of_fold(predict, x, y, splits), list(columns))
-            if best is None or table.rmse.mean() < best.rmse.mean():
-                best = table.assign(method=f"scipy RBFInterpolator (smoothing {smoothing:g})")
-        rows.append(best)
-        predict = with_anchors(gaussian_process(low, high, rbfn_cfg.fit_seed), x_anchor, y_anchor)
+        y, y_anchor = data.targets(columns)
+
+        def anchored(predict, y_anchor=y_anchor):
+            return with_anchors(predict, data.x_anchor, y_anchor)
+
+        smoothing, best = best_smoothing(
+            rbfn_cfg.interpolator_smoothings, low, high, anchored, x, y, splits, columns
+        )
+        rows.append(best.assign(method=f"scipy RBFInterpolator (smoothing {smoothing:g})"))
+        predict = anchored(gaussian_process(low, high, gp_cfg))
         rows.append(
             scores(y, out_of_fold(predict, x, y, splits), list(columns)).assign(
                 method="scikit-learn GP"

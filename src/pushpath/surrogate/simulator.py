@@ -114,7 +114,13 @@ class FusedApproximators:
 
 
 class RBFNPushTask:
-    """The study's learning problem on the RBFN simulator (see the module docstring)."""
+    """The study's learning problem on a simulator (see the module docstring).
+
+    ``surrogate``: the study's RBFN (:class:`Surrogate`, evaluated by
+    :class:`FusedApproximators`) or any object with ``low``, ``high``, ``pk_ref``,
+    ``visual(x)``, ``haptic(x)`` and a fused ``outcomes(states) -> (B, 6)`` (a
+    :class:`~pushpath.surrogate.backends.RegressorSimulator`).
+    """
 
     state_dim = 3
     action_dim = 2
@@ -129,7 +135,11 @@ class RBFNPushTask:
     ) -> None:
         dtype = torch.float64
         self.surrogate = surrogate
-        self.approximators = FusedApproximators(surrogate)
+        self.approximators = (
+            FusedApproximators(surrogate)
+            if isinstance(surrogate, Surrogate)
+            else surrogate.outcomes
+        )
         self.horizon = int(horizon)
         desired = torch.as_tensor(desired_rotation, dtype=dtype)
         self.desired = desired / desired.norm()
