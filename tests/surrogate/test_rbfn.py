@@ -102,7 +102,10 @@ def test_baselines_score_on_the_same_folds(frame):
     y = frame[["yaw_deg"]].to_numpy()
     low, high = np.array([-60.0, -60.0, 0.0]), np.array([60.0, 60.0, 10.0])
     splits = folds(x, 3, seed=0)
-    for predictor in (rbf_interpolator(1e-3, low, high), gaussian_process(low, high, load_config(["surrogate=gp"]).surrogate)):
+    for predictor in (
+        rbf_interpolator(1e-3, low, high),
+        gaussian_process(low, high, load_config(["surrogate=gp"]).surrogate),
+    ):
         table = scores(y, out_of_fold(predictor, x, y, splits), ["yaw_deg"])
         assert table.r2.iloc[0] > 0.99
 

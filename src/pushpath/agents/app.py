@@ -32,7 +32,7 @@ import pandas as pd
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from ..config import CONF_DIR, REPO_ROOT, ConfigError, PushPathConfig, config_hash, to_validated
+from ..config import CONF_DIR, ConfigError, PushPathConfig, config_hash, to_validated
 from ..config.store import register
 from ..files import write_csv_atomic, write_json_atomic, write_text_atomic
 from ..surrogate.model import SurrogateFileError
@@ -57,10 +57,9 @@ def make_task(cfg: PushPathConfig) -> BatchedTask:
             horizon=cfg.agent.horizon, initial_std=cfg.task.initial_std
         )
     if cfg.task.name == "rbfn":
-        from ..surrogate import RBFNPushTask, Surrogate
+        from ..surrogate import RBFNPushTask, configured_simulator
 
-        folder = Path(cfg.task.surrogate_dir or REPO_ROOT / "results" / "surrogate")
-        return RBFNPushTask.from_config(Surrogate.load(folder), cfg)
+        return RBFNPushTask.from_config(configured_simulator(cfg), cfg)
     raise ConfigError(f"task.name={cfg.task.name!r}: known tasks are 'rbfn' and 'lqr'")
 
 
@@ -136,10 +135,18 @@ def _job_overrides() -> list[str]:
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
+    from ..density.dataset import DatasetError  # only a gp/thin_plate simulator reads it
+
     try:
         path = run(cfg)
-    except (ConfigError, FileNotFoundError, SurrogateFileError, DivergenceError) as error:
-        # a damaged simulator, a missing one, a diverging learner: one line, no traceback,
+    except (
+        ConfigError,
+        FileNotFoundError,
+        SurrogateFileError,
+        DatasetError,
+        DivergenceError,
+    ) as error:
+        # a damaged or missing simulator or data set, a diverging learner: one line, no traceback,
         # and no run folder left behind with nothing in it
         if HydraConfig.initialized():
             folder = Path(HydraConfig.get().runtime.output_dir)

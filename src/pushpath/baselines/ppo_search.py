@@ -52,8 +52,7 @@ from ..config.store import register
 from ..files import write_csv_atomic, write_json_atomic
 from ..metrics import learned
 from ..metrics.optimum import visual_outcome_optimum
-from ..surrogate import RBFNPushTask, Surrogate
-from ..surrogate.env import surrogate_folder
+from ..surrogate import RBFNPushTask, configured_simulator
 from .ppo import run_ppo_learners
 
 CONDITIONS = ("visual", "visual_haptic")
@@ -84,7 +83,7 @@ def score_configuration(cfg: PushPathConfig, overrides: list[str], n_jobs: int =
     """
     family = ConfigFamily(overrides)
     rewards = {name: family.variant(reward=name).reward for name in CONDITIONS}
-    task = RBFNPushTask.from_config(Surrogate.load(surrogate_folder(cfg)), cfg)
+    task = RBFNPushTask.from_config(configured_simulator(cfg), cfg)
     optimum = visual_outcome_optimum(task, cfg.metrics).visual_outcome
     start = time.perf_counter()
     run = run_ppo_learners(

@@ -25,9 +25,9 @@ from omegaconf import DictConfig
 
 from ..config import CONF_DIR, ConfigError, ConfigFamily, config_hash
 from ..config.store import register
+from ..density import DatasetError
 from ..files import write_bytes_atomic, write_csv_atomic, write_json_atomic
-from ..surrogate import Surrogate
-from ..surrogate.env import surrogate_folder
+from ..surrogate import configured_simulator
 from ..surrogate.model import SurrogateFileError
 from . import SWEEP_CONFIG
 from .cell import arm_of, run_cell
@@ -45,7 +45,7 @@ def run_job(overrides: list[str], folder: Path) -> Path:
     arm_of(family.cfg)  # a cell of the sweep trains one of its arms: refuse others now
     (folder / CELL_NAME).unlink(missing_ok=True)  # a rerun in the same folder is not done yet
     start = time.perf_counter()
-    cell = run_cell(family, Surrogate.load(surrogate_folder(family.cfg)))
+    cell = run_cell(family, configured_simulator(family.cfg))
     seconds = time.perf_counter() - start
     folder.mkdir(parents=True, exist_ok=True)
     write_csv_atomic(folder / LEARNED_NAME, cell.learned)
@@ -75,7 +75,7 @@ def main(cfg: DictConfig) -> None:
     folder = Path(HydraConfig.get().runtime.output_dir)
     try:
         path = run_job(overrides, folder)
-    except (ConfigError, FileNotFoundError, SurrogateFileError) as error:
+    except (ConfigError, FileNotFoundError, SurrogateFileError, DatasetError) as error:
         raise SystemExit(f"pushpath sweep: {error}") from None
     print(f"pushpath sweep: wrote {path}")
 

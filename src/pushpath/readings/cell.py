@@ -34,7 +34,7 @@ from ..metrics.learned import (
     task_outcome_learned,
 )
 from ..metrics.optimum import Optimum, cem_optimum, single_thread, visual_outcome_optimum
-from ..surrogate import RBFNPushTask, Surrogate
+from ..surrogate import RBFNPushTask, Simulator
 from ..tasks import return_weights
 from . import ARMS, CRITERIA
 
@@ -106,7 +106,7 @@ def task_optima(
 
 def run_cell(
     family: ConfigFamily,
-    surrogate: Surrogate,
+    surrogate: Simulator,
     optima: tuple[Optimum, dict[str, Optimum]] | None = None,
 ) -> Cell:
     """Train the family's agent under both conditions and measure both criteria.
@@ -117,7 +117,7 @@ def run_cell(
         return _run_cell(family, surrogate, optima)
 
 
-def _run_cell(family: ConfigFamily, surrogate: Surrogate, optima) -> Cell:
+def _run_cell(family: ConfigFamily, surrogate: Simulator, optima) -> Cell:
     cfg, metrics = family.cfg, family.cfg.metrics
     arm = arm_name(cfg)
     rewards = [family.variant(reward=name).reward for name in CONDITIONS]

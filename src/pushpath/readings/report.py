@@ -19,11 +19,10 @@ import pandas as pd
 import seaborn as sns
 from matplotlib import colors
 
-from ..config import ConfigFamily
+from ..config import ConfigFamily, config_hash
 from ..metrics.stats import CLAIMS, Claim, claim_family
 from ..results import Results
-from ..surrogate import Surrogate
-from ..surrogate.env import surrogate_folder
+from ..surrogate import configured_simulator, data_folder, surrogate_folder
 from . import ARMS, PRIMARY, sweep_grid
 from .app import CELL_NAME, LEARNED_NAME
 from .cell import run_cell
@@ -97,9 +96,13 @@ def run_in_process(grid: dict[str, Sequence], base: Sequence[str] = ()) -> pd.Da
     frames, surrogates = [], {}
     for cell in cells_of(grid):
         family = ConfigFamily([*base, *cell])
-        folder = surrogate_folder(family.cfg)
-        surrogate = surrogates.setdefault(folder, Surrogate.load(folder))
-        frames.append(run_cell(family, surrogate).learned)
+        cfg = family.cfg
+        # what the simulator is made from: the folders, its group, the rbfn group's folds
+        key = (surrogate_folder(cfg), data_folder(cfg), config_hash(cfg.surrogate))
+        key += (config_hash(cfg.rbfn),) if cfg.surrogate.kind != "rbfn" else ()
+        if key not in surrogates:
+            surrogates[key] = configured_simulator(cfg)
+        frames.append(run_cell(family, surrogates[key]).learned)
     return pd.concat(frames, ignore_index=True)
 
 

@@ -60,7 +60,7 @@ from ..results import Results
 from ..scene import PushScene
 from ..scene.animation import record_path, side_by_side, write_gif
 from ..study import EPISODES_BEFORE_LEARNED_RANGE
-from ..surrogate import RBFNPushTask, Surrogate
+from ..surrogate import RBFNPushTask, Simulator, load_simulator
 
 AGENTS = ("reinforce", "nac")
 """The study's agents, in the order the tables and figures show them."""
@@ -140,7 +140,7 @@ class Trained:
 
 
 def train_all(
-    family: ConfigFamily, surrogate: Surrogate, agents: Sequence[str] = AGENTS, n_jobs: int = 0
+    family: ConfigFamily, surrogate: Simulator, agents: Sequence[str] = AGENTS, n_jobs: int = 0
 ) -> Trained:
     """Train the agents (one cell each, sharing the optima) and the two baselines."""
     families = agent_families(family, agents)
@@ -364,7 +364,7 @@ def run(
 ) -> ComparisonStep:
     """The whole comparison (module docstring); writes every file of notebook 06."""
     cfg, metrics = family.cfg, family.cfg.metrics
-    surrogate = Surrogate.load(out.input("surrogate"))
+    surrogate = load_simulator(cfg, out.input("surrogate"), out.input("data"))
     frame, _ = load_dataset(out.input("data"), cfg)
     trained = train_all(family, surrogate, agents, n_jobs)
     optima = optimum_table(trained.return_optima)

@@ -38,7 +38,7 @@ from ..agents.registry import agent_spec
 from ..config import ConfigError, ConfigFamily
 from ..metrics.optimum import single_thread
 from ..results import Results
-from ..surrogate import RBFNPushTask, Surrogate
+from ..surrogate import RBFNPushTask, load_simulator
 from ..surrogate.report import reward_landscape
 
 CONDITIONS = ("visual", "visual_haptic")
@@ -194,7 +194,11 @@ def _run(family: ConfigFamily, out: Results, agent: str) -> LearningStep:
             f"(got task={cfg.task.name})"
         )
     rewards = [family.variant(agent=agent, reward=name).reward for name in CONDITIONS]
-    surrogate = Surrogate.load(cfg.task.surrogate_dir or out.input("surrogate"))
+    surrogate = load_simulator(
+        cfg,
+        cfg.task.surrogate_dir or out.input("surrogate"),
+        cfg.task.data_dir or out.input("data"),
+    )
     task = RBFNPushTask.from_config(surrogate, cfg)
     learners = Learners.grid([cfg.seed + i for i in range(cfg.n_seeds)], rewards)
     window = curve_window(cfg.agent)

@@ -1,9 +1,19 @@
-"""The learned simulator: RBFN approximators of the push outcome, as batched task and env.
+"""The learned simulator: approximators of the push outcome (the study's RBFN, or a GP or
+thin-plate spline chosen by the ``surrogate`` config group), as batched task and env.
 
 Its Gymnasium env ``pushpath/SurrogatePush-v0`` is registered by ``import pushpath``.
 """
 
-from .env import ENV_ID, SurrogatePushEnv, surrogate_folder
+from .backends import RegressorSimulator
+from .choice import (
+    Simulator,
+    configured_simulator,
+    data_folder,
+    fit_simulator,
+    load_simulator,
+    surrogate_folder,
+)
+from .env import ENV_ID, SurrogatePushEnv
 from .model import APPROXIMATORS, HAPTIC, INPUTS, VISUAL, Surrogate, fit_surrogate
 from .rbfn import RBFN, RBFNHyper, fit_rbfn
 from .simulator import RBFNPushTask, push_params, unit_directions
@@ -17,9 +27,15 @@ __all__ = [
     "VISUAL",
     "RBFNHyper",
     "RBFNPushTask",
+    "RegressorSimulator",
+    "Simulator",
     "Surrogate",
     "SurrogatePushEnv",
     "unit_directions",
+    "configured_simulator",
+    "data_folder",
+    "fit_simulator",
+    "load_simulator",
     "fit_rbfn",
     "fit_surrogate",
     "push_params",

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..config import REPO_ROOT
 from .backends import RegressorSimulator, fit_regressor_simulator
 from .model import Surrogate, fit_surrogate
 
@@ -25,6 +26,22 @@ def fit_simulator(cfg, frame: pd.DataFrame, pk_ref: np.ndarray, data_hash: str =
     if kind == "rbfn":
         return fit_surrogate(frame, pk_ref, cfg.rbfn, data_hash)[0]
     return fit_regressor_simulator(kind, frame, pk_ref, cfg.surrogate, cfg.rbfn, data_hash)
+
+
+def surrogate_folder(cfg) -> Path:
+    """A config's saved-RBFN folder: ``cfg.task.surrogate_dir`` ('' = results/surrogate)."""
+    return Path(cfg.task.surrogate_dir or REPO_ROOT / "results" / "surrogate")
+
+
+def data_folder(cfg) -> Path:
+    """A config's density data folder: ``cfg.task.data_dir`` ('' = results/data)."""
+    return Path(cfg.task.data_dir or REPO_ROOT / "results" / "data")
+
+
+def configured_simulator(cfg) -> Simulator:
+    """:func:`load_simulator` from the config's own folders (:func:`surrogate_folder`,
+    :func:`data_folder`)."""
+    return load_simulator(cfg, surrogate_folder(cfg), data_folder(cfg))
 
 
 def load_simulator(cfg, surrogate_dir: Path, data_dir: Path) -> Simulator:

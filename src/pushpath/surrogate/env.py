@@ -31,31 +31,25 @@ adds ``gamma V(x_H)`` when ``TimeLimit.truncated`` is set) would optimise anothe
 objective than the return.
 
 Made with no arguments (``gym.make("pushpath/SurrogatePush-v0")``), the env is the
-default config's task (the ``visual`` reward condition) on the surrogate in
-``cfg.task.surrogate_dir`` (default: the committed ``results/surrogate/``; missing, a
-FileNotFoundError names ``pushpath reproduce --only 03``).
+default config's task (the ``visual`` reward condition) on the configured simulator
+(group ``surrogate``; the study's RBFN in ``cfg.task.surrogate_dir``, default the
+committed ``results/surrogate/``; missing, a FileNotFoundError names ``pushpath
+reproduce --only 03``).
 """
 
 from __future__ import annotations
-
-from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 import torch
 
-from ..config import REPO_ROOT, load_config
+from ..config import load_config
 from ..registration import SURROGATE_ENV_ID
 from ..tasks import StudyReturn
-from .model import Surrogate
+from .choice import Simulator, configured_simulator
 from .simulator import RBFNPushTask
 
 ENV_ID = SURROGATE_ENV_ID  # the id gym.make knows this env by (registered by import pushpath)
-
-
-def surrogate_folder(cfg) -> Path:
-    """A config's surrogate folder: ``cfg.task.surrogate_dir`` ('' = results/surrogate)."""
-    return Path(cfg.task.surrogate_dir or REPO_ROOT / "results" / "surrogate")
 
 
 class SurrogatePushEnv(gym.Env):
@@ -72,12 +66,12 @@ class SurrogatePushEnv(gym.Env):
         config=None,
     ) -> None:
         """``task`` and ``study_return`` left out come from ``config`` (default: composed
-        from ``overrides``): :meth:`from_config` on :func:`surrogate_folder`'s surrogate."""
+        from ``overrides``): :meth:`from_config` on :func:`configured_simulator`."""
         if task is None or study_return is None:
             if config is None:
                 config = load_config(list(overrides or []))
             if task is None:
-                task = RBFNPushTask.from_config(Surrogate.load(surrogate_folder(config)), config)
+                task = RBFNPushTask.from_config(configured_simulator(config), config)
             study_return = study_return or StudyReturn.from_config(config)
         self.task = task
         self.study_return = study_return
@@ -89,7 +83,7 @@ class SurrogatePushEnv(gym.Env):
         self._t = 0
 
     @classmethod
-    def from_config(cls, surrogate: Surrogate, cfg) -> SurrogatePushEnv:
+    def from_config(cls, surrogate: Simulator, cfg) -> SurrogatePushEnv:
         """The env of a composed config (reward condition, agent's gamma and H)."""
         return cls(RBFNPushTask.from_config(surrogate, cfg), StudyReturn.from_config(cfg))
 
