@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 import types
 
 import pandas as pd
@@ -12,6 +13,22 @@ from pushpath.config import ConfigError, ConfigFamily, load_config
 from pushpath.steps import learning
 
 from .conftest import SMOKE
+
+
+def test_run_trains_on_the_configured_simulator_fitted_on_the_data(results):
+    """surrogate=thin_plate: refitted from inputs/data (no saved RBFN needed), then trained."""
+    from pushpath.density import DatasetError, save_dataset
+    from pushpath.surrogate.synthetic import as_dataset, synthetic_frame
+
+    shutil.rmtree(results.input("surrogate"))
+    overrides = [*SMOKE, "surrogate=thin_plate"]
+    with pytest.raises(DatasetError, match="is missing"):
+        learning.run(ConfigFamily(overrides), results, "reinforce")
+    save_dataset(as_dataset(synthetic_frame()), results.input("data"), load_config(overrides))
+    step = learning.run(ConfigFamily(overrides), results, "reinforce")
+    assert step.metrics["n_learners"] == 4 and step.metrics["n_diverged"] == 0
+    with pytest.raises(DatasetError, match="stale data"):
+        learning.run(ConfigFamily([*overrides, "scene/object=bottle"]), results, "reinforce")
 
 
 def test_curve_window_is_the_configured_one_capped_at_a_tenth_of_the_budget():

@@ -14,7 +14,6 @@ from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
 
 from pushpath.config import ConfigError, load_config
 from pushpath.density import DatasetError, save_dataset
-from pushpath.density.dataset import REQUIRED_COLUMNS
 from pushpath.study import HAPTIC
 from pushpath.surrogate import (
     RBFNPushTask,
@@ -27,7 +26,7 @@ from pushpath.surrogate import (
 from pushpath.surrogate.baselines import normaliser
 from pushpath.surrogate.model import APPROXIMATORS, INPUTS, anchor_rows
 from pushpath.surrogate.simulator import FusedApproximators
-from pushpath.surrogate.synthetic import PK_REF
+from pushpath.surrogate.synthetic import PK_REF, as_dataset
 
 KINDS = ("gp", "thin_plate")
 
@@ -155,17 +154,8 @@ def test_a_bad_kind_names_the_choices():
 
 @pytest.fixture
 def saved_data(tmp_path, coarse):
-    """The coarse frame as a data set of the smoke config (placeholder sensor columns)."""
-    frame = coarse.assign(
-        push_index=range(len(coarse)),
-        visual_source="synthetic",
-        reason="",
-        **{f"{name}_initial": value for name, value in zip(HAPTIC, PK_REF, strict=True)},
-    )
-    for column in REQUIRED_COLUMNS:
-        if column not in frame:
-            frame[column] = 0.0
-    save_dataset(frame, tmp_path, config("gp"))
+    """The coarse frame as a data set of the smoke config."""
+    save_dataset(as_dataset(coarse), tmp_path, config("gp"))
     return tmp_path
 
 

@@ -55,3 +55,19 @@ def synthetic_frame(
             )
         )
     return pd.DataFrame(rows)
+
+
+def as_dataset(frame: pd.DataFrame, pk_ref: np.ndarray = PK_REF) -> pd.DataFrame:
+    """``frame`` with every column the validating loader requires: pK' as measured
+    (``pk*_initial``) and placeholders (0, ``'synthetic'``, ``''``) for the sensor columns
+    no simulator reads; for :func:`~pushpath.density.save_dataset`."""
+    from ..density.dataset import REQUIRED_COLUMNS
+    from ..study import HAPTIC
+
+    frame = frame.assign(
+        push_index=range(len(frame)),
+        visual_source="synthetic",
+        reason="",
+        **{f"{name}_initial": float(v) for name, v in zip(HAPTIC, pk_ref, strict=True)},
+    )
+    return frame.assign(**{c: 0.0 for c in REQUIRED_COLUMNS if c not in frame})
