@@ -23,6 +23,7 @@ from pushpath.surrogate import (
     fit_surrogate,
     load_simulator,
 )
+from pushpath.surrogate.backends import gp_mean
 from pushpath.surrogate.baselines import normaliser
 from pushpath.surrogate.model import APPROXIMATORS, INPUTS, anchor_rows
 from pushpath.surrogate.simulator import FusedApproximators
@@ -98,6 +99,16 @@ def test_predictions_are_the_librarys_own(simulators, coarse, kind):
         assert np.array_equal(outcomes[:, column : column + width].numpy(), expected), name
         column += width
     assert torch.equal(outcomes, torch.cat([simulator.visual(states), simulator.haptic(states)], 1))
+
+
+def test_the_gp_mean_is_scikit_learns_predict(simulators, coarse):
+    simulator = simulators["gp"]
+    x, _ = training_rows(coarse)
+    normalise = normaliser(simulator.low, simulator.high)
+    for z in (normalise(random_states(simulator).numpy()), normalise(x)):  # off and on data
+        for model in simulator.models.values():
+            expected = model.predict(z).reshape(len(z), -1)  # (B,) for one output
+            assert np.array_equal(gp_mean(model, z), expected)
 
 
 def test_thin_plate_with_zero_smoothing_interpolates_the_training_rows(coarse):

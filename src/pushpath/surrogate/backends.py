@@ -40,9 +40,10 @@ class RegressorSimulator:
         self._normalise = normaliser(self.low, self.high)
 
     def predict(self, name: str, x: np.ndarray) -> np.ndarray:
-        """Approximator ``name``'s outputs ``(B, K)`` at push parameters ``x (B, 3)``."""
+        """Approximator ``name``'s outputs ``(B, K)`` at push parameters ``x (B, 3)``:
+        the fitted model's own prediction (the GP's through :func:`gp_mean`)."""
         model, z = self.models[name], self._normalise(x)
-        values = model.predict(z) if self.kind == "gp" else model(z)
+        values = gp_mean(model, z) if self.kind == "gp" else model(z)
         return values.reshape(len(x), -1)
 
     def _torch(self, names, x: torch.Tensor) -> torch.Tensor:
@@ -60,6 +61,16 @@ class RegressorSimulator:
     def outcomes(self, states: torch.Tensor) -> torch.Tensor:
         """``[V_r (3), pK (3)]`` ``(B, 6)`` float64 of states ``(B, 3)``."""
         return self._torch(["visual", *HAPTIC], states)
+
+
+def gp_mean(model, z: np.ndarray) -> np.ndarray:
+    """``model.predict(z)`` ``(B, K)`` (predict gives ``(B,)`` when K = 1) of a fitted constant x RBF + white GP (:func:`fit_gp`), without
+    its per-call input validation (half its time at the learners' batch of 20; measured
+    by benchmarks/bench_surrogates.py): the same steps on the same fitted attributes, so
+    the same numbers (tested). The white-noise term is left out: between test and
+    training points scikit-learn's ``WhiteKernel(X, Y)`` is zero."""
+    mean = model.kernel_.k1(z, model.X_train_) @ model.alpha_
+    return model._y_train_std * mean + model._y_train_mean
 
 
 def fit_regressor_simulator(

@@ -1,9 +1,10 @@
-"""The learned simulator: RBFN approximators as a batched episodic push task.
+"""The learned simulator as a batched episodic push task: the study's RBFN approximators,
+or the GP or thin-plate regressors of the ``surrogate`` config group (:mod:`.backends`).
 
 Follows :class:`pushpath.tasks.BatchedTask` (batch first, float64).
 
 State ``x`` ``(B, 3)``: the fingertip's cumulative push since contact, as push
-parameters (the RBFN's input space).
+parameters (the simulator's input space).
 
 =====  ===========  ====================================  ======
 index  name         meaning                               unit
@@ -26,7 +27,7 @@ index  name   meaning                                 unit
 Each step advances the fingertip by ``P_max / H`` along ``d(u)``; the new
 state is the cumulative displacement converted back to push parameters and
 clipped to the measured range (``theta, alpha`` to the grid's bounds, ``P_l``
-to ``[0, P_max]``): the networks are never asked outside their data.
+to ``[0, P_max]``): the simulator is never asked outside its data.
 
 Step rewards of the new state ``x'`` (columns of the ``(B, 2)`` output):
 
