@@ -6,8 +6,11 @@ Per ``surrogate`` kind (rbfn, gp, thin_plate), on the committed density data
 of one ``step_rewards`` call at the learners' batch (10 seeds x 2 conditions) and at
 CEM's population, and seconds of one REINFORCE cell
 (:func:`pushpath.readings.cell.run_cell`: 10 seeds x both conditions, with the CEM optima
-and the evaluations), each with its ratio to the RBFN's. One thread (as run_cell runs).
-Last line: one JSON object.
+and the evaluations), each with its ratio to the RBFN's. ``gp_sklearn_predict``: the GP
+simulator evaluated through ``GaussianProcessRegressor.predict`` instead of
+:func:`~pushpath.surrogate.backends.gp_mean` (same numbers; before/after in one run).
+One thread (as run_cell runs). Arguments: the kinds to run (default all). Last line: one
+JSON object.
 """
 
 from __future__ import annotations
@@ -24,10 +27,19 @@ from pushpath.config import ConfigFamily
 from pushpath.density import load_dataset
 from pushpath.metrics.optimum import single_thread
 from pushpath.readings.cell import run_cell
-from pushpath.surrogate import RBFNPushTask, fit_simulator
+from pushpath.surrogate import RBFNPushTask, RegressorSimulator, fit_simulator
 
 DATA = Path("results/data")
-KINDS = ("rbfn", "gp", "thin_plate")
+KINDS = ("rbfn", "gp", "gp_sklearn_predict", "thin_plate")
+
+
+class SklearnPredict(RegressorSimulator):
+    """A fitted GP simulator evaluated through scikit-learn's ``predict`` (with its checks)."""
+
+    def predict(self, name: str, x: np.ndarray) -> np.ndarray:
+        return self.models[name].predict(self._normalise(x)).reshape(len(x), -1)
+
+
 CELL = ["+arm=reinforce_lr_5e-3", "n_seeds=10"]
 
 
@@ -44,10 +56,14 @@ def call_seconds(task: RBFNPushTask, batch: int, calls: int) -> float:
 
 
 def bench(kind: str, frame, meta) -> dict:
-    family = ConfigFamily([*CELL, f"surrogate={kind}"])
+    family = ConfigFamily([*CELL, f"surrogate={kind.removesuffix('_sklearn_predict')}"])
     start = time.perf_counter()
     simulator = fit_simulator(family.cfg, frame, np.array(meta["pk_ref"]), meta["content_sha256"])
     fit = time.perf_counter() - start
+    if kind == "gp_sklearn_predict":
+        simulator = SklearnPredict(
+            simulator.kind, simulator.models, simulator.low, simulator.high, simulator.pk_ref
+        )
     task = RBFNPushTask.from_config(simulator, family.cfg)
     population = family.cfg.metrics.cem_population
     start = time.perf_counter()

@@ -17,7 +17,7 @@ import torch
 
 from ..study import HAPTIC
 from .baselines import best_smoothing, fit_gp, fit_thin_plate, normaliser
-from .model import APPROXIMATORS, simulator_card, training_set, with_anchors
+from .model import APPROXIMATORS, simulator_card, training_set
 
 
 @dataclass
@@ -64,11 +64,12 @@ class RegressorSimulator:
 
 
 def gp_mean(model, z: np.ndarray) -> np.ndarray:
-    """``model.predict(z)`` ``(B, K)`` (predict gives ``(B,)`` when K = 1) of a fitted constant x RBF + white GP (:func:`fit_gp`), without
-    its per-call input validation (half its time at the learners' batch of 20; measured
-    by benchmarks/bench_surrogates.py): the same steps on the same fitted attributes, so
-    the same numbers (tested). The white-noise term is left out: between test and
-    training points scikit-learn's ``WhiteKernel(X, Y)`` is zero."""
+    """``model.predict(z)`` ``(B, K)`` (predict gives ``(B,)`` when K = 1) of a fitted
+    constant x RBF + white GP (:func:`fit_gp`), without predict's per-call input validation
+    (about half its time at the learners' batch of 20; benchmarks/bench_surrogates.py): the
+    same steps on the same fitted attributes, so the same numbers (tested). The white-noise
+    term is left out: between test and training points scikit-learn's ``WhiteKernel(X, Y)``
+    is zero."""
     mean = model.kernel_.k1(z, model.X_train_) @ model.alpha_
     return model._y_train_std * mean + model._y_train_mean
 
@@ -92,12 +93,16 @@ def fit_regressor_simulator(
             models[name] = model = fit_gp(z_all, y_all, surrogate_cfg)
             settings[name] = {"kernel": str(model.kernel_)}
         elif kind == "thin_plate":
-
-            def anchored(predict, y_anchor=y_anchor):
-                return with_anchors(predict, data.x_anchor, y_anchor)
-
             smoothing, table = best_smoothing(
-                surrogate_cfg.smoothings, data.low, data.high, anchored, data.x, y, splits, columns
+                surrogate_cfg.smoothings,
+                data.low,
+                data.high,
+                data.x,
+                y,
+                data.x_anchor,
+                y_anchor,
+                splits,
+                columns,
             )
             models[name] = fit_thin_plate(z_all, y_all, smoothing)
             settings[name] = {"smoothing": smoothing, "cv_rmse": table.rmse.tolist()}

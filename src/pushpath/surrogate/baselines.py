@@ -17,6 +17,7 @@ from sklearn.gaussian_process import GaussianProcessRegressor
 from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
 
 from .crossval import Predictor, out_of_fold, scores
+from .model import with_anchors
 
 
 def normaliser(low: np.ndarray, high: np.ndarray):
@@ -67,16 +68,16 @@ def gaussian_process(low: np.ndarray, high: np.ndarray, gp_cfg) -> Predictor:
 
 
 def best_smoothing(
-    smoothings, low, high, anchored, x, y, splits, columns
+    smoothings, low, high, x, y, x_anchor, y_anchor, splits, columns
 ) -> tuple[float, pd.DataFrame]:
     """The smoothing with the least mean held-out RMSE on ``splits``, and its scores.
 
-    ``anchored``: wraps a predictor to train on the anchor rows too
-    (:func:`~pushpath.surrogate.model.with_anchors`); ties keep the first candidate.
+    Every fold trains on the anchor rows ``x_anchor, y_anchor`` too; only ``x, y`` are held
+    out. Ties keep the first candidate.
     """
     best = None
     for smoothing in smoothings:
-        predict = anchored(rbf_interpolator(smoothing, low, high))
+        predict = with_anchors(rbf_interpolator(smoothing, low, high), x_anchor, y_anchor)
         table = scores(y, out_of_fold(predict, x, y, splits), list(columns))
         if best is None or table.rmse.mean() < best[1].rmse.mean():
             best = (float(smoothing), table)

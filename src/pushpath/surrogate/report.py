@@ -32,15 +32,19 @@ def compare_regressors(
     rows = [report.scores.assign(method="rbfn")]
     for columns in APPROXIMATORS.values():
         y, y_anchor = data.targets(columns)
-
-        def anchored(predict, y_anchor=y_anchor):
-            return with_anchors(predict, data.x_anchor, y_anchor)
-
         smoothing, best = best_smoothing(
-            rbfn_cfg.interpolator_smoothings, low, high, anchored, x, y, splits, columns
+            rbfn_cfg.interpolator_smoothings,
+            low,
+            high,
+            x,
+            y,
+            data.x_anchor,
+            y_anchor,
+            splits,
+            columns,
         )
         rows.append(best.assign(method=f"scipy RBFInterpolator (smoothing {smoothing:g})"))
-        predict = anchored(gaussian_process(low, high, gp_cfg))
+        predict = with_anchors(gaussian_process(low, high, gp_cfg), data.x_anchor, y_anchor)
         rows.append(
             scores(y, out_of_fold(predict, x, y, splits), list(columns)).assign(
                 method="scikit-learn GP"
