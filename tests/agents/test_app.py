@@ -52,6 +52,20 @@ def test_make_task_builds_the_configured_task(tmp_path):
         make_task(cfg)
 
 
+def test_make_task_fits_the_configured_simulator_on_the_data_dir(tmp_path):
+    from pushpath.config import load_config
+    from pushpath.density import DatasetError, save_dataset
+    from pushpath.surrogate import RegressorSimulator
+    from pushpath.surrogate.synthetic import as_dataset, synthetic_frame
+
+    cfg = load_config(["profile=smoke", "surrogate=thin_plate", f"task.data_dir={tmp_path}"])
+    with pytest.raises(DatasetError, match="is missing"):
+        make_task(cfg)
+    save_dataset(as_dataset(synthetic_frame()), tmp_path, cfg)
+    task = make_task(cfg)
+    assert isinstance(task.surrogate, RegressorSimulator) and task.surrogate.kind == "thin_plate"
+
+
 def test_invalid_config_is_rejected_before_training(tmp_path):
     with pytest.raises(ConfigError, match="agent.ridge"):
         run(compose_config([*SMOKE, "agent.ridge=-1"]), output_dir=tmp_path)
