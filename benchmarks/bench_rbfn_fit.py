@@ -26,7 +26,7 @@ from pushpath.density import load_dataset
 from pushpath.surrogate import fit_surrogate
 from pushpath.surrogate.crossval import best_candidate, per_candidate_held_out
 from pushpath.surrogate.grid_fit import candidate_grid, closed_form_held_out
-from pushpath.surrogate.model import anchored_data
+from pushpath.surrogate.model import anchored_data, training_set
 
 DATA, WEIGHTS = Path("results/data"), Path("results/surrogate/rbfn.pt")
 
@@ -50,8 +50,7 @@ def main() -> None:
     rbfn_cfg = ConfigFamily().cfg.rbfn
     frame, meta = load_dataset(DATA)
     pk_ref = np.array(meta["pk_ref"])
-    valid = frame[frame["valid"].astype(bool)].reset_index(drop=True)
-    data = anchored_data(valid, pk_ref, rbfn_cfg.folds, rbfn_cfg.fit_seed)
+    data = anchored_data(training_set(frame, pk_ref), rbfn_cfg.folds, rbfn_cfg.fit_seed)
     x, splits, n, low, high = data.x, data.splits, data.n_measured, data.low, data.high
     targets = data.targets
     grid = (rbfn_cfg.centre_counts, rbfn_cfg.betas, rbfn_cfg.ridges)

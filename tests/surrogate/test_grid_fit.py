@@ -22,7 +22,14 @@ from pushpath.surrogate.crossval import (
     search_rbfn,
     search_rbfns,
 )
-from pushpath.surrogate.model import APPROXIMATORS, INPUTS, anchor_rows, anchored_data, with_anchors
+from pushpath.surrogate.model import (
+    APPROXIMATORS,
+    INPUTS,
+    anchor_rows,
+    anchored_data,
+    training_set,
+    with_anchors,
+)
 from pushpath.surrogate.rbfn import RBFN, RBFNHyper, finetune, fit_rbfns, kmeans_centres
 from pushpath.surrogate.synthetic import PK_REF, synthetic_frame
 
@@ -75,7 +82,7 @@ def reference_search(x, y, splits, low, high, grid, seed, n_scored, finetune_epo
 def anchored():
     """A small noisy grid (30 deg steps, two repeats) with its zero-push anchor rows last."""
     frame = synthetic_frame(noise=1.0, repeats=2, step=30.0)
-    data = anchored_data(frame, PK_REF, n_folds=3, seed=0)
+    data = anchored_data(training_set(frame, PK_REF), n_folds=3, seed=0)
     assert data.n_measured == 250 and len(data.x) == 250 + 25
     return data.x, data.targets, data.splits, data.n_measured
 

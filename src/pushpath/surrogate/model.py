@@ -142,18 +142,42 @@ class FitReport:
     """Measured and held-out predicted value per valid push and output."""
 
 
-def fit_surrogate(
-    frame: pd.DataFrame, pk_ref: np.ndarray, rbfn_cfg, data_hash: str = ""
-) -> tuple[Surrogate, FitReport]:
-    """Fit the four approximators on the valid pushes of ``frame``, hyper-parameters by CV.
+@dataclass(frozen=True)
+class TrainingSet:
+    """What every simulator is fitted on: the valid pushes and the zero-push anchors.
 
-    ``frame`` has the density-push columns (INPUTS, VISUAL, HAPTIC, ``valid``).
-    Zero-push anchor rows join every training set; scores are on measured pushes only.
+    ``x`` ``(N, 3)`` and ``x_anchor`` ``(M, 3)``: push parameters (deg, deg, mm);
+    ``low``/``high`` ``(3,)``: the trusted input range (P_l from 0).
+    """
+
+    valid: pd.DataFrame
+    anchors: pd.DataFrame
+    x: np.ndarray
+    x_anchor: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+
+    def targets(self, columns) -> tuple[np.ndarray, np.ndarray]:
+        """Measured ``(N, K)`` and anchor ``(M, K)`` values of ``columns``."""
+        return (
+            self.valid[list(columns)].to_numpy(float),
+            self.anchors[list(columns)].to_numpy(float),
+        )
+
+    def folds(self, n_folds: int, seed: int) -> list[tuple[np.ndarray, np.ndarray]]:
+        """The push-grouped folds of the measured pushes (anchors are never held out)."""
+        return folds(self.x, n_folds, seed)
+
+
+def training_set(frame: pd.DataFrame, pk_ref: np.ndarray) -> TrainingSet:
+    """The :class:`TrainingSet` of a density-push frame (INPUTS, VISUAL, HAPTIC, ``valid``).
+
+    Refuses a frame without valid pushes or with NaN/inf in them, naming the fix.
     """
     valid = frame[frame["valid"].astype(bool)].reset_index(drop=True)
     if valid.empty:
         raise ValueError(
-            "no valid pushes to fit the RBFN simulator on: rerun step 02 and check "
+            "no valid pushes to fit the simulator on: rerun step 02 and check "
             "its invalid-push reasons"
         )
     values = valid[list(INPUTS) + list(VISUAL) + list(HAPTIC)].to_numpy(dtype=float)
@@ -162,7 +186,40 @@ def fit_surrogate(
             "NaN or inf in the valid pushes' inputs or outputs: the data set is "
             "corrupt; regenerate it with `pushpath reproduce --only 02 --force`"
         )
-    data = anchored_data(valid, pk_ref, rbfn_cfg.folds, rbfn_cfg.fit_seed)
+    anchors = anchor_rows(valid, pk_ref)
+    x = valid[list(INPUTS)].to_numpy(float)
+    low = np.array([x[:, 0].min(), x[:, 1].min(), 0.0])
+    return TrainingSet(valid, anchors, x, anchors[list(INPUTS)].to_numpy(float), low, x.max(0))
+
+
+def simulator_card(data: TrainingSet, pk_ref: np.ndarray, data_hash: str, **extra) -> dict:
+    """The card every simulator carries: inputs, outputs, units, pK', data, then ``extra``."""
+    return {
+        "inputs": {
+            "names": list(INPUTS),
+            "units": ["deg", "deg", "mm"],
+            "low": data.low.tolist(),
+            "high": data.high.tolist(),
+        },
+        "outputs": {name: list(columns) for name, columns in APPROXIMATORS.items()},
+        "units": {"visual": "deg (rotation vector)", "haptic": "PDC counts"},
+        "pk_ref": [float(v) for v in pk_ref],
+        **extra,
+        "n_valid_pushes": len(data.valid),
+        "data_hash": data_hash,
+    }
+
+
+def fit_surrogate(
+    frame: pd.DataFrame, pk_ref: np.ndarray, rbfn_cfg, data_hash: str = ""
+) -> tuple[Surrogate, FitReport]:
+    """Fit the four approximators on the valid pushes of ``frame``, hyper-parameters by CV.
+
+    ``frame`` has the density-push columns (INPUTS, VISUAL, HAPTIC, ``valid``).
+    Zero-push anchor rows join every training set; scores are on measured pushes only.
+    """
+    training = training_set(frame, pk_ref)
+    data = anchored_data(training, rbfn_cfg.folds, rbfn_cfg.fit_seed)
     searches = search_rbfns_anchored(data, rbfn_cfg)
     x, score_rows, held_rows = data.x[: data.n_measured], [], []
     for name, columns in APPROXIMATORS.items():
@@ -185,21 +242,13 @@ def fit_surrogate(
         finetune(model, data.x, data.targets[name], hypers[name].ridge, rbfn_cfg.finetune_epochs)
         model.requires_grad_(False)
     table = pd.concat(score_rows, ignore_index=True)[["approximator", "output", "rmse", "r2"]]
-    card = {
-        "inputs": {
-            "names": list(INPUTS),
-            "units": ["deg", "deg", "mm"],
-            "low": data.low.tolist(),
-            "high": data.high.tolist(),
-        },
-        "outputs": {name: list(columns) for name, columns in APPROXIMATORS.items()},
-        "units": {"visual": "deg (rotation vector)", "haptic": "PDC counts"},
-        "pk_ref": [float(v) for v in pk_ref],
-        "hyper": {name: vars(s.best) for name, s in searches.items()},
-        "cv_scores": table.to_dict(orient="records"),
-        "n_valid_pushes": len(valid),
-        "data_hash": data_hash,
-    }
+    card = simulator_card(
+        training,
+        pk_ref,
+        data_hash,
+        hyper={name: vars(s.best) for name, s in searches.items()},
+        cv_scores=table.to_dict(orient="records"),
+    )
     surrogate = Surrogate(models, data.low, data.high, np.asarray(pk_ref, float), card)
     return surrogate, FitReport(searches, table, pd.concat(held_rows, ignore_index=True))
 
@@ -229,21 +278,16 @@ class AnchoredData:
     """``(3,)`` each: the input range the networks are trusted on (P_l from 0)."""
 
 
-def anchored_data(valid: pd.DataFrame, pk_ref: np.ndarray, n_folds: int, seed: int) -> AnchoredData:
-    """:class:`AnchoredData` of the valid pushes (density-push columns) and pK' ``(3,)``."""
-    anchors = anchor_rows(valid, pk_ref)
-    x = valid[list(INPUTS)].to_numpy(float)
-    x_all = np.vstack([x, anchors[list(INPUTS)].to_numpy(float)])
-    targets = {
-        name: np.vstack([valid[list(c)].to_numpy(float), anchors[list(c)].to_numpy(float)])
-        for name, c in APPROXIMATORS.items()
-    }
-    anchor_index = np.arange(len(x), len(x_all))
+def anchored_data(training: TrainingSet, n_folds: int, seed: int) -> AnchoredData:
+    """:class:`AnchoredData` of a :class:`TrainingSet`: its pushes, then its anchors."""
+    x_all = np.vstack([training.x, training.x_anchor])
+    targets = {name: np.vstack(training.targets(c)) for name, c in APPROXIMATORS.items()}
+    anchor_index = np.arange(len(training.x), len(x_all))
     splits = [
-        (np.concatenate([train, anchor_index]), test) for train, test in folds(x, n_folds, seed)
+        (np.concatenate([train, anchor_index]), test)
+        for train, test in training.folds(n_folds, seed)
     ]
-    low = np.array([x[:, 0].min(), x[:, 1].min(), 0.0])
-    return AnchoredData(x_all, targets, len(x), splits, low, x.max(0))
+    return AnchoredData(x_all, targets, len(training.x), splits, training.low, training.high)
 
 
 def search_rbfns_anchored(data: AnchoredData, rbfn_cfg) -> dict[str, Search]:
