@@ -151,6 +151,24 @@ def test_source_hash_follows_only_declared_sources(tmp_path):
         source_hash(Step("00", "n", config_sections=(), sources=("gamma.py",)), tmp_path)
 
 
+def test_config_files_hash_follows_the_listed_conf_files(tmp_path):
+    from pushpath.pipeline.runner import config_files_hash
+
+    (tmp_path / "scene").mkdir()
+    (tmp_path / "scene" / "a.yaml").write_text("k: 1\n")
+    (tmp_path / "gp.yaml").write_text("k: 1\n")
+    (tmp_path / "other.yaml").write_text("k: 1\n")
+    step = Step("07", "n", config_sections=(), config_files=("scene", "gp.yaml"))
+    before = config_files_hash(step, tmp_path)
+    (tmp_path / "other.yaml").write_text("k: 2\n")
+    assert config_files_hash(step, tmp_path) == before  # not listed
+    (tmp_path / "scene" / "a.yaml").write_text("k: 2\n")
+    after = config_files_hash(step, tmp_path)
+    assert after["scene"] != before["scene"] and after["gp.yaml"] == before["gp.yaml"]
+    with pytest.raises(PipelineError, match="lists config file 'missing'"):
+        config_files_hash(Step("07", "n", config_sections=(), config_files=("missing",)), tmp_path)
+
+
 def test_scalar_keys_and_step_overrides_are_fingerprinted(project):
     from pushpath.config import compose_config, config_hash
 

@@ -18,7 +18,7 @@ n_seeds: 10
 # REINFORCE visual-only is the arm and condition that learns the task in the primary reading
 transfer_agent: reinforce
 transfer_condition: visual
-surrogates: [rbfn]
+surrogates: [rbfn, gp, thin_plate]  # the study's RBFN first, then the two standard regressors
 offgrid_pushes: 100  # decided here: 100 fresh pushes give RMSEs to about +-7% (1/sqrt(2N))
 offgrid_seed: 12  # decided here: apart from the learners' seeds 0..29
 fine_step_deg: 7.5  # half the study's 15 deg: the peak lies between the 15 deg nodes

@@ -67,7 +67,7 @@ def test_simulators_are_scored_on_the_fresh_pushes(step):
     pushes = pd.read_csv(out.root / "data" / "robustness_offgrid_pushes.csv")
     assert len(pushes) == 5
     sims = result.simulators
-    assert list(sims.simulator) == ["rbfn", "rbfn_step30"]
+    assert list(sims.simulator) == ["rbfn", "gp", "thin_plate", "rbfn_step30"]
     rmse = sims[[c for c in sims.columns if c.startswith("offgrid_rmse_")]]
     assert rmse.shape[1] == 6 and (rmse.to_numpy() > 0).all()
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pickle
 import warnings
 
 import numpy as np
@@ -127,6 +128,13 @@ def test_two_fits_predict_identically(simulators, coarse, kind):
     states = random_states(again)
     assert torch.equal(again.outcomes(states), simulators[kind].outcomes(states))
     assert again.card == simulators[kind].card
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_a_simulator_pickles_for_worker_processes(simulators, kind):
+    again = pickle.loads(pickle.dumps(simulators[kind]))
+    states = random_states(again)
+    assert torch.equal(again.outcomes(states), simulators[kind].outcomes(states))
 
 
 @pytest.mark.parametrize("kind", KINDS)

@@ -95,12 +95,29 @@ def fingerprint(step: Step, cfg, notebooks_dir: Path, results_dir: Path) -> dict
         if manifest is None:
             raise PipelineError(f"step {step.number} needs step {need}, which has not run")
         inputs.update(manifest.data_outputs())
-    return {
+    prints = {
         "notebook": file_sha256(notebooks_dir / step.notebook),
         "config": {key: _config_hash(cfg, key) for key in step.config_sections},
         "source": source_hash(step),
         "inputs": inputs,
     }
+    if step.config_files:
+        prints["config_files"] = config_files_hash(step)
+    return prints
+
+
+def config_files_hash(step: Step, root: Path | None = None) -> dict[str, str]:
+    """sha256 of each of the step's ``config_files`` (a folder: every YAML file in it)."""
+    from ..config import CONF_DIR
+
+    root = CONF_DIR if root is None else root
+    hashes = {}
+    for name in step.config_files:
+        path = root / name
+        if not path.exists():
+            raise PipelineError(f"step {step.number} lists config file {name!r}, not in {root}")
+        hashes[name] = tree_sha256(path, "*.yaml") if path.is_dir() else file_sha256(path)
+    return hashes
 
 
 def _is_current(step: Step, prints: dict, cache_dir: Path, results_dir: Path) -> bool:

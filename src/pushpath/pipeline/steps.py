@@ -27,6 +27,10 @@ class Step:
     module: str | None = None
     """The step module under ``pushpath.steps`` (``run`` and ``figures``); None for steps
     outside the package (tests)."""
+    config_files: tuple[str, ...] = ()
+    """Files and folders under ``conf/`` of the variants the step composes itself (other
+    support models, objects, arms, simulators): a change to them reruns the step, though
+    the user's composed config does not hold them."""
 
     @property
     def name(self) -> str:
@@ -42,14 +46,24 @@ def _learning_step(number: str, agent: str) -> Step:
     return Step(
         number,
         f"{number}_{agent}.ipynb",
-        config_sections=("agent", "reward", "task", "rbfn", "profile", "seed", "n_seeds"),
-        needs=("03",),
+        config_sections=(
+            "agent",
+            "reward",
+            "task",
+            "rbfn",
+            "surrogate",
+            "profile",
+            "seed",
+            "n_seeds",
+        ),
+        needs=("02", "03"),
         agent=agent,
         sources=(
             "steps/__init__.py",
             "steps/learning.py",
             "agents",
             "surrogate",
+            "density",
             "tasks",
             "metrics",
         ),
@@ -71,6 +85,7 @@ STEPS: tuple[Step, ...] = (
         config_sections=("scene", "sensors", "evolution"),
         sources=("steps/__init__.py", "steps/evolution.py", "scene"),
         module="evolution",
+        config_files=("scene",),
     ),
     Step(
         "02",
@@ -94,6 +109,7 @@ STEPS: tuple[Step, ...] = (
             "agents",
         ),
         module="rbfn",
+        config_files=("surrogate/gp.yaml",),  # the GP baseline's settings
     ),
     *(_learning_step(number, agent) for number, agent in (("04", "reinforce"), ("05", "nac"))),
     Step(
@@ -103,6 +119,7 @@ STEPS: tuple[Step, ...] = (
             "scene",
             "sensors",
             "rbfn",
+            "surrogate",
             "reward",
             "agent",
             "metrics",
@@ -136,6 +153,7 @@ STEPS: tuple[Step, ...] = (
             "sensors",
             "grid",
             "rbfn",
+            "surrogate",
             "reward",
             "agent",
             "metrics",
@@ -157,6 +175,7 @@ STEPS: tuple[Step, ...] = (
             "density",
         ),
         module="robustness",
+        config_files=("scene", "arm", "surrogate"),
     ),
 )
 

@@ -33,7 +33,7 @@ from ..readings import ARMS
 from ..readings.cell import run_cell
 from ..scene import PushScene
 from ..study import HAPTIC
-from ..surrogate import Surrogate, fit_surrogate
+from ..surrogate import fit_simulator, load_simulator
 from .variants import Variant
 
 PACKAGE = Path(__file__).resolve().parents[1]
@@ -62,7 +62,6 @@ class VariantResult:
     """Its density-push data set."""
     seconds: float
     simulator: object | None = None
-    cv_scores: pd.DataFrame | None = None
     learned: pd.DataFrame | None = None
     """:data:`pushpath.readings.cell.LEARNED_COLUMNS` of every arm of the reading."""
     optimum_deg: float | None = None
@@ -151,7 +150,8 @@ def measure_variant(
     overrides: Sequence[str],
     canonical_inputs: tuple[Path, Path] | None,
 ) -> VariantResult:
-    """Run (or, canonical, load) the variant's grid; fit its simulator and train its reading.
+    """Run (or, canonical, load) the variant's grid; fit its simulator (the configured
+    ``surrogate``) and train its reading (a simulator without a reading: the transfer arm).
 
     ``overrides``: the variant's config (:meth:`Variant.overrides`); ``canonical_inputs``:
     steps 02's data and 03's simulator folders, used for the canonical variant.
@@ -160,7 +160,8 @@ def measure_variant(
     if variant.canonical:
         data_dir, surrogate_dir = canonical_inputs
         inputs["data"] = json.loads((Path(data_dir) / "density_push.meta.json").read_text())
-        inputs["simulator"] = json.loads((Path(surrogate_dir) / "rbfn_card.json").read_text())
+        card = Path(surrogate_dir) / "rbfn_card.json"
+        inputs["simulator"] = json.loads(card.read_text()) if card.is_file() else None
 
     def compute() -> VariantResult:
         start = time.perf_counter()
@@ -173,10 +174,10 @@ def measure_variant(
         result = VariantResult(variant, frame, 0.0)
         if variant.simulator:
             if variant.canonical:
-                result.simulator = Surrogate.load(canonical_inputs[1])
+                data_dir, surrogate_dir = canonical_inputs
+                result.simulator = load_simulator(cfg, surrogate_dir, data_dir)
             else:
-                result.simulator, report = fit_surrogate(frame, pk_reference(frame), cfg.rbfn)
-                result.cv_scores = report.scores
+                result.simulator = fit_simulator(cfg, frame, pk_reference(frame))
         if variant.simulator:
             transfer = (rb.transfer_agent, rb.transfer_condition)
             arms = rb.reading_arms if variant.reading else [transfer_arm(rb)]
@@ -187,6 +188,32 @@ def measure_variant(
         return result
 
     return cached(cache, f"variant-{variant.name}", inputs, compute)
+
+
+def measure_simulator(
+    cache: Path, kind: str, overrides: Sequence[str], data_dir: Path, variant: Variant
+) -> VariantResult:
+    """The ``kind`` of simulator (``overrides`` choose it: another ``surrogate`` than the
+    user's) fitted on the canonical data set, and the transfer arm trained on it."""
+    inputs = {
+        "overrides": list(overrides),
+        "data": json.loads((Path(data_dir) / "density_push.meta.json").read_text()),
+    }
+
+    def compute() -> VariantResult:
+        start = time.perf_counter()
+        family = ConfigFamily(overrides)
+        cfg, rb = family.cfg, family.cfg.robustness
+        frame, meta = load_dataset(data_dir, cfg)
+        simulator = fit_simulator(cfg, frame, pk_reference(frame), meta["content_sha256"])
+        transfer = (rb.transfer_agent, rb.transfer_condition)
+        learned, optimum, paths = train_reading(
+            overrides, simulator, [transfer_arm(rb)], rb.n_seeds, transfer
+        )
+        seconds = time.perf_counter() - start
+        return VariantResult(variant, frame, seconds, simulator, learned, optimum, paths)
+
+    return cached(cache, f"simulator-{kind}", inputs, compute)
 
 
 def push_rows(

@@ -26,12 +26,14 @@ from joblib import Parallel, delayed
 from tqdm.auto import tqdm
 
 from ..config import ConfigFamily
+from ..config.variants import variant_overrides
 from ..metrics.stats import CLAIMS, claim_family
 from ..readings.report import plot_verdicts
 from ..results import Results
 from ..robustness.jobs import (
     VariantResult,
     execute_paths,
+    measure_simulator,
     measure_variant,
     offgrid_pushes,
     push_rows,
@@ -298,9 +300,18 @@ def run(family: ConfigFamily, out: Results, progress: bool = True) -> Robustness
     calls = [
         delayed(measure_variant)(cache, v, v.overrides(family), canonical_inputs) for v in order
     ]
+    kinds = [k for k in rb.surrogates if k != cfg.surrogate.kind]
+    scene = canonical.overrides(family)
+    calls += [
+        delayed(measure_simulator)(
+            cache, k, variant_overrides(scene, {"surrogate": k}), canonical_inputs[0], canonical
+        )
+        for k in kinds
+    ]
     pushes = offgrid_pushes(cfg.grid, rb.offgrid_pushes, rb.offgrid_seed)
     calls.append(delayed(push_rows)(cache, canonical.overrides(family), pushes))
     *measured, offgrid = parallel(calls, workers, "variants (grid, simulator, reading)", progress)
+    measured, other_kinds = measured[: len(order)], measured[len(order) :]
     by_name = {r.variant.name: r for r in measured}
     results = {v.name: by_name[v.name] for v in listed}
 
@@ -315,9 +326,11 @@ def run(family: ConfigFamily, out: Results, progress: bool = True) -> Robustness
     }
     objects = {o: objects[o] for o in rb.objects}
     sources = {o: r.paths for o, r in objects.items() if r.paths is not None}
+    kind = cfg.surrogate.kind
     simulators = {
-        "rbfn": results[canonical.name],
-        f"rbfn_step{fine.grid_step_deg:g}": results[fine.name],
+        kind: results[canonical.name],
+        **dict(zip(kinds, other_kinds, strict=True)),
+        f"{kind}_step{fine.grid_step_deg:g}": results[fine.name],
     }
     bounds = (
         cfg.grid.theta_min_deg,

@@ -7,6 +7,7 @@ scipy's ``RBFInterpolator`` (thin-plate spline) and scikit-learn's
 
 from __future__ import annotations
 
+import functools
 import warnings
 
 import numpy as np
@@ -20,9 +21,15 @@ from .crossval import Predictor, out_of_fold, scores
 from .model import with_anchors
 
 
-def normaliser(low: np.ndarray, high: np.ndarray):
+def normalised(x: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
     """``x (N, 3) -> z (N, 3)``: ``low`` maps to -1, ``high`` to 1, per dimension."""
-    return lambda x: 2.0 * (x - low) / (high - low) - 1.0
+    return 2.0 * (x - low) / (high - low) - 1.0
+
+
+def normaliser(low: np.ndarray, high: np.ndarray):
+    """:func:`normalised` over the range ``low``/``high``, as a picklable one-argument call
+    (simulators holding it run in worker processes)."""
+    return functools.partial(normalised, low=low, high=high)
 
 
 def fit_thin_plate(z: np.ndarray, y: np.ndarray, smoothing: float) -> RBFInterpolator:
