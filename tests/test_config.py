@@ -80,6 +80,16 @@ def test_density_grid_is_the_studys_405_pushes():
     assert n_theta * n_alpha * len(grid.lengths_mm) == 405
 
 
+def test_fine_grid_halves_the_step_and_is_notebook_07_s():
+    from pushpath.density.grid import grid_pushes
+
+    cfg = load_config(["grid=fine"])
+    assert (cfg.grid.theta_step_deg, cfg.grid.alpha_step_deg) == (7.5, 7.5)
+    assert cfg.grid.lengths_mm == load_config().grid.lengths_mm
+    assert len(grid_pushes(cfg.grid)) == 17 * 17 * 5
+    assert cfg.robustness.fine_step_deg == cfg.grid.theta_step_deg
+
+
 def test_full_profile_is_the_default_and_smoke_shrinks():
     full, smoke = load_config(), load_config(["profile=smoke"])
     assert full.profile.name == "full" and full.n_seeds == 30

@@ -18,6 +18,7 @@ of the compared agents) in the rows of both criteria.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import pandas as pd
@@ -108,19 +109,21 @@ def run_cell(
     family: ConfigFamily,
     surrogate: Simulator,
     optima: tuple[Optimum, dict[str, Optimum]] | None = None,
+    conditions: Sequence[str] = CONDITIONS,
 ) -> Cell:
-    """Train the family's agent under both conditions and measure both criteria.
+    """Train the family's agent under both conditions (or only ``conditions``) and measure
+    both criteria.
 
     ``optima``: :func:`task_optima` of the same task, rewards and gamma, if already found.
     """
     with single_thread():  # small batched tensors: one thread is faster and bit-reproducible
-        return _run_cell(family, surrogate, optima)
+        return _run_cell(family, surrogate, optima, conditions)
 
 
-def _run_cell(family: ConfigFamily, surrogate: Simulator, optima) -> Cell:
+def _run_cell(family: ConfigFamily, surrogate: Simulator, optima, conditions) -> Cell:
     cfg, metrics = family.cfg, family.cfg.metrics
     arm = arm_name(cfg)
-    rewards = [family.variant(reward=name).reward for name in CONDITIONS]
+    rewards = [family.variant(reward=name).reward for name in conditions]
     task = RBFNPushTask.from_config(surrogate, cfg)
     learners = Learners.grid([cfg.seed + i for i in range(cfg.n_seeds)], rewards)
     result, diverged = train_reporting_divergence(

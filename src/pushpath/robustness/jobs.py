@@ -30,7 +30,7 @@ from ..density.grid import GridPush
 from ..files import tree_sha256
 from ..metrics.transfer import VISUAL, learned_directions
 from ..readings import ARMS
-from ..readings.cell import run_cell
+from ..readings.cell import CONDITIONS, run_cell
 from ..scene import PushScene
 from ..study import HAPTIC
 from ..surrogate import fit_simulator, load_simulator
@@ -126,17 +126,24 @@ def learned_paths(cell, agent: str, condition: str) -> LearnedPaths:
 
 
 def train_reading(
-    overrides: Sequence[str], simulator, arms: Sequence[str], n_seeds: int, transfer: tuple
+    overrides: Sequence[str],
+    simulator,
+    arms: Sequence[str],
+    n_seeds: int,
+    transfer: tuple,
+    conditions: Sequence[str] = CONDITIONS,
 ) -> tuple[pd.DataFrame, float, LearnedPaths | None]:
-    """Every arm under both conditions on ``simulator``: the learned rows, the CEM optimum of
-    r_stepV(x_H) (deg) and the learned paths of ``transfer = (agent, condition)``.
+    """Every arm under both conditions (or only ``conditions``) on ``simulator``: the learned
+    rows, the CEM optimum of r_stepV(x_H) (deg) and the learned paths of
+    ``transfer = (agent, condition)``.
 
     The arms share the task, rewards and gamma, so the CEM optima are found once."""
     frames, shared, paths = [], None, None
     for arm in arms:
         family = ConfigFamily([*overrides, f"+arm={arm}", f"n_seeds={n_seeds}"])
         gamma = family.cfg.agent.gamma
-        cell = run_cell(family, simulator, shared[1] if shared and shared[0] == gamma else None)
+        optima = shared[1] if shared and shared[0] == gamma else None
+        cell = run_cell(family, simulator, optima, conditions)
         shared = (gamma, (cell.visual_optimum, cell.return_optima))
         frames.append(cell.learned)
         if family.cfg.agent.name == transfer[0] and cell.result is not None:
@@ -180,9 +187,11 @@ def measure_variant(
                 result.simulator = fit_simulator(cfg, frame, pk_reference(frame))
         if variant.simulator:
             transfer = (rb.transfer_agent, rb.transfer_condition)
+            # a simulator without a reading trains only what is transferred
             arms = rb.reading_arms if variant.reading else [transfer_arm(rb)]
+            conditions = CONDITIONS if variant.reading else (rb.transfer_condition,)
             result.learned, result.optimum_deg, result.paths = train_reading(
-                overrides, result.simulator, arms, rb.n_seeds, transfer
+                overrides, result.simulator, arms, rb.n_seeds, transfer, conditions
             )
         result.seconds = time.perf_counter() - start
         return result
@@ -208,7 +217,7 @@ def measure_simulator(
         simulator = fit_simulator(cfg, frame, pk_reference(frame), meta["content_sha256"])
         transfer = (rb.transfer_agent, rb.transfer_condition)
         learned, optimum, paths = train_reading(
-            overrides, simulator, [transfer_arm(rb)], rb.n_seeds, transfer
+            overrides, simulator, [transfer_arm(rb)], rb.n_seeds, transfer, transfer[1:]
         )
         seconds = time.perf_counter() - start
         return VariantResult(variant, frame, seconds, simulator, learned, optimum, paths)

@@ -234,6 +234,7 @@ def simulator_table(
                 "path_physics_valid": int(achieved.valid.sum()),
                 **peaks[name],
                 "peak_physics_r_stepV_deg": float(rotation @ unit),
+                "seconds": round(result.seconds, 1),
             }
         )
     return pd.DataFrame(rows).set_index("simulator").join(rmse).reset_index()
@@ -295,23 +296,24 @@ def run(family: ConfigFamily, out: Results, progress: bool = True) -> Robustness
     fine = next(v for v in listed if v.grid_step_deg is not None)
     canonical_inputs = (out.input("data"), out.input("surrogate"))
     cache = run_cache(family.overrides)
-    # the finer grid and the readings first: the longest jobs, so the workers finish together
-    order = sorted(listed, key=lambda v: (v.grid_step_deg is None, not v.reading))
-    calls = [
-        delayed(measure_variant)(cache, v, v.overrides(family), canonical_inputs) for v in order
-    ]
     kinds = [k for k in rb.surrogates if k != cfg.surrogate.kind]
     scene = canonical.overrides(family)
-    calls += [
+    # longest first (the other simulators train slower than the RBFN, then the readings),
+    # so that the workers finish together
+    calls = [
         delayed(measure_simulator)(
             cache, k, variant_overrides(scene, {"surrogate": k}), canonical_inputs[0], canonical
         )
         for k in kinds
     ]
+    order = sorted(listed, key=lambda v: (not v.reading, v.grid_step_deg is None))
+    calls += [
+        delayed(measure_variant)(cache, v, v.overrides(family), canonical_inputs) for v in order
+    ]
     pushes = offgrid_pushes(cfg.grid, rb.offgrid_pushes, rb.offgrid_seed)
-    calls.append(delayed(push_rows)(cache, canonical.overrides(family), pushes))
+    calls.append(delayed(push_rows)(cache, scene, pushes))
     *measured, offgrid = parallel(calls, workers, "variants (grid, simulator, reading)", progress)
-    measured, other_kinds = measured[: len(order)], measured[len(order) :]
+    other_kinds, measured = measured[: len(kinds)], measured[len(kinds) :]
     by_name = {r.variant.name: r for r in measured}
     results = {v.name: by_name[v.name] for v in listed}
 
@@ -625,4 +627,31 @@ def answers(result: RobustnessResult) -> str:
             f"{row.peak_predicted_r_stepV_deg:.2f} predicted vs "
             f"{row.peak_physics_r_stepV_deg:.2f} in physics."
         )
+    lines += fine_grid_lines(result.variants, sims)
     return "\n".join(lines)
+
+
+def fine_grid_lines(variants_: pd.DataFrame, sims: pd.DataFrame) -> list[str]:
+    """The finer grid against the study's: the best straight push each grid measured, and
+    where each one's simulator puts the peak, predicted and in physics (deg)."""
+    study = variants_[variants_.canonical].iloc[0]
+    fine = variants_[variants_.grid_step_deg.notna()].iloc[0]
+    step = f"{fine.grid_step_deg:g}"
+    by_name = sims.set_index("simulator")
+    coarse_sim, fine_sim = by_name.iloc[0], by_name.loc[f"{by_name.index[0]}_step{step}"]
+    lines = [
+        f"\n**The finer grid** ({step} deg against the study's).",
+        f"- Best straight push measured: {fine.best_straight_r_stepV_deg:.2f} deg at "
+        f"({fine.best_straight_theta_deg:g}, {fine.best_straight_alpha_deg:g}) on the "
+        f"{step} deg grid, {study.best_straight_r_stepV_deg:.2f} deg at "
+        f"({study.best_straight_theta_deg:g}, {study.best_straight_alpha_deg:g}) on the "
+        "study's.",
+    ]
+    for name, row in (("study's grid", coarse_sim), (f"{step} deg grid", fine_sim)):
+        gap = row.peak_physics_r_stepV_deg - row.peak_predicted_r_stepV_deg
+        lines.append(
+            f"- Simulator on the {name}: peak at ({row.peak_theta_deg:g}, "
+            f"{row.peak_alpha_deg:g}) deg, {row.peak_predicted_r_stepV_deg:.2f} predicted, "
+            f"{row.peak_physics_r_stepV_deg:.2f} in physics (physics {gap:+.2f} deg above it)."
+        )
+    return lines
