@@ -38,7 +38,7 @@ evolution:
   tag_angles_deg: [5.0]
   tag_random_poses: 0
 robustness:
-  pusher_stiffnesses_n_per_m: [300.0, 3000.0]
+  pusher_stiffnesses_n_per_m: [300.0, 4000.0]
   objects: [box, foam]
   n_seeds: 2
   offgrid_pushes: 5

@@ -4,16 +4,19 @@ defaults:
   - schema
   - _self_
 
-# decided here: the scene's 300 N/m and two stiffer mounts; 3000 N/m is the stiffest the
-# explicit mount spring allows at the 2 ms step (dt sqrt(k/m) = 0.69 on the 25 g fingertip)
-pusher_stiffnesses_n_per_m: [300.0, 1000.0, 3000.0]
+# decided here: the scene's 300 N/m and two stiffer mounts. The stiffest is where the tip
+# follows at least 80% of the commanded travel on average over the grid (issue 12): measured
+# 79.7% at 3000 N/m, 83.6% at 4000 N/m; dt sqrt(k/m) = 0.8 on the 25 g fingertip, within the
+# explicit mount spring's bound of 1 (scene.physics checks it)
+pusher_stiffnesses_n_per_m: [300.0, 1000.0, 4000.0]
 # the study's default (fixed + spring) against its "enhanced" hybrid rule P2 = -S_O2
 support_models: [fixed_spring, hybrid]
 objects: [box, bottle, coffee_pack, foam, remote]
 object_support: hybrid  # the study's enhanced support model
 reading_arms: [nac_standard, reinforce_lr_5e-3]  # the primary reading's arms (issue 11)
 # decided here: 10 learners per arm and condition (the canonical comparison has 30), so that
-# step 07's 8 readings fit its time goal; the verdicts say when 10 learners do not decide
+# step 07's 8 readings fit its time goal (4 min); fewer learners give wider intervals, so a
+# claim can be inconclusive here that 30 learners would decide
 n_seeds: 10
 # REINFORCE visual-only is the arm and condition that learns the task in the primary reading
 transfer_agent: reinforce

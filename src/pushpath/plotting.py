@@ -7,6 +7,10 @@ import numpy as np
 import pandas as pd
 import seaborn as sns
 
+THEME = {"context": "notebook", "style": "whitegrid"}
+"""The seaborn theme of the notebooks that set one (01, 07): set for the process, since
+tick labels are laid out when a figure is saved."""
+
 
 def _limits(values: pd.Series, diverging: bool) -> tuple[float, float]:
     low, high = float(values.min()), float(values.max())

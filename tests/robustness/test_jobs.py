@@ -85,3 +85,51 @@ def test_executed_paths_repeat_exactly(tmp_path, tiny_variant):
     pd.testing.assert_frame_equal(first, second)
     assert list(first.seed) == [0, 1] and first.valid.all()
     assert np.allclose(first.r_stepV, -first.yaw_deg)  # V_r' = -z
+
+
+def test_job_inputs_follow_the_composed_config_not_the_override_strings():
+    default = jobs.job_inputs([])
+    assert jobs.job_inputs(["robustness.n_seeds=10"]) == default  # the default value
+    assert jobs.job_inputs(["robustness.n_seeds=3"]) != default
+    assert jobs.job_inputs([], extra=1) != default
+
+
+def test_transfer_averages_only_the_executions_that_kept_the_grasp():
+    from pushpath.steps.robustness import transfer_frames
+
+    def executions(values, valid):
+        return pd.DataFrame({"source": ["a", "a", "b"], "r_stepV": values, "valid": valid})
+
+    grid = pd.DataFrame(
+        {
+            "theta_deg": [0.0],
+            "alpha_deg": [0.0],
+            "length_mm": [10.0],
+            "roll_deg": [0.0],
+            "pitch_deg": [0.0],
+            "yaw_deg": [-1.0],
+            "valid": [True],
+            "reason": [""],
+        }
+    )
+    objects = {
+        name: jobs.VariantResult(Variant("hybrid", name, 300.0), grid, 0.0, optimum_deg=2.0)
+        for name in ("a", "b")
+    }
+    transfer = transfer_frames(
+        {
+            "a": executions([1.0, 9.0, 2.0], [True, False, True]),
+            "b": executions([3.0, 5.0, 4.0], [True, True, False]),
+        },
+        {"a": {"r_stepV": 2.0}, "b": {"r_stepV": 4.0}},
+        objects,
+        [0.0, 0.0, -1.0],
+    )
+    matrix = transfer.matrix.set_index("learned on")
+    assert matrix.loc["a", "a"] == 1.0  # the invalid 9.0 is not averaged
+    assert matrix.loc["a", "b"] == 4.0
+    assert np.isnan(matrix.loc["b", "b"])  # no valid execution
+    valid = transfer.valid.set_index("learned on")
+    assert valid.loc["a", "a"] == 1 and valid.loc["b", "b"] == 0
+    assert transfer.fraction.set_index("learned on").loc["a", "b"] == 1.0
+    assert list(matrix.loc["best straight push (grid node)"]) == [1.0, 1.0]

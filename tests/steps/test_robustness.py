@@ -8,8 +8,8 @@ import pytest
 
 from pushpath.config import ConfigFamily
 from pushpath.density import load_dataset
+from pushpath.density.dataset import pk_reference
 from pushpath.results import Results
-from pushpath.robustness.jobs import pk_reference
 from pushpath.steps import robustness
 from pushpath.surrogate import fit_surrogate
 
@@ -32,7 +32,7 @@ def step(density_run, tmp_path_factory):
 def test_a_stiffer_pusher_follows_its_set_point_more_closely(step):
     _, result = step
     compliance = result.compliance.sort_values("pusher_stiffness_n_per_m")
-    assert list(compliance.pusher_stiffness_n_per_m) == [300.0, 3000.0]
+    assert list(compliance.pusher_stiffness_n_per_m) == [300.0, 4000.0]
     fraction = compliance.travel_mean_fraction.to_numpy()
     assert 0.0 < fraction[0] < fraction[1] <= 1.0 + 1e-9
     claims = [c for c in compliance.columns if " [" in c]
@@ -42,7 +42,7 @@ def test_a_stiffer_pusher_follows_its_set_point_more_closely(step):
 def test_hybrid_table_has_both_models_at_every_stiffness(step):
     _, result = step
     pairs = set(zip(result.hybrid.pusher_stiffness_n_per_m, result.hybrid.support, strict=True))
-    assert pairs == {(k, s) for k in (300.0, 3000.0) for s in ("fixed_spring", "hybrid")}
+    assert pairs == {(k, s) for k in (300.0, 4000.0) for s in ("fixed_spring", "hybrid")}
     assert np.isfinite(result.hybrid.straight_yaw_deg).all()
 
 
@@ -50,16 +50,20 @@ def test_transfer_matrix_is_square_with_the_references(step):
     out, result = step
     matrix = result.transfer_matrix.set_index("learned on")
     assert list(matrix.columns) == ["box", "remote"]
-    assert list(matrix.index) == [
-        "box",
-        "remote",
-        "best straight push (grid)",
-        "simulator optimum (CEM)",
-    ]
+    assert list(matrix.index) == ["box", "remote", *robustness.REFERENCES]
     executed = pd.read_csv(out.root / "data" / "robustness_transfer_paths.csv")
     assert len(executed) == 2 * 2 * 2  # sources x targets x learners
-    means = executed.groupby(["source", "target"]).r_stepV.mean()
-    assert means[("box", "remote")] == pytest.approx(matrix.loc["box", "remote"])
+    valid = executed[executed.valid]
+    means = valid.groupby(["source", "target"]).r_stepV.mean()
+    for (source, target), mean in means.items():
+        assert mean == pytest.approx(matrix.loc[source, target])
+    counts = result.transfer_valid.set_index("learned on")
+    assert counts.to_numpy().sum() == len(valid)
+    fraction = result.transfer_fraction.set_index("learned on")
+    physics = matrix.loc[robustness.PHYSICS_BEST]
+    assert np.allclose(fraction * physics, matrix.loc[["box", "remote"]], equal_nan=True)
+    # the search starts at the best grid node: physics finds at least that
+    assert (physics >= matrix.loc[robustness.GRID_BEST] - 1e-9).all()
 
 
 def test_simulators_are_scored_on_the_fresh_pushes(step):
@@ -69,7 +73,18 @@ def test_simulators_are_scored_on_the_fresh_pushes(step):
     sims = result.simulators
     assert list(sims.simulator) == ["rbfn", "gp", "thin_plate", "rbfn_step30"]
     rmse = sims[[c for c in sims.columns if c.startswith("offgrid_rmse_")]]
-    assert rmse.shape[1] == 6 and (rmse.to_numpy() > 0).all()
+    assert rmse.shape[1] == 6 and np.isfinite(rmse.to_numpy()).all()
+    # the off-grid RMSE recomputed from the pushes for the saved RBFN (yaw)
+    import torch
+
+    from pushpath.surrogate import Surrogate
+
+    rbfn = Surrogate.load(out.inputs / "surrogate")
+    ok = pushes[pushes.valid]
+    x = torch.tensor(ok[["theta_deg", "alpha_deg", "length_mm"]].to_numpy(float))
+    yaw = rbfn.visual(x)[:, 2].numpy()
+    expected = np.sqrt(((yaw - ok.yaw_deg.to_numpy()) ** 2).mean())
+    assert sims.offgrid_rmse_yaw_deg.iloc[0] == pytest.approx(expected)
 
 
 def test_verdicts_and_learning_cover_every_reading(step):
@@ -86,7 +101,7 @@ def test_answers_and_figures_are_drawn_from_the_files(step):
     text = robustness.answers(result)
     for heading in ("Pusher compliance", "hybrid model", "five objects", "simulator's fit"):
         assert heading in text
-    assert f"{result.compliance.travel_mean_fraction.iloc[0]:.0%}" in text
+    assert f"{result.compliance.travel_mean_fraction.iloc[0]:.1%}" in text
     figures = robustness.figures(out)
     assert set(figures) == {
         "robustness_travel",

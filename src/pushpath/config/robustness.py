@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 from .fields import ConfigError, param
 from .scene import OBJECTS, SUPPORT_MODELS
+from .surrogate import SURROGATE_KINDS
 
 
 @dataclass
@@ -41,13 +42,23 @@ class RobustnessConfig:
     transfer_condition: str = param(
         "reward condition whose learned paths are transferred", choices=("visual", "visual_haptic")
     )
-    surrogates: list[str] = param("simulators compared (surrogate group names)", min_len=1)
+    surrogates: list[str] = param(
+        "simulators compared (surrogate group names)", choices=SURROGATE_KINDS, min_len=1
+    )
     offgrid_pushes: int = param("fresh off-grid physics pushes the simulators are scored on", ge=1)
     offgrid_seed: int = param("seed of the off-grid pushes' (theta, alpha, P_l)", ge=0)
     fine_step_deg: float = param("theta and alpha step of the finer grid (deg)", gt=0.0)
     n_workers: int = param("worker processes; 0 = one per core", ge=0)
 
     def check(self, prefix: str) -> None:
+        from .loader import CONF_DIR
+
+        unknown = [a for a in self.reading_arms if not (CONF_DIR / "arm" / f"{a}.yaml").is_file()]
+        if unknown:
+            arms = sorted(p.stem for p in (CONF_DIR / "arm").glob("*.yaml"))
+            raise ConfigError(
+                f"{prefix}reading_arms: {unknown} are not arms; choose from {arms} (conf/arm)"
+            )
         if len(set(self.objects)) != len(self.objects):
             raise ConfigError(f"{prefix}objects={self.objects} repeats an object")
         if len(set(self.pusher_stiffnesses_n_per_m)) != len(self.pusher_stiffnesses_n_per_m):

@@ -20,6 +20,7 @@ import hashlib
 import json
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
 
@@ -82,6 +83,11 @@ def to_csv_text(frame: pd.DataFrame) -> str:
     return frame.to_csv(index=False, float_format=None, lineterminator="\n")
 
 
+def pk_reference(frame: pd.DataFrame) -> np.ndarray:
+    """pK' of the initial grasp ``(3,)`` (pk1, pk2, pk4; PDC), as the data set records it."""
+    return np.array([float(frame[f"{name}_initial"].iloc[0]) for name in HAPTIC])
+
+
 def save_dataset(frame: pd.DataFrame, directory: Path, cfg) -> dict:
     """Write the CSV, then its metadata, each atomically; returns the metadata."""
     import pybullet
@@ -93,7 +99,7 @@ def save_dataset(frame: pd.DataFrame, directory: Path, cfg) -> dict:
         "n_rows": len(frame),
         "n_valid": int(frame["valid"].sum()),
         "columns": list(frame.columns),
-        "pk_ref": [float(frame[f"{name}_initial"].iloc[0]) for name in HAPTIC],
+        "pk_ref": pk_reference(frame).tolist(),
         "visual_source": cfg.sensors.visual_source,
         "pybullet_api_version": int(pybullet.getAPIVersion()),
         "package_version": __version__,

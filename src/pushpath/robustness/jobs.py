@@ -15,7 +15,7 @@ import json
 import os
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import joblib
@@ -23,16 +23,15 @@ import numpy as np
 import pandas as pd
 import torch
 
-from ..config import REPO_ROOT, ConfigError, ConfigFamily
+from ..config import REPO_ROOT, ConfigError, ConfigFamily, config_hash
 from ..density import load_dataset, run_grid
-from ..density.dataset import result_row
+from ..density.dataset import pk_reference, result_row
 from ..density.grid import GridPush
 from ..files import tree_sha256
-from ..metrics.transfer import VISUAL, learned_directions
+from ..metrics.transfer import VISUAL, best_continuous_straight_push, learned_directions
 from ..readings import ARMS
 from ..readings.cell import CONDITIONS, run_cell
 from ..scene import PushScene
-from ..study import HAPTIC
 from ..surrogate import fit_simulator, load_simulator
 from .variants import Variant
 
@@ -78,9 +77,31 @@ def run_cache(overrides: Sequence[str]) -> Path:
     return root / hashlib.sha256(key.encode()).hexdigest()[:16]
 
 
+def job_inputs(overrides: Sequence[str], **more) -> dict:
+    """What a job's result depends on: the composed config of ``overrides`` (every value,
+    so an edited conf file misses the cache), the libraries that compute it, and ``more``."""
+    import pybullet
+    import scipy
+    import sklearn
+
+    return {
+        "config": config_hash(ConfigFamily(overrides).cfg),
+        "versions": [
+            pybullet.getAPIVersion(),
+            np.__version__,
+            scipy.__version__,
+            sklearn.__version__,
+            torch.__version__,
+        ],
+        **more,
+    }
+
+
 def cached(cache: Path, name: str, inputs: dict, compute: Callable[[], object]) -> object:
     """``compute()``, or its result kept in ``cache`` by an interrupted run with the same
-    ``inputs``. Written to a temporary file and renamed: a job killed mid-write leaves none."""
+    ``inputs`` (:func:`job_inputs`; the cache folder itself is per package code,
+    :func:`run_cache`). Written to a temporary file and renamed: a job killed mid-write
+    leaves none."""
     text = json.dumps(inputs, sort_keys=True, default=str)
     path = Path(cache) / f"{name}-{hashlib.sha256(text.encode()).hexdigest()[:16]}.joblib"
     if path.is_file():
@@ -104,11 +125,6 @@ def transfer_arm(rb) -> str:
         f"robustness.reading_arms={list(rb.reading_arms)} has no arm of "
         f"robustness.transfer_agent={rb.transfer_agent}: add one (conf/arm names)"
     )
-
-
-def pk_reference(frame: pd.DataFrame) -> np.ndarray:
-    """pK' of the initial grasp ``(3,)`` (PDC), as the data set records it."""
-    return np.array([float(frame[f"{name}_initial"].iloc[0]) for name in HAPTIC])
 
 
 def learned_paths(cell, agent: str, condition: str) -> LearnedPaths:
@@ -163,7 +179,7 @@ def measure_variant(
     ``overrides``: the variant's config (:meth:`Variant.overrides`); ``canonical_inputs``:
     steps 02's data and 03's simulator folders, used for the canonical variant.
     """
-    inputs = {"variant": variant.name, "overrides": list(overrides)}
+    inputs = job_inputs(overrides, variant=asdict(variant))
     if variant.canonical:
         data_dir, surrogate_dir = canonical_inputs
         inputs["data"] = json.loads((Path(data_dir) / "density_push.meta.json").read_text())
@@ -204,10 +220,12 @@ def measure_simulator(
 ) -> VariantResult:
     """The ``kind`` of simulator (``overrides`` choose it: another ``surrogate`` than the
     user's) fitted on the canonical data set, and the transfer arm trained on it."""
-    inputs = {
-        "overrides": list(overrides),
-        "data": json.loads((Path(data_dir) / "density_push.meta.json").read_text()),
-    }
+    inputs = job_inputs(
+        overrides,
+        kind=kind,
+        variant=asdict(variant),
+        data=json.loads((Path(data_dir) / "density_push.meta.json").read_text()),
+    )
 
     def compute() -> VariantResult:
         start = time.perf_counter()
@@ -240,7 +258,7 @@ def push_rows(
             ]
         return pd.DataFrame(rows)
 
-    inputs = {"overrides": list(overrides), "pushes": [list(map(float, p)) for p in pushes]}
+    inputs = job_inputs(overrides, pushes=[list(map(float, p)) for p in pushes])
     return cached(cache, "pushes", inputs, compute)
 
 
@@ -251,7 +269,7 @@ def execute_paths(
     desired: Sequence[float],
 ) -> pd.DataFrame:
     """Every learned path of every source executed on the scene of ``overrides``: one row
-    per path (source, seed, the achieved V_r and r_stepV deg, valid)."""
+    per path (source, seed, the achieved V_r and r_stepV deg, valid and the reasons)."""
     desired = np.asarray(desired, float) / np.linalg.norm(desired)
 
     def compute() -> pd.DataFrame:
@@ -269,19 +287,44 @@ def execute_paths(
                             **{v: float(rotation[j]) for j, v in enumerate(VISUAL)},
                             "r_stepV": float(rotation @ desired),
                             "valid": bool(pushed.valid),
+                            "reason": pushed.reason,
                         }
                     )
         return pd.DataFrame(rows)
 
-    inputs = {
-        "overrides": list(overrides),
-        "desired": desired.tolist(),
-        "sources": {
+    inputs = job_inputs(
+        overrides,
+        desired=desired.tolist(),
+        sources={
             name: [p.seeds.tolist(), p.directions_deg.tolist(), p.step_mm]
             for name, p in sources.items()
         },
-    }
+    )
     return cached(cache, "paths", inputs, compute)
+
+
+def best_physics_straight_push(
+    cache: Path, overrides: Sequence[str], frame: pd.DataFrame, desired: Sequence[float]
+) -> dict:
+    """The best straight push at ``P_max`` found in the physics of ``overrides``
+    (:func:`pushpath.metrics.transfer.best_continuous_straight_push`, started from the best
+    node of its grid ``frame``): theta, alpha, V_r, r_stepV (deg) and the pushes it took."""
+
+    def compute() -> dict:
+        cfg = ConfigFamily(overrides).cfg
+        grid = cfg.grid
+        bounds = (
+            (grid.theta_min_deg, grid.theta_max_deg),
+            (grid.alpha_min_deg, grid.alpha_max_deg),
+        )
+        with PushScene(cfg.scene, cfg.sensors) as scene:
+            search = best_continuous_straight_push(
+                scene, desired, float(max(grid.lengths_mm)), bounds, frame, cfg.metrics
+            )
+        return {**search.best, "pushes": len(search.evaluations)}
+
+    inputs = job_inputs(overrides, desired=list(map(float, desired)))
+    return cached(cache, "straight", inputs, compute)
 
 
 def offgrid_pushes(grid, n: int, seed: int) -> list[tuple[float, float, float]]:

@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
-from ..config import ConfigFamily
+from ..config import ConfigError, ConfigFamily
 
 
 @dataclass(frozen=True)
@@ -76,9 +76,44 @@ def variants(family: ConfigFamily) -> list[Variant]:
         add(Variant(rb.object_support, obj, scene_k, reading=True))
     add(Variant(scene_support, scene_object, scene_k, grid_step_deg=rb.fine_step_deg, fit=True))
     canonical = (scene_support, scene_object, scene_k, None)
-    if canonical in found:
-        found[canonical] = replace(found[canonical], canonical=True)
+    if canonical not in found:
+        raise ConfigError(
+            f"robustness.pusher_stiffnesses_n_per_m={list(rb.pusher_stiffnesses_n_per_m)} and "
+            f"support_models={list(rb.support_models)} leave out the scene itself "
+            f"({scene_support} at {scene_k:g} N/m), whose data and simulator steps 02-03 made: "
+            "include them"
+        )
+    found[canonical] = replace(found[canonical], canonical=True)
     return list(found.values())
+
+
+def checked_variants(family: ConfigFamily) -> list[Variant]:
+    """:func:`variants`, each composed and validated before any work, with the reading's arms
+    (one NAC arm and one REINFORCE arm) and the finer grid's step checked."""
+    from ..readings import ARMS
+
+    cfg, rb = family.cfg, family.cfg.robustness
+    agents = sorted(ARMS[arm][0] for arm in rb.reading_arms)
+    if agents != ["nac", "reinforce"]:
+        raise ConfigError(
+            f"robustness.reading_arms={list(rb.reading_arms)}: the primary reading compares one "
+            "NAC arm with one REINFORCE arm"
+        )
+    grid = cfg.grid
+    for low, high, step in (
+        (grid.theta_min_deg, grid.theta_max_deg, grid.theta_step_deg),
+        (grid.alpha_min_deg, grid.alpha_max_deg, grid.alpha_step_deg),
+    ):
+        nodes = (high - low) / rb.fine_step_deg
+        if rb.fine_step_deg >= step or abs(nodes - round(nodes)) > 1e-9:
+            raise ConfigError(
+                f"robustness.fine_step_deg={rb.fine_step_deg:g} must be finer than the grid's "
+                f"{step:g} deg step and divide its range [{low:g}, {high:g}]"
+            )
+    listed = variants(family)
+    for variant in listed:
+        ConfigFamily(variant.overrides(family))  # raises ConfigError naming the bad value
+    return listed
 
 
 def by_name(variants_: Sequence[Variant]) -> dict[str, Variant]:

@@ -26,6 +26,7 @@ import seaborn as sns
 
 from ..config import ConfigFamily
 from ..files import write_bytes_atomic
+from ..plotting import THEME
 from ..results import Results
 from ..scene import PushScene, check_push_input
 from ..scene import evolution as measure
@@ -96,7 +97,6 @@ PAIRED_COLUMNS = ("yaw_deg", "pitch_deg", "roll_deg", "slip_mm", *(f"peak_{pk}" 
 TRAVEL_KEYS = ("support", "object", "theta_deg", "alpha_deg", "length_mm", "valid")
 """Columns of the support push table kept beside the travel in ``data/evolution_push_travel``."""
 SCENE_IMAGES = ("overview", "tag_camera")
-THEME = {"context": "notebook", "style": "whitegrid"}
 """The seaborn theme of notebook 01's figures."""
 
 

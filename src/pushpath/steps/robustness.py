@@ -28,10 +28,14 @@ from tqdm.auto import tqdm
 from ..config import ConfigFamily
 from ..config.variants import variant_overrides
 from ..metrics.stats import CLAIMS, claim_family
+from ..metrics.survival import censor_at
+from ..metrics.transfer import best_straight_push
+from ..plotting import THEME
 from ..readings.report import plot_verdicts
 from ..results import Results
 from ..robustness.jobs import (
     VariantResult,
+    best_physics_straight_push,
     execute_paths,
     measure_simulator,
     measure_variant,
@@ -40,7 +44,7 @@ from ..robustness.jobs import (
     run_cache,
 )
 from ..robustness.summaries import grid_row
-from ..robustness.variants import Variant, variants
+from ..robustness.variants import Variant, checked_variants
 from ..scene.travel import push_travel
 from ..surrogate import APPROXIMATORS
 
@@ -59,6 +63,8 @@ class RobustnessResult:
     learning: pd.DataFrame
     verdicts: pd.DataFrame
     transfer_matrix: pd.DataFrame
+    transfer_valid: pd.DataFrame
+    transfer_fraction: pd.DataFrame
     simulators: pd.DataFrame
     metrics: dict
 
@@ -92,7 +98,10 @@ def variant_table(results: Sequence[VariantResult], desired) -> pd.DataFrame:
                 "seconds": round(r.seconds, 1),
             }
         )
-    return pd.DataFrame(rows)
+    table = pd.DataFrame(rows)
+    invalid = [c for c in table.columns if c.startswith("invalid_")]
+    table[invalid] = table[invalid].fillna(0).astype(int)
+    return table
 
 
 def learned_table(results: Sequence[VariantResult]) -> pd.DataFrame:
@@ -110,17 +119,26 @@ def learned_table(results: Sequence[VariantResult]) -> pd.DataFrame:
     return pd.concat(frames, ignore_index=True)
 
 
-def learning_summary(learned: pd.DataFrame) -> pd.DataFrame:
-    """Per variant, agent and condition under the primary criterion: learners, share
-    learned, median episodes before learned (censored at the budget) and median final
-    task outcome (normalised)."""
+def learning_summary(learned: pd.DataFrame, horizon: int) -> pd.DataFrame:
+    """Per variant, agent and condition under the primary criterion: learners, budget, share
+    learned and median episodes before learned (censored at the budget, as notebook 06's
+    summary), the same at the common ``horizon`` the claims compare at
+    (:func:`~pushpath.metrics.survival.censor_at`), and the median final task outcome."""
     primary = learned[learned.criterion == PRIMARY_CRITERION]
+    at_horizon = censor_at(primary, horizon)
     return (
-        primary.groupby(["variant", "agent", "condition"], sort=False)
+        primary.assign(
+            learned_by_horizon=at_horizon.learned.to_numpy(),
+            episodes_at_horizon=at_horizon.episodes_before_learned.to_numpy(),
+        )
+        .groupby(["variant", "agent", "condition"], sort=False)
         .agg(
             learners=("seed", "size"),
+            budget=("budget", "first"),
             share_learned=("learned", "mean"),
             median_episodes=("episodes_before_learned", "median"),
+            share_learned_by_horizon=("learned_by_horizon", "mean"),
+            median_episodes_at_horizon=("episodes_at_horizon", "median"),
             median_final_outcome=("final_outcome", "median"),
         )
         .reset_index()
@@ -148,24 +166,62 @@ def verdicts_table(learned: pd.DataFrame, cfg) -> pd.DataFrame:
     return table[["variant", *(c for c in table.columns if c != "variant")]]
 
 
+IMBALANCE_TOLERANCE_N = 0.05
+"""Tangential imbalances smaller than this (N) are not read as having a sign."""
+PHYSICS_BEST = "best straight push (physics search)"
+GRID_BEST = "best straight push (grid node)"
+SIMULATOR_BEST = "simulator optimum (CEM)"
+REFERENCES = (PHYSICS_BEST, GRID_BEST, SIMULATOR_BEST)
+"""The transfer matrix's reference rows, per target object (deg)."""
+
+
+@dataclass(frozen=True)
+class Transfer:
+    """The transfer matrix and what it is made of."""
+
+    executed: pd.DataFrame
+    """One row per source object, target object and learner (valid or not)."""
+    matrix: pd.DataFrame
+    """Mean r_stepV (deg) of the *valid* executions per source (rows) and target (columns),
+    then the targets' :data:`REFERENCES`."""
+    valid: pd.DataFrame
+    """Valid executions per source and target (of ``learners``)."""
+    fraction: pd.DataFrame
+    """``matrix``'s sources as a fraction of each target's physics best straight push."""
+
+
 def transfer_frames(
-    paths_on: dict[str, pd.DataFrame], objects: dict[str, VariantResult], desired
-) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """The executed paths (one row per source object, target object and learner) and the
-    matrix: mean achieved r_stepV (deg) per source (rows) and target (columns), with each
-    target's best straight push of its grid and its own simulator's CEM optimum."""
+    paths_on: dict[str, pd.DataFrame],
+    best_on: dict[str, dict],
+    objects: dict[str, VariantResult],
+    desired,
+) -> Transfer:
+    """The transfer matrix of the executed paths (``paths_on``: target -> its executions),
+    each target's best straight push in physics (``best_on``), its grid's best node and its
+    simulator's CEM optimum. An execution that lost the grasp (invalid) is counted, not
+    averaged."""
     executed = pd.concat(
         [frame.assign(target=target) for target, frame in paths_on.items()], ignore_index=True
     )
     names = list(objects)
-    matrix = (
-        executed.groupby(["source", "target"]).r_stepV.mean().unstack("target").reindex(names)
-    )[names]
-    matrix.loc["best straight push (grid)"] = [
-        grid_row(objects[t].frame, desired)["best_straight_r_stepV_deg"] for t in names
+    ok = executed[executed.valid.astype(bool)]
+    matrix = ok.groupby(["source", "target"]).r_stepV.mean().unstack("target")
+    matrix = matrix.reindex(index=names, columns=names)
+    valid = (executed.groupby(["source", "target"]).valid.sum().unstack("target").reindex(names))[
+        names
     ]
-    matrix.loc["simulator optimum (CEM)"] = [objects[t].optimum_deg for t in names]
-    return executed, matrix.rename_axis(index="learned on", columns="executed on").reset_index()
+    physics = pd.Series({t: best_on[t]["r_stepV"] for t in names})
+    fraction = matrix / physics
+    matrix.loc[PHYSICS_BEST] = physics
+    matrix.loc[GRID_BEST] = [
+        best_straight_push(objects[t].frame, desired)["r_stepV"] for t in names
+    ]
+    matrix.loc[SIMULATOR_BEST] = [objects[t].optimum_deg for t in names]
+
+    def tidy(frame: pd.DataFrame) -> pd.DataFrame:
+        return frame.rename_axis(index="learned on", columns="executed on").reset_index()
+
+    return Transfer(executed, tidy(matrix), tidy(valid), tidy(fraction))
 
 
 def offgrid_scores(pushes: pd.DataFrame, simulators: dict[str, object]) -> pd.DataFrame:
@@ -216,14 +272,15 @@ def simulator_table(
     desired,
 ) -> pd.DataFrame:
     """One row per simulator: off-grid RMSE per output, its CEM optimum, its learned paths'
-    r_stepV in physics and on itself (median over learners), and its straight-push peak
-    predicted and in physics (deg)."""
+    r_stepV on itself and in physics (median over learners; in physics over the valid
+    executions, counted), and its straight-push peak predicted and in physics (deg)."""
     rmse = scores.pivot(index="simulator", columns="output", values="rmse")
     rmse = rmse[list(OUTPUTS)].add_prefix("offgrid_rmse_")
     unit = np.asarray(desired, float) / np.linalg.norm(desired)
     rows = []
     for (name, result), push in zip(simulators.items(), peak_pushes.itertuples(), strict=True):
-        achieved = executed[executed.source == name]
+        executions = executed[executed.source == name]
+        achieved = executions[executions.valid.astype(bool)]
         rotation = np.array([push.roll_deg, push.pitch_deg, push.yaw_deg])
         rows.append(
             {
@@ -231,10 +288,10 @@ def simulator_table(
                 "optimum_r_stepV_deg": result.optimum_deg,
                 "path_predicted_r_stepV_deg": float(np.median(result.paths.predicted_r_stepV_deg)),
                 "path_physics_r_stepV_deg": float(achieved.r_stepV.median()),
-                "path_physics_valid": int(achieved.valid.sum()),
+                "path_physics_valid": len(achieved),
+                "paths": len(executions),
                 **peaks[name],
                 "peak_physics_r_stepV_deg": float(rotation @ unit),
-                "seconds": round(result.seconds, 1),
             }
         )
     return pd.DataFrame(rows).set_index("simulator").join(rmse).reset_index()
@@ -271,12 +328,13 @@ def hybrid_table(table: pd.DataFrame, supports: Sequence[str], obj: str) -> pd.D
 
 
 def travel_data(results: Sequence[VariantResult], obj: str) -> pd.DataFrame:
-    """Per push of every study-grid variant of object ``obj``: commanded and actual travel."""
+    """Per valid push of every study-grid variant of object ``obj``: commanded and actual
+    travel (as :func:`~pushpath.scene.travel.travel_summary` counts them)."""
     frames = []
     for r in results:
         v = r.variant
         if v.grid_step_deg is None and v.object == obj:
-            travel = push_travel(r.frame)
+            travel = push_travel(r.frame[r.frame.valid.astype(bool)])
             frames.append(
                 travel[["theta_deg", "alpha_deg", "length_mm", "tip_travel_mm", "valid"]].assign(
                     support=v.support, object=v.object, pusher_stiffness_n_per_m=v.stiffness_n_per_m
@@ -291,7 +349,7 @@ def run(family: ConfigFamily, out: Results, progress: bool = True) -> Robustness
     cfg, rb = family.cfg, family.cfg.robustness
     desired = list(cfg.reward.desired_rotation)
     workers = n_jobs(rb.n_workers)
-    listed = variants(family)
+    listed = checked_variants(family)  # every variant's config valid before any work
     canonical = next(v for v in listed if v.canonical)
     fine = next(v for v in listed if v.grid_step_deg is not None)
     canonical_inputs = (out.input("data"), out.input("surrogate"))
@@ -343,27 +401,25 @@ def run(family: ConfigFamily, out: Results, progress: bool = True) -> Robustness
     p_max = float(max(cfg.grid.lengths_mm))
     peaks = {n: straight_peak(r.simulator, desired, bounds, p_max) for n, r in simulators.items()}
     peak_pushes = [(p["peak_theta_deg"], p["peak_alpha_deg"], p_max) for p in peaks.values()]
-    calls = [
-        delayed(execute_paths)(
-            cache, Variant(rb.object_support, o, scene_k).overrides(family), sources, desired
-        )
-        for o in objects
+    targets = {o: Variant(rb.object_support, o, scene_k).overrides(family) for o in objects}
+    calls = [delayed(execute_paths)(cache, t, sources, desired) for t in targets.values()]
+    calls += [
+        delayed(best_physics_straight_push)(cache, t, objects[o].frame, desired)
+        for o, t in targets.items()
     ]
     calls.append(
-        delayed(execute_paths)(
-            cache, canonical.overrides(family), {n: r.paths for n, r in simulators.items()}, desired
-        )
+        delayed(execute_paths)(cache, scene, {n: r.paths for n, r in simulators.items()}, desired)
     )
-    calls.append(delayed(push_rows)(cache, canonical.overrides(family), peak_pushes))
-    *on_objects, on_scene, peak_rows = parallel(
-        calls, workers, "learned paths in physics", progress
-    )
+    calls.append(delayed(push_rows)(cache, scene, peak_pushes))
+    done = parallel(calls, workers, "learned paths and straight pushes in physics", progress)
+    on_objects, best_on = done[: len(targets)], done[len(targets) : 2 * len(targets)]
+    on_scene, peak_rows = done[-2:]
 
     table = variant_table(results.values(), desired)
     out.table(table, "robustness_variants")
     learned = learned_table(results.values())
     out.data(learned, "robustness_learned", compress=True)
-    learning = learning_summary(learned)
+    learning = learning_summary(learned, cfg.metrics.outcome_horizon)
     out.table(learning, "robustness_learning")
     verdicts = verdicts_table(learned, cfg)
     out.table(verdicts, "robustness_verdicts")
@@ -372,26 +428,51 @@ def run(family: ConfigFamily, out: Results, progress: bool = True) -> Robustness
     hybrid = hybrid_table(table, rb.support_models, cfg.scene.object.name)
     out.table(hybrid, "robustness_hybrid")
     out.data(travel_data(results.values(), cfg.scene.object.name), "robustness_travel")
-    executed, matrix = transfer_frames(
-        dict(zip(objects, on_objects, strict=True)), objects, desired
+    transfer = transfer_frames(
+        dict(zip(objects, on_objects, strict=True)),
+        dict(zip(objects, best_on, strict=True)),
+        objects,
+        desired,
     )
-    out.data(executed, "robustness_transfer_paths")
-    out.table(matrix, "robustness_transfer_matrix")
+    out.data(transfer.executed, "robustness_transfer_paths")
+    out.table(transfer.matrix, "robustness_transfer_matrix")
+    out.table(transfer.valid, "robustness_transfer_valid")
+    out.table(transfer.fraction, "robustness_transfer_fraction")
     out.data(offgrid, "robustness_offgrid_pushes")
     scores = offgrid_scores(offgrid, {n: r.simulator for n, r in simulators.items()})
     sims = simulator_table(scores, simulators, on_scene, peaks, peak_rows, desired)
     out.table(sims, "robustness_simulators")
     seconds = time.perf_counter() - start
-    metrics = robustness_metrics(compliance, hybrid, matrix, sims, seconds)
+    metrics = robustness_metrics(compliance, hybrid, transfer, sims, seconds)
+    metrics["outcome_horizon"] = cfg.metrics.outcome_horizon
     out.metrics(metrics, "robustness")
     shutil.rmtree(cache, ignore_errors=True)  # written: nothing left to resume
-    return RobustnessResult(table, compliance, hybrid, learning, verdicts, matrix, sims, metrics)
+    return RobustnessResult(
+        table,
+        compliance,
+        hybrid,
+        learning,
+        verdicts,
+        transfer.matrix,
+        transfer.valid,
+        transfer.fraction,
+        sims,
+        metrics,
+    )
 
 
-def robustness_metrics(compliance, hybrid, matrix, sims, seconds: float) -> dict:
+def own_and_other(square: pd.DataFrame) -> tuple[float, float]:
+    """Mean of the diagonal (own object) and of the rest (another object), NaN cells left out."""
+    values = square.to_numpy(float)
+    own = np.eye(len(values), dtype=bool)
+    return float(np.nanmean(values[own])), float(np.nanmean(values[~own]))
+
+
+def robustness_metrics(compliance, hybrid, transfer: Transfer, sims, seconds: float) -> dict:
     """The headline numbers: per stiffness the tip's mean fraction and valid pushes; per
-    stiffness the hybrid minus fixed+spring straight-ahead yaw; the transfer matrix's
-    diagonal and off-diagonal means; each simulator's off-grid yaw RMSE; wall seconds."""
+    stiffness each support model's straight-ahead yaw; the transfer matrix's own-object and
+    other-object means as a fraction of each target's physics best; each simulator's
+    off-grid yaw RMSE; this run's wall seconds (a resumed run counts only its own part)."""
     metrics = {"seconds": round(seconds, 1)}
     for row in compliance.itertuples():
         k = f"k{row.pusher_stiffness_n_per_m:g}"
@@ -402,12 +483,9 @@ def robustness_metrics(compliance, hybrid, matrix, sims, seconds: float) -> dict
     )
     for k, row in yaw.iterrows():
         metrics[f"straight_yaw_deg_k{k:g}"] = {s: float(v) for s, v in row.items()}
-    names = [c for c in matrix.columns if c != "learned on"]
-    square = matrix.set_index("learned on").loc[names, names].to_numpy(float)
-    metrics["transfer_diagonal_mean_deg"] = float(np.diag(square).mean())
-    metrics["transfer_off_diagonal_mean_deg"] = float(
-        square[~np.eye(len(names), dtype=bool)].mean()
-    )
+    own, other = own_and_other(transfer.fraction.set_index("learned on"))
+    metrics["transfer_own_object_fraction"] = own
+    metrics["transfer_other_object_fraction"] = other
     for row in sims.itertuples():
         metrics[f"offgrid_rmse_yaw_deg_{row.simulator}"] = float(row.offgrid_rmse_yaw_deg)
     return metrics
@@ -452,12 +530,39 @@ def hybrid_figure(hybrid: pd.DataFrame) -> plt.Figure:
     return fig
 
 
-def transfer_figure(matrix: pd.DataFrame) -> plt.Figure:
-    """The transfer matrix as a heat map (deg), with each target's references below."""
-    square = matrix.set_index("learned on")
-    fig, ax = plt.subplots(figsize=(1.3 * square.shape[1] + 2.5, 0.5 * len(square) + 1.5))
-    sns.heatmap(square.astype(float), annot=True, fmt=".2f", cmap="vlag", center=0.0, ax=ax)
-    ax.set_title("learned path's r_stepV in physics (deg)", fontsize=9)
+def transfer_figure(matrix: pd.DataFrame, valid: pd.DataFrame) -> plt.Figure:
+    """Left: the mean r_stepV (deg) in physics of each source's valid learned paths on each
+    target, annotated with the valid executions; right: each target's references."""
+    square, counts = matrix.set_index("learned on"), valid.set_index("learned on")
+    names = list(counts.index)
+    paths, references = square.loc[names].astype(float), square.drop(index=names).astype(float)
+    learners = int(counts.to_numpy().max())
+    text = (
+        paths.map(lambda v: "" if np.isnan(v) else f"{v:.2f}")
+        + "\n"
+        + counts.map(lambda n: f"{int(n)}/{learners} valid")
+    )
+    fig, axes = plt.subplots(
+        1, 2, figsize=(2.6 * len(names) + 2.0, 0.7 * len(names) + 2.0), layout="constrained"
+    )
+    low, high = np.nanmin(square.to_numpy(float)), np.nanmax(square.to_numpy(float))
+    for ax, data, annot in ((axes[0], paths, text), (axes[1], references.T, True)):
+        sns.heatmap(
+            data,
+            annot=annot,
+            fmt="" if annot is not True else ".2f",
+            cmap="viridis",
+            vmin=low,
+            vmax=high,
+            cbar=ax is axes[1],
+            annot_kws={"fontsize": 7},
+            ax=ax,
+        )
+    axes[0].set(xlabel="executed on", ylabel="learned on")
+    axes[0].set_title("learned paths in physics: mean r_stepV of the valid ones (deg)", fontsize=8)
+    axes[1].set(xlabel="", ylabel="target object")
+    axes[1].set_title("each target's references (deg)", fontsize=8)
+    axes[1].tick_params(axis="x", labelrotation=20, labelsize=7)
     return fig
 
 
@@ -489,6 +594,7 @@ def figures(out: Results) -> dict[str, plt.Figure]:
     """Travel, hybrid vs fixed+spring, the transfer matrix, the simulators' off-grid error and
     the verdicts per variant."""
     tables, data = out.root / "tables", out.root / "data"
+    sns.set_theme(**THEME)  # as notebook 01: figure layouts do not depend on what ran before
     variants_ = pd.read_csv(tables / "robustness_variants.csv")
     verdicts = pd.read_csv(tables / "robustness_verdicts.csv")
     primary = variants_.loc[variants_.canonical, "variant"].iloc[0]
@@ -496,7 +602,8 @@ def figures(out: Results) -> dict[str, plt.Figure]:
         "robustness_travel": travel_figure(pd.read_csv(data / "robustness_travel.csv")),
         "robustness_hybrid": hybrid_figure(pd.read_csv(tables / "robustness_hybrid.csv")),
         "robustness_transfer_matrix": transfer_figure(
-            pd.read_csv(tables / "robustness_transfer_matrix.csv")
+            pd.read_csv(tables / "robustness_transfer_matrix.csv"),
+            pd.read_csv(tables / "robustness_transfer_valid.csv"),
         ),
         "robustness_simulators": simulators_figure(
             pd.read_csv(tables / "robustness_simulators.csv")
@@ -551,23 +658,46 @@ def hybrid_lines(hybrid: pd.DataFrame, rule: str = "hybrid") -> list[str]:
             straight.append(f"{k:g}")
         if h.best_straight_r_stepV_deg > f.best_straight_r_stepV_deg:
             best.append(f"{k:g}")
-    same_sign = sum(np.sign(imbalance) == np.sign(yaw) for imbalance, yaw in pairs)
+    decided = [(i, y) for i, y in pairs if abs(i) >= IMBALANCE_TOLERANCE_N]
+    same_sign = sum(np.sign(i) == np.sign(y) for i, y in decided)
     lines.append(
-        "- Mechanism: the straight push's yaw has the sign of the supports' tangential "
-        f"imbalance (s1 minus s2 mount force along the push) in {same_sign} of {len(pairs)} "
-        "cases above (imbalance, yaw: "
+        "- Mechanism (one straight push per cell): the supports' tangential imbalance (s1 "
+        "minus s2 mount force along the push) and the yaw: "
         + "; ".join(f"{i:+.2f} N, {y:+.2f} deg" for i, y in pairs)
-        + (
-            "): yaw follows the tangential balance of the two pinching fingers."
-            if same_sign == len(pairs)
-            else "): the imbalance does not explain every case."
-        )
+        + f". Where the imbalance is at least {IMBALANCE_TOLERANCE_N:g} N ({len(decided)} of "
+        f"{len(pairs)} cells) the yaw has its sign in {same_sign}."
     )
     lines.append(
         f"- P2 = -S_O2 enhances the rotation the task asks for, straight ahead at: "
         f"{', '.join(straight) + ' N/m' if straight else 'no stiffness'}; at the best straight "
         f"push at: {', '.join(best) + ' N/m' if best else 'no stiffness'}."
     )
+    return lines
+
+
+def object_lines(result: RobustnessResult) -> list[str]:
+    """The transfer matrix in words: per target, its own path against the others', as a
+    fraction of its physics best straight push, and how many executions kept the grasp."""
+    m = result.transfer_matrix.set_index("learned on")
+    fraction = result.transfer_fraction.set_index("learned on")
+    valid = result.transfer_valid.set_index("learned on")
+    names = list(fraction.index)
+    learners = int(valid.to_numpy().max())
+    own, other = own_and_other(fraction)
+    lines = [
+        "\n**The five objects** (learned on one object, executed on another; r_stepV of the "
+        "valid executions, as a share of the target's best straight push found in physics).",
+        f"- Own object: {own:.0%} of the target's best on average; another object: {other:.0%}.",
+    ]
+    for target in names:
+        others = fraction[target].drop(target)
+        lines.append(
+            f"- on {target} (best straight push {m.loc[PHYSICS_BEST, target]:.2f} deg in "
+            f"physics, {m.loc[GRID_BEST, target]:.2f} at the best grid node): own path "
+            f"{fraction.loc[target, target]:.0%} ({int(valid.loc[target, target])}/{learners} "
+            f"valid), others {others.min():.0%} to {others.max():.0%} "
+            f"({int(valid[target].drop(target).sum())}/{learners * len(others)} valid)."
+        )
     return lines
 
 
@@ -584,37 +714,29 @@ def answers(result: RobustnessResult) -> str:
         reasons = ", ".join(f"{k} {int(v)}" for k, v in invalid.items()) or "none invalid"
         lines.append(
             f"- {row.pusher_stiffness_n_per_m:g} N/m: the tip follows "
-            f"{row.travel_mean_fraction:.0%} of P_l on average (at {row.travel_longest_mm:g} mm: "
+            f"{row.travel_mean_fraction:.1%} of P_l on average over the valid pushes (at "
+            f"{row.travel_longest_mm:g} mm: {row.travel_mean_fraction_at_longest:.1%}, "
             f"mean {row.travel_mean_tip_travel_at_longest_mm:.2f}, max "
             f"{row.travel_max_tip_travel_at_longest_mm:.2f}, straight ahead "
             f"{row.travel_straight_tip_travel_at_longest_mm:.2f} mm); {row.valid} of "
             f"{row.pushes} pushes valid ({reasons}); yaw {row.yaw_min_deg:.2f} to "
-            f"{row.yaw_max_deg:.2f} deg; best straight push r_stepV "
+            f"{row.yaw_max_deg:.2f} deg; best grid node r_stepV "
             f"{row.best_straight_r_stepV_deg:.2f} deg, simulator optimum "
             f"{row.optimum_r_stepV_deg:.2f} deg."
         )
     lines.append("- The claims' verdicts (task outcome, Holm within each stiffness):")
     lines += _verdict_text(c)
     lines += hybrid_lines(result.hybrid)
-    m = result.transfer_matrix.set_index("learned on")
-    names = list(m.columns)
-    square = m.loc[names, names].astype(float)
-    lines.append("\n**The five objects** (learned on the row's object, executed on the column's).")
+    lines += object_lines(result)
     lines.append(
-        f"- Own object (diagonal) mean r_stepV {np.diag(square).mean():.2f} deg; on another "
-        f"object {square.to_numpy()[~np.eye(len(names), dtype=bool)].mean():.2f} deg."
+        f"\n**Learning per variant**: share learned by episode "
+        f"{result.metrics['outcome_horizon']} (the claims' common horizon), task outcome."
     )
-    for target in names:
-        lines.append(
-            f"- {target}: own path {square.loc[target, target]:.2f}, best other "
-            f"{square[target].drop(target).max():.2f}, worst other "
-            f"{square[target].drop(target).min():.2f}, its grid's best straight push "
-            f"{m.loc['best straight push (grid)', target]:.2f} deg."
+    for (agent, condition), part in result.learning.groupby(["agent", "condition"], sort=False):
+        shares = ", ".join(
+            f"{r.variant} {r.share_learned_by_horizon:.0%}" for r in part.itertuples()
         )
-    learning = result.learning
-    for (agent, condition), part in learning.groupby(["agent", "condition"], sort=False):
-        shares = ", ".join(f"{r.variant} {r.share_learned:.0%}" for r in part.itertuples())
-        lines.append(f"- share learned, {agent} {condition}: {shares}.")
+        lines.append(f"- {agent} {condition}: {shares}.")
     lines.append("\n**The simulator's fit** (fresh off-grid physics pushes; deg).")
     for row in sims.itertuples(index=False):
         lines.append(
