@@ -80,7 +80,8 @@ def parallel(calls: Sequence, workers: int, desc: str, progress: bool) -> list:
 
 
 def variant_table(results: Sequence[VariantResult], desired) -> pd.DataFrame:
-    """One row per variant: its name, scene, grid summary, CEM optimum and seconds."""
+    """One row per variant: its name, scene, grid summary and CEM optimum (wall times are in
+    ``metrics/robustness.json``: not results)."""
     rows = []
     for r in results:
         v = r.variant
@@ -95,7 +96,6 @@ def variant_table(results: Sequence[VariantResult], desired) -> pd.DataFrame:
                 "canonical": v.canonical,
                 **grid_row(r.frame, desired),
                 "optimum_r_stepV_deg": r.optimum_deg,
-                "seconds": round(r.seconds, 1),
             }
         )
     table = pd.DataFrame(rows)
@@ -445,6 +445,10 @@ def run(family: ConfigFamily, out: Results, progress: bool = True) -> Robustness
     seconds = time.perf_counter() - start
     metrics = robustness_metrics(compliance, hybrid, transfer, sims, seconds)
     metrics["outcome_horizon"] = cfg.metrics.outcome_horizon
+    metrics["seconds_per_job"] = {
+        **{name: round(r.seconds, 1) for name, r in results.items()},
+        **{f"simulator_{k}": round(r.seconds, 1) for k, r in zip(kinds, other_kinds, strict=True)},
+    }
     out.metrics(metrics, "robustness")
     shutil.rmtree(cache, ignore_errors=True)  # written: nothing left to resume
     return RobustnessResult(
@@ -557,6 +561,10 @@ def transfer_figure(matrix: pd.DataFrame, valid: pd.DataFrame) -> plt.Figure:
             cbar=ax is axes[1],
             annot_kws={"fontsize": 7},
             ax=ax,
+        )
+    for i, j in zip(*np.nonzero(np.isnan(paths.to_numpy())), strict=True):  # seaborn skips NaN
+        axes[0].text(
+            j + 0.5, i + 0.5, text.iloc[i, j].strip(), ha="center", va="center", fontsize=7
         )
     axes[0].set(xlabel="executed on", ylabel="learned on")
     axes[0].set_title("learned paths in physics: mean r_stepV of the valid ones (deg)", fontsize=8)
@@ -689,14 +697,19 @@ def object_lines(result: RobustnessResult) -> list[str]:
         "valid executions, as a share of the target's best straight push found in physics).",
         f"- Own object: {own:.0%} of the target's best on average; another object: {other:.0%}.",
     ]
+
+    def share(value: float) -> str:
+        return "no execution kept the grasp" if np.isnan(value) else f"{value:.0%}"
+
     for target in names:
-        others = fraction[target].drop(target)
+        others = fraction[target].drop(target).dropna()
+        spread = f"{others.min():.0%} to {others.max():.0%}" if len(others) else share(np.nan)
         lines.append(
             f"- on {target} (best straight push {m.loc[PHYSICS_BEST, target]:.2f} deg in "
             f"physics, {m.loc[GRID_BEST, target]:.2f} at the best grid node): own path "
-            f"{fraction.loc[target, target]:.0%} ({int(valid.loc[target, target])}/{learners} "
-            f"valid), others {others.min():.0%} to {others.max():.0%} "
-            f"({int(valid[target].drop(target).sum())}/{learners * len(others)} valid)."
+            f"{share(fraction.loc[target, target])} ({int(valid.loc[target, target])}/"
+            f"{learners} valid), others {spread} "
+            f"({int(valid[target].drop(target).sum())}/{learners * (len(names) - 1)} valid)."
         )
     return lines
 
