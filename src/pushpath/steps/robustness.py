@@ -47,6 +47,7 @@ from ..robustness.summaries import grid_row
 from ..robustness.variants import Variant, checked_variants
 from ..scene.travel import push_travel
 from ..surrogate import APPROXIMATORS
+from ..surrogate.crossval import scores
 
 OUTPUTS = tuple(c for columns in APPROXIMATORS.values() for c in columns)
 """The simulator's outputs scored off the grid: roll, pitch, yaw (deg), pk1, pk2, pk4 (PDC)."""
@@ -225,24 +226,18 @@ def transfer_frames(
 
 
 def offgrid_scores(pushes: pd.DataFrame, simulators: dict[str, object]) -> pd.DataFrame:
-    """RMSE per simulator and output on the valid off-grid pushes (deg, PDC)."""
+    """RMSE per simulator and output on the valid off-grid pushes (deg, PDC), by
+    :func:`~pushpath.surrogate.crossval.scores` (as the simulator's cross-validation)."""
     valid = pushes[pushes.valid.astype(bool)]
     x = torch.tensor(valid[["theta_deg", "alpha_deg", "length_mm"]].to_numpy(float))
-    rows = []
+    measured = valid[list(OUTPUTS)].to_numpy(float)
+    frames = []
     for name, simulator in simulators.items():
         with torch.no_grad():
             predicted = torch.cat([simulator.visual(x), simulator.haptic(x)], dim=1).numpy()
-        for k, output in enumerate(OUTPUTS):
-            error = predicted[:, k] - valid[output].to_numpy(float)
-            rows.append(
-                {
-                    "simulator": name,
-                    "output": output,
-                    "pushes": len(valid),
-                    "rmse": float(np.sqrt((error**2).mean())),
-                }
-            )
-    return pd.DataFrame(rows)
+        table = scores(measured, predicted, list(OUTPUTS))
+        frames.append(table.assign(simulator=name, pushes=len(valid)))
+    return pd.concat(frames, ignore_index=True)[["simulator", "output", "pushes", "rmse"]]
 
 
 def straight_peak(simulator, desired, bounds, length_mm: float, step_deg: float = 1.0) -> dict:
@@ -439,8 +434,8 @@ def run(family: ConfigFamily, out: Results, progress: bool = True) -> Robustness
     out.table(transfer.valid, "robustness_transfer_valid")
     out.table(transfer.fraction, "robustness_transfer_fraction")
     out.data(offgrid, "robustness_offgrid_pushes")
-    scores = offgrid_scores(offgrid, {n: r.simulator for n, r in simulators.items()})
-    sims = simulator_table(scores, simulators, on_scene, peaks, peak_rows, desired)
+    offgrid_rmse = offgrid_scores(offgrid, {n: r.simulator for n, r in simulators.items()})
+    sims = simulator_table(offgrid_rmse, simulators, on_scene, peaks, peak_rows, desired)
     out.table(sims, "robustness_simulators")
     seconds = time.perf_counter() - start
     metrics = robustness_metrics(compliance, hybrid, transfer, sims, seconds)
