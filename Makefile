@@ -19,13 +19,14 @@ RUN ?=
 
 setup: $(STAMP)
 
-# The venv is rebuilt whenever environment.lock or pyproject.toml is newer than it.
-$(STAMP): environment.lock pyproject.toml
+# The venv is rebuilt whenever environment.lock, pyproject.toml or this file is newer than it.
+$(STAMP): environment.lock pyproject.toml Makefile
 	rm -rf $(VENV)
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --require-hashes --no-deps $(PIP_FLAGS) -r environment.lock
 	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation --editable .
 	$(BIN)/python -m ipykernel install --sys-prefix --name pushpath --display-name "Python (pushpath)"
+	$(BIN)/python -m pushpath.pipeline.kernel
 	$(BIN)/python -m pip check
 	touch $@
 

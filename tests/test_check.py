@@ -1,4 +1,5 @@
-"""``pushpath check``: drifts beyond tolerance are named, round-off is not."""
+"""``pushpath check``: exact-tier drifts beyond round-off are named; statistical-tier
+conclusions must reproduce while per-seed values may differ."""
 
 from __future__ import annotations
 
@@ -6,7 +7,16 @@ import subprocess
 
 import pandas as pd
 
-from pushpath.pipeline.check import check_results, compare_json, compare_tables
+from pushpath.config import REPO_ROOT
+from pushpath.pipeline.check import (
+    EXACT,
+    STATISTICAL,
+    check_report,
+    check_results,
+    compare_json,
+    compare_tables,
+    tier_of,
+)
 
 
 def test_table_drift_is_named():
@@ -62,3 +72,104 @@ def test_check_against_a_commit(tmp_path):
     table.unlink()
     (missing,) = check_results(repo=tmp_path)
     assert missing.fresh == "missing"
+
+
+# The two tiers, on copies of the committed record: a rerun on another CPU changes values
+# (counted), a changed conclusion fails.
+
+LEARNED = "data/comparison_episodes_before_learned.csv"
+VERDICTS = "tables/comparison_tests.csv"
+GRID = "data/density_push.csv"
+
+
+def committed_copy(tmp_path, *files: str):
+    """The committed (HEAD) version of each file under ``tmp_path``, as a fresh run's."""
+    for relative in files:
+        blob = subprocess.run(
+            ["git", "show", f"HEAD:results/{relative}"],
+            cwd=REPO_ROOT,
+            check=True,
+            capture_output=True,
+        ).stdout
+        (tmp_path / relative).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / relative).write_bytes(blob)
+    return tmp_path
+
+
+def report_for(tmp_path, *files: str):
+    return check_report(tmp_path, only=files)
+
+
+def test_files_fall_in_their_tier():
+    assert tier_of(GRID).tier == EXACT
+    assert tier_of("surrogate/rbfn_card.json").tier == EXACT
+    assert tier_of("data/comparison_straight_search.csv").tier == EXACT  # physics only
+    assert tier_of(LEARNED).tier == STATISTICAL
+    assert tier_of("data/reinforce_log.csv.gz").tier == STATISTICAL
+    assert tier_of("metrics/robustness.json").tier == STATISTICAL
+
+
+def test_the_committed_record_passes_both_tiers(tmp_path):
+    committed_copy(tmp_path, LEARNED, VERDICTS, GRID)
+    report = report_for(tmp_path, LEARNED, VERDICTS, GRID)
+    assert report.ok and report.conclusions > 50
+    assert report.tiers == {LEARNED: STATISTICAL, VERDICTS: STATISTICAL, GRID: EXACT}
+    assert "0 of" in report.summary()
+
+
+def test_another_trajectory_of_one_learner_is_counted_not_failed(tmp_path):
+    committed_copy(tmp_path, LEARNED)
+    table = pd.read_csv(tmp_path / LEARNED)
+    row = table.index[(table.agent == "reinforce") & table.learned][0]
+    table.loc[row, ["episodes_before_learned", "learned"]] = [table.loc[row, "budget"], False]
+    table.loc[row, "final_outcome"] *= 0.9
+    table.to_csv(tmp_path / LEARNED, index=False)
+    report = report_for(tmp_path, LEARNED)
+    assert report.ok, report.drifts
+    assert report.differences[LEARNED] == 3
+
+
+def test_a_changed_learning_rate_fails_the_statistical_tier(tmp_path):
+    """A learner that no longer learns (as a wrong rate would make it) in every seed."""
+    committed_copy(tmp_path, LEARNED)
+    table = pd.read_csv(tmp_path / LEARNED)
+    arm = (table.agent == "reinforce") & (table.condition == "visual")
+    assert table.loc[arm & (table.criterion == "task_outcome"), "learned"].mean() > 0.5
+    table.loc[arm, "learned"] = False
+    table.loc[arm, "episodes_before_learned"] = table.loc[arm, "budget"]
+    table.loc[arm, "final_outcome"] *= 0.5
+    table.to_csv(tmp_path / LEARNED, index=False)
+    report = report_for(tmp_path, LEARNED)
+    assert not report.ok and not report.exact
+    failed = {d.where for d in report.statistical}
+    task = "{'agent': 'reinforce', 'criterion': 'task_outcome', 'condition': 'visual'}"
+    assert {f"{task} share learned", f"{task} median episodes_before_learned"} <= failed
+    assert f"{task} median final_outcome" in failed
+
+
+def test_other_seeds_fail_the_statistical_tier(tmp_path):
+    committed_copy(tmp_path, LEARNED)
+    table = pd.read_csv(tmp_path / LEARNED)
+    table.loc[table.agent == "nac", "seed"] += 1
+    table.to_csv(tmp_path / LEARNED, index=False)
+    failed = report_for(tmp_path, LEARNED).statistical
+    assert failed and all(d.where.endswith("seeds") for d in failed)
+
+
+def test_a_changed_verdict_fails(tmp_path):
+    committed_copy(tmp_path, VERDICTS)
+    table = pd.read_csv(tmp_path / VERDICTS)
+    table.loc[0, "verdict"] = "supported" if table.loc[0, "verdict"] != "supported" else "x"
+    table.to_csv(tmp_path / VERDICTS, index=False)
+    (drift,) = report_for(tmp_path, VERDICTS).statistical
+    assert drift.where.startswith("verdict") and drift.fresh == table.loc[0, "verdict"]
+
+
+def test_a_physics_value_beyond_round_off_fails_the_exact_tier(tmp_path):
+    committed_copy(tmp_path, GRID)
+    table = pd.read_csv(tmp_path / GRID)
+    table.loc[7, "yaw_deg"] += 1e-6 * max(1.0, abs(table.loc[7, "yaw_deg"]))
+    table.to_csv(tmp_path / GRID, index=False)
+    report = report_for(tmp_path, GRID)
+    (drift,) = report.exact
+    assert drift.where == "row 7, yaw_deg" and not report.statistical

@@ -18,10 +18,10 @@ them, Hydra checks the command line itself."""
 
 
 def _reproduce(args: argparse.Namespace) -> int:
-    from .pipeline import PipelineError, check_results, reproduce
+    from .pipeline import PipelineError, reproduce
 
     try:
-        outcomes = reproduce(args.overrides, force=args.force, only=args.only, run=args.run)
+        reproduce(args.overrides, force=args.force, only=args.only, run=args.run)
     except (ConfigError, PipelineError, KeyError, ValueError) as error:
         print(f"pushpath reproduce: {error}", file=sys.stderr)
         return 2
@@ -32,31 +32,36 @@ def _reproduce(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 130
-    if args.overrides or args.run or not any(o.status == "ran" for o in outcomes):
+    if args.overrides or args.run:
         return 0
-    drifts = check_results()
-    for drift in drifts[:MAX_DRIFTS_SHOWN]:
+    # The canonical run: results/ against the record, whether steps ran or were skipped.
+    return _report_check("pushpath reproduce", "HEAD", MAX_DRIFTS_SHOWN)
+
+
+def _report_check(command: str, ref: str, shown: int | None) -> int:
+    """Print both tiers' failures (at most ``shown``) and their summary; 0 when both hold."""
+    from .pipeline.check import check_report
+
+    report = check_report(ref=ref)
+    drifts = report.drifts
+    for drift in drifts[:shown]:
         print(f"DRIFT {drift}")
-    more = len(drifts) - MAX_DRIFTS_SHOWN
-    if more > 0:
-        print(f"... and {more} more (pushpath check lists all)")
-    print(f"pushpath reproduce: {len(drifts)} drift(s) against the committed results (HEAD)")
-    return 1 if drifts else 0
+    if shown is not None and len(drifts) > shown:
+        print(f"... and {len(drifts) - shown} more (pushpath check lists all)")
+    print(report.summary())
+    verdict = "reproduced" if report.ok else "NOT reproduced"
+    print(f"{command}: results {verdict} against the committed record ({ref})")
+    return 0 if report.ok else 1
 
 
 def _check(args: argparse.Namespace) -> int:
-    from .pipeline import check_results
     from .pipeline.check import CheckError
 
     try:
-        drifts = check_results(ref=args.ref)
+        return _report_check("pushpath check", args.ref, None)
     except CheckError as error:
         print(f"pushpath check: {error}", file=sys.stderr)
         return 2
-    for drift in drifts:
-        print(f"DRIFT {drift}")
-    print(f"pushpath check: {len(drifts)} drift(s) against {args.ref}")
-    return 1 if drifts else 0
 
 
 def _figures(args: argparse.Namespace) -> int:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import datetime
 import hashlib
 import json
+import os
 import re
 import subprocess
 from collections.abc import Sequence
@@ -21,9 +22,17 @@ from .files import write_json_atomic
 
 COMMITTED_RESULTS = REPO_ROOT / "results"
 """The record of the canonical run (committed)."""
-RUNS_DIR = REPO_ROOT / "runs"
-"""Users' own runs, one folder each (ignored by git)."""
-LOCAL_CACHE = REPO_ROOT / ".cache" / "pipeline"
+RUNS_DIR = Path(os.environ.get("PUSHPATH_RUNS", REPO_ROOT / "runs"))
+"""Users' own runs, one folder each (ignored by git; ``$PUSHPATH_RUNS`` moves it)."""
+
+
+def cache_root() -> Path:
+    """This machine's caches (``$PUSHPATH_CACHE``, default ``.cache/``, ignored by git): the
+    pipeline's skip cache, unfinished density grids, step 07's finished jobs."""
+    return Path(os.environ.get("PUSHPATH_CACHE", REPO_ROOT / ".cache"))
+
+
+LOCAL_CACHE = cache_root() / "pipeline"
 """This machine's skip cache for the canonical run (ignored by git)."""
 RUN_FILE = "run.json"
 RESERVED = ("train", "figures", "sweep")

@@ -97,8 +97,10 @@ def test_the_first_generation_replays_from_the_learner_s_own_streams(
     rows = log[(log["condition"] == "visual_haptic") & (log["seed"] == 1) & (log["update"] == 1)]
     np.testing.assert_allclose(rows["return"], study.total(step_rewards), rtol=1e-12)
     np.testing.assert_allclose(rows["haptic_term"], study.terms(step_rewards).haptic, rtol=1e-12)
-    np.testing.assert_array_equal(rows["visual_outcome"], step_rewards[:, -1, 0])
-    np.testing.assert_array_equal(rows["haptic_outcome"], step_rewards[:, -1, 1])
+    # One population scored here, 30 learners' populations batched in the run: MKL blocks a
+    # matrix product by its row count, so the two agree to float64 round-off, not bit for bit.
+    np.testing.assert_allclose(rows["visual_outcome"], step_rewards[:, -1, 0], rtol=1e-12)
+    np.testing.assert_allclose(rows["haptic_outcome"], step_rewards[:, -1, 1], rtol=1e-12)
     assert study.k[0] == pytest.approx(np.pi / 180)  # the default unit, rad, is applied
 
 

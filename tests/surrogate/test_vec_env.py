@@ -14,6 +14,8 @@ from pushpath.surrogate.vec_env import SurrogatePushVecEnv
 from pushpath.tasks import StudyReturn
 
 N_ENVS = 5
+FLOAT32_RTOL = 2**-23
+"""One float32 ulp: a float64 round-off difference can flip the last bit of a float32."""
 
 
 @pytest.fixture(scope="module")
@@ -29,23 +31,28 @@ def test_two_episodes_equal_the_dummy_vec_env(task_and_return):
     batched = SurrogatePushVecEnv(task, study_return, N_ENVS)
     for env in (dummy, batched):
         env.seed(7)
-    np.testing.assert_array_equal(dummy.reset(), batched.reset())
+    # N_ENVS single-row evaluations against one N_ENVS-row batch: different matrix-product
+    # blockings, equal to float64 round-off (a float32 observation may differ in its last bit).
+    np.testing.assert_allclose(dummy.reset(), batched.reset(), rtol=FLOAT32_RTOL)
     rng = np.random.default_rng(0)
     ends = 0
     for _ in range(2 * task.horizon):
         actions = rng.uniform(-1.2, 1.2, (N_ENVS, 2))  # outside [-1, 1] too: both clip
         one, two = dummy.step(actions), batched.step(actions)
-        for a, b in zip(one[:3], two[:3], strict=True):
-            np.testing.assert_array_equal(a, b)
+        np.testing.assert_allclose(one[0], two[0], rtol=FLOAT32_RTOL)  # observations
+        np.testing.assert_allclose(one[1], two[1], rtol=FLOAT32_RTOL)  # rewards
+        np.testing.assert_array_equal(one[2], two[2])  # dones: the same steps
         assert one[1].dtype == two[1].dtype == np.float32
         for info_a, info_b in zip(one[3], two[3], strict=True):
             assert info_a.keys() == info_b.keys()
             for key in ("r_stepV", "r_stepH"):
-                assert info_a[key] == info_b[key]
+                assert info_a[key] == pytest.approx(info_b[key], rel=1e-12)
             if "terminal_observation" in info_a:
                 ends += 1
-                np.testing.assert_array_equal(
-                    info_a["terminal_observation"], info_b["terminal_observation"]
+                np.testing.assert_allclose(
+                    info_a["terminal_observation"],
+                    info_b["terminal_observation"],
+                    rtol=FLOAT32_RTOL,
                 )
     assert ends == 2 * N_ENVS  # every copy ended at H, twice, and reset itself
 

@@ -51,13 +51,21 @@ class StepOutcome:
 def _check_kernel() -> None:
     from jupyter_client.kernelspec import KernelSpecManager, NoSuchKernel
 
+    from .kernel import kernel_is_pinned
+
     try:
         KernelSpecManager().get_kernel_spec(KERNEL_NAME)
     except NoSuchKernel:
         raise PipelineError(
             f"no Jupyter kernel named {KERNEL_NAME!r}: run `make setup` (or "
-            f"`{sys.executable} -m ipykernel install --sys-prefix --name {KERNEL_NAME}`)"
+            f"`{sys.executable} -m ipykernel install --sys-prefix --name {KERNEL_NAME}` "
+            f"and `{sys.executable} -m pushpath.pipeline.kernel`)"
         ) from None
+    if not kernel_is_pinned(KERNEL_NAME):
+        raise PipelineError(
+            f"the Jupyter kernel {KERNEL_NAME!r} starts without the numerical pins: run "
+            f"`make setup` (or `{sys.executable} -m pushpath.pipeline.kernel`)"
+        )
 
 
 def source_hash(step: Step, root: Path = SOURCE_DIR) -> str:

@@ -37,7 +37,9 @@ class Step:
         return self.notebook.removesuffix(".ipynb")
 
 
-SHARED_SOURCES = ("__init__.py", "config", "files.py", "results.py", "plotting.py", "study.py")
+SHARED_SOURCES = (
+    *("__init__.py", "numerics.py", "config", "files.py", "results.py", "plotting.py", "study.py"),
+)
 """Parts of ``pushpath`` every step depends on."""
 
 

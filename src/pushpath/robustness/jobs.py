@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 import torch
 
-from ..config import REPO_ROOT, ConfigError, ConfigFamily, config_hash
+from ..config import ConfigError, ConfigFamily, config_hash
 from ..density import load_dataset, run_grid
 from ..density.dataset import pk_reference, result_row
 from ..density.grid import GridPush
@@ -31,6 +31,7 @@ from ..files import tree_sha256
 from ..metrics.transfer import VISUAL, best_continuous_straight_push, learned_directions
 from ..readings import ARMS
 from ..readings.cell import CONDITIONS, run_cell
+from ..runs import cache_root
 from ..scene import PushScene
 from ..surrogate import fit_simulator, load_simulator
 from .variants import Variant
@@ -72,7 +73,7 @@ def run_cache(overrides: Sequence[str]) -> Path:
     """The cache folder of one step run: per user overrides and package code, under
     ``$PUSHPATH_CACHE/robustness`` (default ``.cache/robustness``). The step removes it when
     it has written its results."""
-    root = Path(os.environ.get("PUSHPATH_CACHE", REPO_ROOT / ".cache")) / "robustness"
+    root = cache_root() / "robustness"
     key = json.dumps(list(overrides)) + tree_sha256(PACKAGE)
     return root / hashlib.sha256(key.encode()).hexdigest()[:16]
 

@@ -1,0 +1,116 @@
+"""The numerical pins: their values per CPU, and that every kind of process the pipeline
+starts (a worker, a notebook kernel, a subprocess) runs under them."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import joblib
+import pytest
+
+from pushpath import numerics
+from pushpath.numerics import THREAD_VARIABLES, apply_pins, in_force, pins
+
+AVX2 = frozenset({"sse4_2", "avx", "avx2", "fma"})
+
+
+def test_the_pins_follow_the_cpu():
+    assert pins(AVX2) == {
+        "MKL_CBWR": "COMPATIBLE",
+        "ATEN_CPU_CAPABILITY": "avx2",
+        "OPENBLAS_CORETYPE": "Haswell",
+        **dict.fromkeys(THREAD_VARIABLES, "1"),
+    }
+    older = pins(frozenset({"sse4_2", "avx"}))  # no AVX2: no kernel it cannot run
+    assert older["ATEN_CPU_CAPABILITY"] == "default" and "OPENBLAS_CORETYPE" not in older
+
+
+def test_cpu_flags_are_read_from_cpuinfo(tmp_path):
+    cpuinfo = tmp_path / "cpuinfo"
+    cpuinfo.write_text("processor\t: 0\nflags\t\t: fpu sse avx2 fma\n\nprocessor\t: 1\n")
+    assert numerics.cpu_flags(cpuinfo) == {"fpu", "sse", "avx2", "fma"}
+    assert numerics.cpu_flags(tmp_path / "absent") == frozenset()
+
+
+def test_pins_replace_other_values_but_not_the_machine_s_core_type(monkeypatch):
+    monkeypatch.setattr(numerics, "cpu_flags", lambda: AVX2)
+    environ = {"OMP_NUM_THREADS": "8", "OPENBLAS_CORETYPE": "Sandybridge"}
+    applied = apply_pins(environ)
+    assert environ["OMP_NUM_THREADS"] == "1" and environ["MKL_CBWR"] == "COMPATIBLE"
+    assert environ["OPENBLAS_CORETYPE"] == "Sandybridge"  # the machine's guard stays
+    assert "OPENBLAS_CORETYPE" not in applied and applied["OMP_NUM_THREADS"] == "1"
+    assert apply_pins(environ) == {}  # already pinned: nothing to do
+
+
+def test_native_turns_the_pins_off_and_a_typo_is_an_error():
+    environ = {"PUSHPATH_NUMERICS": "native", "OMP_NUM_THREADS": "8"}
+    assert apply_pins(environ) == {} and environ["OMP_NUM_THREADS"] == "8"
+    with pytest.raises(ValueError, match="'pinned' \\(default\\) or 'native'"):
+        apply_pins({"PUSHPATH_NUMERICS": "nativ"})
+
+
+def _expected() -> dict[str, str]:
+    import torch
+
+    expected = {name: value for name, value in pins().items() if name != "OPENBLAS_CORETYPE"}
+    return expected | {
+        "torch_cpu_capability": torch.backends.cpu.get_cpu_capability(),
+        "torch_threads": "1",
+    }
+
+
+def _pinned_part(state: dict) -> dict:
+    return {key: state[key] for key in _expected()}
+
+
+def test_this_process_runs_pinned():
+    import torch  # noqa: F401  (loaded: in_force reports torch's capability and threads)
+
+    assert _pinned_part(in_force()) == _expected()
+
+
+def _worker_state() -> dict:
+    import torch  # noqa: F401  (loaded: in_force reports torch's capability and threads)
+
+    from pushpath.numerics import in_force
+
+    return in_force()
+
+
+def test_a_worker_process_runs_pinned():
+    (state,) = joblib.Parallel(n_jobs=2, backend="loky")(
+        joblib.delayed(_worker_state)() for _ in range(1)
+    )
+    assert _pinned_part(state) == _expected()
+
+
+def test_a_subprocess_importing_numpy_first_runs_pinned():
+    """A fresh interpreter that imports pushpath after numpy: the variables it inherits pin
+    it all the same (as for a Hydra job or a worker started by a pushpath process)."""
+    code = "import numpy, json, torch, pushpath.numerics as n; print(json.dumps(n.in_force()))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert _pinned_part(json.loads(out.stdout)) == _expected()
+
+
+def test_the_pushpath_kernel_runs_pinned(monkeypatch):
+    """The notebook kernel, started without pushpath's variables (as Jupyter Lab starts it),
+    applies the pins before its first cell loads numpy."""
+    from jupyter_client.manager import start_new_kernel
+
+    for name in (*pins(), "PUSHPATH_NUMERICS"):
+        monkeypatch.delenv(name, raising=False)
+    manager, client = start_new_kernel(kernel_name="pushpath")
+    try:
+        outputs = []
+        client.execute_interactive(
+            "import numpy, torch, json\nfrom pushpath.numerics import in_force\n"
+            "print(json.dumps(in_force()))",
+            output_hook=lambda msg: outputs.append(msg["content"].get("text", "")),
+            timeout=120,
+        )
+    finally:
+        client.stop_channels()
+        manager.shutdown_kernel(now=True)
+    assert _pinned_part(json.loads("".join(outputs))) == _expected()
