@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import subprocess
 
+import numpy as np
 import pandas as pd
 
 from pushpath.config import REPO_ROOT
@@ -143,8 +144,8 @@ def test_a_changed_learning_rate_fails_the_statistical_tier(tmp_path):
     assert not report.ok and not report.exact
     failed = {d.where for d in report.statistical}
     task = "{'agent': 'reinforce', 'criterion': 'task_outcome', 'condition': 'visual'}"
-    assert {f"{task} share learned", f"{task} median episodes_before_learned"} <= failed
-    assert f"{task} median final_outcome" in failed
+    tested = ("share learned", "episodes_before_learned", "final_outcome")
+    assert {f"{task} {name}" for name in tested} <= failed
 
 
 def test_other_seeds_fail_the_statistical_tier(tmp_path):
@@ -173,3 +174,88 @@ def test_a_physics_value_beyond_round_off_fails_the_exact_tier(tmp_path):
     report = report_for(tmp_path, GRID)
     (drift,) = report.exact
     assert drift.where == "row 7, yaw_deg" and not report.statistical
+
+
+def test_a_rerun_with_other_per_seed_noise_passes(tmp_path):
+    """Another CPU is close to other per-seed noise: each learner's outcomes redrawn from its
+    group's committed outcomes (a bootstrap sample, seeded) differ value by value and pass."""
+    committed_copy(tmp_path, LEARNED)
+    table = pd.read_csv(tmp_path / LEARNED)
+    rng = np.random.default_rng(0)
+    outcome = ["episodes_before_learned", "learned", "final_outcome"]
+    for _, group in table.groupby(["agent", "criterion", "condition"]):
+        drawn = rng.choice(group.index.to_numpy(), size=len(group), replace=True)
+        table.loc[group.index, outcome] = table.loc[drawn, outcome].to_numpy()
+    table.to_csv(tmp_path / LEARNED, index=False)
+    report = report_for(tmp_path, LEARNED)
+    assert report.ok, report.drifts
+    assert report.differences[LEARNED] > 100
+
+
+SENSITIVITY = "tables/comparison_sensitivity.csv"
+
+
+def test_a_reading_may_move_to_inconclusive_but_not_reverse(tmp_path):
+    committed_copy(tmp_path, SENSITIVITY)
+    table = pd.read_csv(tmp_path / SENSITIVITY)
+    decided = table.index[table.verdict == "contradicted"]
+    table.loc[decided[0], "verdict"] = "inconclusive: no significant difference"
+    table.to_csv(tmp_path / SENSITIVITY, index=False)
+    report = report_for(tmp_path, SENSITIVITY)
+    assert report.ok and len(report.moved) == 1
+    assert "moved" in report.summary().split("\n")[1]
+
+    table.loc[decided[0], "verdict"] = "supported"
+    table.to_csv(tmp_path / SENSITIVITY, index=False)
+    (drift,) = report_for(tmp_path, SENSITIVITY).statistical
+    assert drift.fresh == "supported" and "reverse" in drift.tolerance
+
+
+CURVES = "data/comparison_not_yet_learned.csv"
+
+
+def test_kaplan_meier_rows_follow_the_data_but_curves_must_not_vanish(tmp_path):
+    committed_copy(tmp_path, CURVES)
+    table = pd.read_csv(tmp_path / CURVES)
+    extra = pd.concat([table, table.iloc[[3]].assign(episode=table.episode.iloc[3] + 1)])
+    extra.to_csv(tmp_path / CURVES, index=False)
+    report = report_for(tmp_path, CURVES)
+    assert report.ok and report.differences[CURVES] == 1
+
+    first = table.iloc[0]
+    curve = (table.agent == first.agent) & (table.condition == first.condition)
+    table[~curve].to_csv(tmp_path / CURVES, index=False)
+    (drift,) = report_for(tmp_path, CURVES).statistical
+    assert drift.where == "key sets"
+
+
+AGGREGATES = "tables/comparison_aggregates.csv"
+
+
+def test_an_estimate_moved_by_many_standard_errors_fails(tmp_path):
+    committed_copy(tmp_path, AGGREGATES)
+    table = pd.read_csv(tmp_path / AGGREGATES)
+    row = table.index[(table.high - table.low) > 0][0]
+    width = table.loc[row, "high"] - table.loc[row, "low"]
+    for shift, fails in ((0.25 * width, False), (5 * width, True)):
+        moved = table.copy()
+        moved.loc[row, ["estimate", "low", "high"]] += shift
+        moved.to_csv(tmp_path / AGGREGATES, index=False)
+        report = report_for(tmp_path, AGGREGATES)
+        assert (not report.ok) == fails, report.drifts
+        assert report.differences[AGGREGATES] == 3
+
+
+FIT = "data/rbfn_cv_curves.csv"
+
+
+def test_the_fit_s_round_off_passes_and_a_changed_fit_fails(tmp_path):
+    """The RBFN fit's tolerance (1e-7 relative) holds the measured cross-branch round-off
+    (1.8e-8) and fails a change the size of a setting's."""
+    committed_copy(tmp_path, FIT)
+    table = pd.read_csv(tmp_path / FIT)
+    for factor, drifts in ((1 + 2e-8, 0), (1 + 1e-5, 1)):
+        moved = table.copy()
+        moved.loc[4, "cv_rmse"] *= factor
+        moved.to_csv(tmp_path / FIT, index=False)
+        assert len(report_for(tmp_path, FIT).exact) == drifts

@@ -48,6 +48,8 @@ def _report_check(command: str, ref: str, shown: int | None) -> int:
         print(f"DRIFT {drift}")
     if shown is not None and len(drifts) > shown:
         print(f"... and {len(drifts) - shown} more (pushpath check lists all)")
+    for reading in report.moved[:shown]:
+        print(f"MOVED {reading}")
     print(report.summary())
     verdict = "reproduced" if report.ok else "NOT reproduced"
     print(f"{command}: results {verdict} against the committed record ({ref})")

@@ -8,11 +8,12 @@ first matching rule of :data:`TOLERANCES`, all else exactly. Every drift is name
 *Statistical* tier: everything downstream of learning (steps 04-07). Learning amplifies
 round-off into other per-seed trajectories, so on another CPU these files differ value by
 value while the conclusions hold. There the check compares the conclusions
-(:data:`CONCLUSIONS`): per agent and condition the share learned within a Wilson interval
-of the committed share, the median episodes and final outcome within bootstrap intervals
-of the committed medians, the same seeds, estimates within the committed confidence
-intervals, and every claim's verdict identical. Values that differ are counted, not
-failed; a changed shape or key set fails.
+(:data:`CONCLUSIONS`) as two samples, committed learners against fresh: per agent and
+condition the same seeds, the share learned (Fisher's exact test), episodes before learned
+and final outcome (Mann-Whitney U), estimates against the committed ones (z tests from
+both confidence intervals), Holm-corrected across the whole check at a family-wise
+:data:`FAMILY_ALPHA`; every claim's verdict identical, and a sensitivity reading never
+reversed. Values that differ are counted, not failed; a changed shape or key set fails.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ import io
 import json
 import math
 import subprocess
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fnmatch import fnmatch
 from pathlib import Path
 
@@ -52,6 +53,14 @@ class Tolerance:
 TOLERANCES: tuple[Tolerance, ...] = (
     Tolerance("tables/parameters.csv", "*", 0.0, 0.0, "config values: exact"),
     Tolerance("metrics/*.json", "*seconds*", math.inf, math.inf, "wall time: not a result"),
+    Tolerance(
+        "*/rbfn_*",
+        "*",
+        1e-7,
+        1e-10,
+        "the RBFN fit: its ridge solves amplify round-off (another BLAS branch moved values "
+        "by up to 1.8e-8 relative, 6e-12 absolute)",
+    ),
     Tolerance("*", "*", 1e-9, 1e-12, "deterministic pipeline: float round-off only"),
 )
 
@@ -234,44 +243,70 @@ def tier_of(file: str) -> TierRule:
     return next(rule for rule in TIERS if fnmatch(file, rule.files))
 
 
-CONFIDENCE = 0.99
-"""Of the intervals a fresh conclusion must fall in: a rerun on another CPU is close to a
-rerun with other seeds, and a family of some hundred intervals at 0.95 would fail by
-chance."""
+FAMILY_ALPHA = 0.01
+"""Family-wise error rate of the statistical tier's tests: a rerun on another CPU is close to
+a rerun with other per-seed noise, so each conclusion is a two-sample test of committed
+against fresh, and Holm's correction across every test of the check keeps the chance that a
+faithful rerun fails anywhere at or below 1%."""
 
 
 @dataclass(frozen=True)
 class Verdicts:
-    """Each claim's ``column`` (keyed by ``keys``) must be the committed one."""
+    """Each claim's ``column`` (keyed by ``keys``) must be the committed one. A table of
+    ``readings`` (the same claims under other thresholds) fails only on a reversal
+    (supported against contradicted); a reading that moves to or from ``inconclusive``
+    is reported, not failed: near a significance boundary a rerun's noise moves it."""
 
     file: str
     keys: tuple[str, ...]
     column: str = "verdict"
+    readings: bool = False
 
 
 @dataclass(frozen=True)
 class Outcomes:
-    """Per-learner outcomes: per group, the same seeds, the share ``learned`` within a
-    Wilson interval of the committed share, each of ``medians`` within a percentile-
-    bootstrap interval of the committed median."""
+    """Per-learner outcomes: per group, the same seeds; the share ``learned`` tested with
+    Fisher's exact test and each of ``values`` with a Mann-Whitney U test, committed
+    learners against fresh (a run that never learned carries its budget: it ranks last)."""
 
     file: str
     groups: tuple[str, ...]
     seed: str = "seed"
     learned: str = "learned"
-    medians: tuple[str, ...] = ("episodes_before_learned", "final_outcome")
+    values: tuple[str, ...] = ("episodes_before_learned", "final_outcome")
 
 
 @dataclass(frozen=True)
 class Estimates:
-    """Each row's ``estimate`` within the committed row's ``[low, high]`` (rows keyed by
-    ``keys``; NaN bounds: equal to the committed estimate)."""
+    """Each row's ``estimate`` against the committed one: a two-sided z test whose standard
+    errors come from each row's ``[low, high]`` at ``level`` (rows keyed by ``keys``; where
+    the bounds are NaN the estimate must equal the committed one to round-off)."""
 
     files: str
     keys: tuple[str, ...]
     estimate: str
     low: str
     high: str
+    level: float = 0.95
+
+
+@dataclass(frozen=True)
+class VaryingRows:
+    """A statistical file whose row count follows the data (``reason``): its columns and its
+    set of ``keys`` must match; rows that differ are counted."""
+
+    file: str
+    keys: tuple[str, ...]
+    reason: str
+
+
+VARYING_ROWS: tuple[VaryingRows, ...] = (
+    VaryingRows(
+        "data/comparison_not_yet_learned.csv",
+        ("criterion", "agent", "condition"),
+        "Kaplan-Meier curves: one row per distinct event time",
+    ),
+)
 
 
 CONCLUSIONS: tuple[Verdicts | Outcomes | Estimates, ...] = (
@@ -279,6 +314,7 @@ CONCLUSIONS: tuple[Verdicts | Outcomes | Estimates, ...] = (
     Verdicts(
         "tables/comparison_sensitivity.csv",
         ("criterion", "threshold", "window", "claim", "stratum"),
+        readings=True,
     ),
     Verdicts("tables/robustness_verdicts.csv", ("variant", "claim", "stratum")),
     Outcomes("data/comparison_episodes_before_learned.csv", ("agent", "criterion", "condition")),
@@ -304,102 +340,177 @@ CONCLUSIONS: tuple[Verdicts | Outcomes | Estimates, ...] = (
 """What must reproduce of the statistical tier's files (all others: values counted)."""
 
 
+@dataclass(frozen=True)
+class Conclusion:
+    """One conclusion of a statistical file: decided (``ok``) or a test's ``p`` (decided by
+    Holm's correction across the check); ``moved``: a reading reported, not failed."""
+
+    file: str
+    where: str
+    committed: object
+    fresh: object
+    reason: str
+    ok: bool = True
+    p: float | None = None
+    moved: bool = False
+
+
 def _keyed(table: pd.DataFrame, keys: tuple[str, ...]) -> dict[tuple, pd.Series]:
     return {
         tuple("" if pd.isna(v) else v for v in row[list(keys)]): row for _, row in table.iterrows()
     }
 
 
-def _verdict_drifts(rule: Verdicts, committed: pd.DataFrame, fresh: pd.DataFrame):
+def _verdict_class(verdict: object) -> str:
+    """``inconclusive: both medians censored`` -> ``inconclusive``."""
+    return str(verdict).split(":")[0].strip()
+
+
+def _verdict_conclusions(rule: Verdicts, file: str, committed, fresh):
     old, new = _keyed(committed, rule.keys), _keyed(fresh, rule.keys)
     for key in old:
         before = old[key][rule.column]
         after = new[key][rule.column] if key in new else "<absent>"
-        yield (
-            f"verdict {dict(zip(rule.keys, key, strict=True))}",
-            before == after,
+        where = f"verdict {dict(zip(rule.keys, key, strict=True))}"
+        if not rule.readings or after == "<absent>":
+            yield Conclusion(
+                file,
+                where,
+                before,
+                after,
+                "every claim's verdict must reproduce",
+                ok=before == after,
+            )
+            continue
+        classes = {_verdict_class(before), _verdict_class(after)}
+        reversed_ = classes == {"supported", "contradicted"}
+        yield Conclusion(
+            file,
+            where,
             before,
             after,
-            "every claim's verdict must reproduce",
+            "a reading must not reverse" if reversed_ else "reading moved (not a failure)",
+            ok=not reversed_,
+            moved=not reversed_ and len(classes) == 2,
         )
 
 
-def _wilson(learned: pd.Series) -> tuple[float, float]:
+def _same_values(a: np.ndarray, b: np.ndarray) -> bool:
+    return len(a) == len(b) and bool(np.array_equal(np.sort(a), np.sort(b)))
+
+
+def _outcome_conclusions(rule: Outcomes, file: str, committed, fresh):
     from scipy import stats
-
-    ci = stats.binomtest(int(learned.sum()), len(learned)).proportion_ci(CONFIDENCE, "wilson")
-    return ci.low, ci.high
-
-
-def _outcome_drifts(rule: Outcomes, committed: pd.DataFrame, fresh: pd.DataFrame):
-    from ..metrics.stats import median_ci
 
     fresh_groups = dict(tuple(fresh.groupby(list(rule.groups), dropna=False)))
     for key, old in committed.groupby(list(rule.groups), dropna=False):
         where = f"{dict(zip(rule.groups, key, strict=True))}"
         new = fresh_groups.get(key)
         seeds = sorted(old[rule.seed]), None if new is None else sorted(new[rule.seed])
-        yield f"{where} seeds", seeds[0] == seeds[1], seeds[0], seeds[1], "the same learners"
+        yield Conclusion(
+            file, f"{where} seeds", *seeds, "the same learners", ok=seeds[0] == seeds[1]
+        )
         if new is None or seeds[0] != seeds[1]:
             continue
-        low, high = _wilson(old[rule.learned].astype(bool))
-        share = float(new[rule.learned].astype(bool).mean())
-        yield (
-            f"{where} share learned",
-            low - 1e-12 <= share <= high + 1e-12,
-            f"{old[rule.learned].astype(bool).mean():.3f} (Wilson {CONFIDENCE:.0%} "
-            f"[{low:.3f}, {high:.3f}])",
-            round(share, 3),
-            "share learned within the committed share's interval",
+        k_old, k_new = (int(t[rule.learned].astype(bool).sum()) for t in (old, new))
+        n = len(old)
+        p = (
+            1.0
+            if k_old == k_new
+            else stats.fisher_exact([[k_old, n - k_old], [k_new, n - k_new]]).pvalue
         )
-        for column in rule.medians:
-            values = old[column].dropna().to_numpy(float)
-            if len(values) == 0:
+        yield Conclusion(
+            file,
+            f"{where} share learned",
+            f"{k_old}/{n}",
+            f"{k_new}/{n}",
+            "Fisher's exact test",
+            p=float(p),
+        )
+        for column in rule.values:
+            a, b = (t[column].dropna().to_numpy(float) for t in (old, new))
+            if len(a) == 0 and len(b) == 0:
                 continue
-            median, low, high = median_ci(values, confidence=CONFIDENCE, n_resamples=2000)
-            fresh_median = float(new[column].dropna().median())
-            yield (
-                f"{where} median {column}",
-                low - 1e-9 * abs(low) <= fresh_median <= high + 1e-9 * abs(high),
-                f"{median:.6g} (bootstrap {CONFIDENCE:.0%} [{low:.6g}, {high:.6g}])",
-                fresh_median,
-                "median within the committed median's interval",
+            if _same_values(a, b):
+                p = 1.0
+            elif len(a) == 0 or len(b) == 0:
+                p = 0.0  # values appeared or vanished
+            else:
+                p = stats.mannwhitneyu(a, b, alternative="two-sided").pvalue
+            yield Conclusion(
+                file,
+                f"{where} {column}",
+                f"median {np.median(a):.6g}" if len(a) else "none",
+                f"median {np.median(b):.6g}" if len(b) else "none",
+                "Mann-Whitney U test",
+                p=float(p),
             )
 
 
-def _estimate_drifts(rule: Estimates, committed: pd.DataFrame, fresh: pd.DataFrame):
+def _with_interval(row: pd.Series, rule: Estimates) -> str:
+    return f"{row[rule.estimate]:.6g} [{row[rule.low]:.6g}, {row[rule.high]:.6g}]"
+
+
+def _estimate_conclusions(rule: Estimates, file: str, committed, fresh):
+    from scipy import stats
+
+    z_level = stats.norm.ppf(0.5 + rule.level / 2)
     old, new = _keyed(committed, rule.keys), _keyed(fresh, rule.keys)
     for key, row in old.items():
         where = f"{rule.estimate} {dict(zip(rule.keys, key, strict=True))}"
-        estimate = new[key][rule.estimate] if key in new else math.nan
-        low, high = row[rule.low], row[rule.high]
-        if pd.isna(low) or pd.isna(high):
-            ok = _close(float(row[rule.estimate]), float(estimate), TOLERANCES[-1])
-        else:
-            ok = low - 1e-9 * abs(low) <= estimate <= high + 1e-9 * abs(high)
-        yield (
-            where,
-            ok,
-            f"{row[rule.estimate]:.6g} in [{low:.6g}, {high:.6g}]",
-            estimate,
-            ("estimate within the committed confidence interval"),
-        )
-
-
-def conclusion_drifts(
-    file: str, committed: pd.DataFrame, fresh: pd.DataFrame
-) -> tuple[int, list[Drift]]:
-    """How many conclusions of :data:`CONCLUSIONS` the file holds, and those that failed."""
-    checks = {Verdicts: _verdict_drifts, Outcomes: _outcome_drifts, Estimates: _estimate_drifts}
-    checked, failed = 0, []
-    for rule in CONCLUSIONS:
-        if not fnmatch(file, getattr(rule, "file", None) or getattr(rule, "files", "")):
+        before = _with_interval(row, rule)
+        if key not in new:
+            yield Conclusion(file, where, before, "<absent>", "every estimate must exist", ok=False)
             continue
-        for where, ok, before, after, reason in checks[type(rule)](rule, committed, fresh):
-            checked += 1
-            if not ok:
-                failed.append(Drift(file, where, before, after, reason))
-    return checked, failed
+        fresh_row = new[key]
+        after = _with_interval(fresh_row, rule)
+        bounds = [row[rule.low], row[rule.high], fresh_row[rule.low], fresh_row[rule.high]]
+        difference = float(fresh_row[rule.estimate]) - float(row[rule.estimate])
+        if any(pd.isna(b) for b in bounds):
+            ok = _close(float(row[rule.estimate]), float(fresh_row[rule.estimate]), TOLERANCES[-1])
+            yield Conclusion(file, where, before, after, "no interval: equal to round-off", ok=ok)
+            continue
+        se = math.hypot(
+            *((float(hi) - float(lo)) / (2 * z_level) for lo, hi in (bounds[:2], bounds[2:]))
+        )
+        if difference == 0:
+            p = 1.0
+        else:
+            p = 0.0 if se == 0 else float(2 * stats.norm.sf(abs(difference) / se))
+        yield Conclusion(file, where, before, after, "z test from both intervals", p=p)
+
+
+def conclusions_of(file: str, committed: pd.DataFrame, fresh: pd.DataFrame) -> list[Conclusion]:
+    """The conclusions of :data:`CONCLUSIONS` that ``file`` holds (tests not yet decided)."""
+    checks = {
+        Verdicts: _verdict_conclusions,
+        Outcomes: _outcome_conclusions,
+        Estimates: _estimate_conclusions,
+    }
+    return [
+        conclusion
+        for rule in CONCLUSIONS
+        if fnmatch(file, getattr(rule, "file", None) or getattr(rule, "files", ""))
+        for conclusion in checks[type(rule)](rule, file, committed, fresh)
+    ]
+
+
+def decide(conclusions: list[Conclusion], alpha: float = FAMILY_ALPHA) -> list[Drift]:
+    """The failed conclusions: decided ones that failed, and tests whose Holm-adjusted p
+    (across every test in ``conclusions``) is below ``alpha``."""
+    from ..metrics.stats import holm
+
+    tests = [c for c in conclusions if c.p is not None]
+    adjusted = dict(zip(map(id, tests), holm([c.p for c in tests]), strict=True))
+    failed = []
+    for c in conclusions:
+        if c.p is None:
+            if not c.ok:
+                failed.append(Drift(c.file, c.where, c.committed, c.fresh, c.reason))
+        elif adjusted[id(c)] < alpha:
+            reason = f"{c.reason}: p={c.p:.2g}, Holm p={adjusted[id(c)]:.2g} < {alpha:g}"
+            failed.append(Drift(c.file, c.where, c.committed, c.fresh, reason))
+    return failed
 
 
 @dataclass
@@ -416,6 +527,8 @@ class CheckReport:
     """Conclusions checked in the statistical tier."""
     differences: dict[str, int]
     """Per statistical file: values that differ beyond round-off (counted, not failed)."""
+    moved: list[Drift] = field(default_factory=list)
+    """Readings (:attr:`Verdicts.readings`) that moved to or from inconclusive (reported)."""
 
     @property
     def drifts(self) -> list[Drift]:
@@ -435,7 +548,8 @@ class CheckReport:
         return (
             f"exact tier: {len(self.files_in(EXACT))} files, {len(self.exact)} drift(s)\n"
             f"statistical tier: {len(self.files_in(STATISTICAL))} files, "
-            f"{len(self.statistical)} of {self.conclusions} conclusions failed; "
+            f"{len(self.statistical)} of {self.conclusions} conclusions failed "
+            f"(tests at family-wise {FAMILY_ALPHA:g}); {len(self.moved)} reading(s) moved; "
             f"{n_diff} per-seed value(s) differ in "
             f"{sum(1 for n in self.differences.values() if n)} file(s) (not a failure)"
         )
@@ -445,6 +559,23 @@ def _values_differing(drifts: list[Drift]) -> tuple[int, list[Drift]]:
     """Split a statistical file's cell drifts into counted differences and structural ones."""
     structural = [d for d in drifts if d.where in {"shape", "file"} or "key sets" in d.tolerance]
     return len(drifts) - len(structural), structural
+
+
+def compare_varying_rows(
+    rule: VaryingRows, committed: pd.DataFrame, fresh: pd.DataFrame
+) -> tuple[int, list[Drift]]:
+    """Rows of ``fresh`` not in ``committed`` and back (counted), and a structural drift when
+    the columns or the key sets differ."""
+    keys = [
+        sorted(set(map(tuple, t[list(rule.keys)].astype(str).to_numpy())))
+        for t in (committed, fresh)
+    ]
+    if list(committed.columns) != list(fresh.columns) or keys[0] != keys[1]:
+        where = "shape" if list(committed.columns) != list(fresh.columns) else "key sets"
+        return 0, [Drift(rule.file, where, keys[0], keys[1], f"{where} must match ({rule.reason})")]
+    rows = [pd.util.hash_pandas_object(t, index=False).value_counts() for t in (committed, fresh)]
+    counts = rows[0].sub(rows[1], fill_value=0).abs()
+    return int(counts.sum()), []
 
 
 def check_report(
@@ -457,6 +588,7 @@ def check_report(
     ``ref`` (those matching a pattern of ``only``)."""
     results_dir = Path(results_dir or repo / "results")
     report = CheckReport({}, [], [], 0, {})
+    conclusions: list[Conclusion] = []
     committed_files = _committed_files(ref, repo)
     for relative, blob in sorted(committed_files.items()):
         if not any(fnmatch(relative, pattern) for pattern in only):
@@ -469,12 +601,19 @@ def check_report(
             (report.exact if tier == EXACT else report.statistical).append(missing)
             continue
         committed = fresh = None
+        varying = next((rule for rule in VARYING_ROWS if rule.file == relative), None)
         if relative.endswith(".json"):
             drifts = compare_json(relative, json.loads(blob), json.loads(fresh_path.read_text()))
         else:
             compression = "gzip" if relative.endswith(".gz") else None
             committed = pd.read_csv(io.BytesIO(blob), compression=compression)
             fresh = pd.read_csv(fresh_path, compression=compression)
+            if varying is not None and tier == STATISTICAL:
+                report.differences[relative], structural = compare_varying_rows(
+                    varying, committed, fresh
+                )
+                report.statistical += structural
+                continue
             drifts = compare_tables(relative, committed, fresh)
         if tier == EXACT:
             report.exact += drifts
@@ -482,9 +621,12 @@ def check_report(
         report.differences[relative], structural = _values_differing(drifts)
         report.statistical += structural
         if committed is not None and not structural:
-            checked, failed = conclusion_drifts(relative, committed, fresh)
-            report.conclusions += checked
-            report.statistical += failed
+            conclusions += conclusions_of(relative, committed, fresh)
+    report.conclusions = len(conclusions)
+    report.statistical += decide(conclusions)
+    report.moved = [
+        Drift(c.file, c.where, c.committed, c.fresh, c.reason) for c in conclusions if c.moved
+    ]
     return report
 
 
