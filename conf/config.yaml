@@ -1,5 +1,5 @@
 # pushpath: the composed config. Every value here and in the groups is the
-# study's (DESIGN.md) unless a comment says where it was decided instead.
+# study's (docs/design.md) unless a comment says where it was decided instead.
 defaults:
   - pushpath_schema
   - _self_
@@ -25,7 +25,7 @@ defaults:
   - override hydra/job_logging: stdout  # no log file: a run folder holds only finished results
 
 seed: 0
-n_seeds: 30  # DESIGN.md: many seeds, 30 by default
+n_seeds: 30  # docs/design.md: many seeds, 30 by default
 
 # Training runs (pushpath train): each run its own folder (time and process id) under runs/
 # (ignored by git), whatever the current directory. Hydra writes no .hydra/ provenance at

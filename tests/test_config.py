@@ -13,7 +13,7 @@ from pushpath.config import REPO_ROOT, ConfigError, load_config
 from pushpath.config.schema import GROUP_SCHEMAS, PushPathConfig
 from pushpath.study import AGENT_TABLES
 
-# The study's two parameter tables (DESIGN.md "Agents"; slides "Learning Parameters").
+# The study's two parameter tables (docs/design.md "Agents"; slides "Learning Parameters").
 REINFORCE = dict(
     state_dim=3,
     action_dim=2,

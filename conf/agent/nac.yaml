@@ -12,7 +12,7 @@ gamma: 0.8
 sigma: 0.2
 horizon: 12
 max_episodes: 1000
-update: standard  # DESIGN.md: the slide's literal update is dimensionally odd; kept as 'literal'
+update: standard  # docs/design.md: the slide's literal update is dimensionally odd; kept as 'literal'
 # Decided here (not in the slides):
 # m = 25 episodes per batch: the compatible-function regression R ~ psi^T w + b has
 # 2 x 10 + 1 = 21 unknowns, so m must exceed 21 for a well-posed fit without leaning on the

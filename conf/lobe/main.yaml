@@ -5,7 +5,7 @@
 # visual-regression curve (seed 000, "Approximate visual result with RBFNs") is mostly of one
 # sign: the study's desired rotation was its scene's main lobe. We set the desired rotation's
 # sign (not mirror the support fingers) so the scene stays the one notebooks 01-03 measured.
-# DESIGN.md's "positive yaw" is this scene's minor lobe: lobe=minor. tests/test_config.py
-# checks that this is the lobe of the committed data's largest rotation.
+# Positive yaw is this scene's minor lobe: lobe=minor.
+# tests/test_config.py checks that this is the lobe of the committed data's largest rotation.
 lobe: main
 desired_rotation: [0.0, 0.0, -1.0]

@@ -2,8 +2,8 @@ defaults:
   - schema
   - _self_
 
-learned_threshold: 0.9  # DESIGN.md default
-window: 20  # decided here (DESIGN.md leaves it to config): 20 episodes smooths sigma-noise, short vs 250-400
+learned_threshold: 0.9  # docs/design.md default
+window: 20  # decided here (docs/design.md leaves it to config): 20 episodes smooths sigma-noise, short vs 250-400
 eval_episodes: 1000  # decided here: Monte Carlo error of R_init ~ std/32
 eval_seed: 0
 # The primary criterion (issue 11): the task outcome r_stepV(x_H) of the noise-free policy

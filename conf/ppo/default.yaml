@@ -4,7 +4,7 @@ defaults:
   - _self_
 
 max_episodes: 1000  # decided here: eNAC's budget, the smaller one (comparisons censor at it)
-n_seeds: 30  # issue 11: as many seeds per condition as the agents (DESIGN.md's 30)
+n_seeds: 30  # issue 11: as many seeds per condition as the agents (docs/design.md's 30)
 search_seeds: [1000, 1001, 1002]  # decided here: 3 seeds apart from the comparison's 0..29 (search within ~5 min)
 # rollout_episodes and learning_rate: the best of the search (results/ppo_search/tables/ppo_search.csv, from
 # python -m pushpath.baselines.ppo_search -m ppo.learning_rate=3e-4,1e-3,3e-3,1e-2

@@ -11,7 +11,7 @@ folds: 5
 fit_seed: 0
 finetune_epochs: 0  # the closed form is the default fit; > 0 adds gradient fine-tuning
 interpolator_smoothings: [0.0, 1.0e-3, 1.0e-2, 1.0e-1, 1.0]
-# DESIGN.md: initial state = contact at zero push, with small configured noise.
+# docs/design.md: initial state = contact at zero push, with small configured noise.
 initial_noise_deg: 2.0
 initial_noise_mm: 0.1
 # The slides' visual regression figure: d = 0..14 mm; 12 and 14 lie beyond the measured 10 mm.
