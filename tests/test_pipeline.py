@@ -9,6 +9,7 @@ import pytest
 
 from pushpath.pipeline import PipelineError, Step, reproduce
 from pushpath.pipeline.manifest import read_manifest
+from pushpath.pipeline.steps import SHARED_SOURCES
 
 WRITE_TABLE = """
 from pathlib import Path
@@ -127,17 +128,10 @@ def test_unknown_step_is_named(project):
 def test_source_hash_follows_only_declared_sources(tmp_path):
     from pushpath.pipeline.runner import source_hash
 
-    for name in (
-        "__init__.py",
-        "files.py",
-        "results.py",
-        "plotting.py",
-        "study.py",
-        "alpha.py",
-        "beta.py",
-    ):
-        (tmp_path / name).write_text(f"# {name}\n")
     (tmp_path / "config").mkdir()
+    for name in (*SHARED_SOURCES, "alpha.py", "beta.py"):
+        if name != "config":
+            (tmp_path / name).write_text(f"# {name}\n")
     (tmp_path / "config" / "x.py").write_text("x = 1\n")
     step = Step("00", "00_table.ipynb", config_sections=("agent",), sources=("alpha.py",))
     everything = Step("00", "00_table.ipynb", config_sections=("agent",))
