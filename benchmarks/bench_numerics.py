@@ -114,6 +114,9 @@ def main() -> None:
     parser.add_argument("--work", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.work:
+        # pushpath before work() loads torch and numpy: they read the pins when they load
+        import pushpath  # noqa: F401
+
         print(json.dumps(work()))
         return
     environments = settings()
