@@ -69,3 +69,12 @@ def test_train_names_the_refit_for_a_damaged_simulator_in_one_line(tmp_path):
     assert message.startswith("pushpath train: ") and "\n" not in message
     assert "pushpath reproduce --only 03 --force" in message and "weights_only" not in message
     assert not run_dir.exists()  # no empty run folder left behind
+
+
+def test_config_prints_resolved_values(capsys):
+    import yaml
+
+    assert main(["config", "agent=nac", "agent.batch_size=17"]) == 0
+    printed = capsys.readouterr().out
+    assert "${" not in printed
+    assert yaml.safe_load(printed)["agent"]["curve_window"] == 17  # ${.batch_size}

@@ -97,7 +97,7 @@ def _config(args: argparse.Namespace) -> int:
     except ConfigError as error:
         print(f"pushpath config: {error}", file=sys.stderr)
         return 2
-    print(OmegaConf.to_yaml(cfg), end="")
+    print(OmegaConf.to_yaml(cfg, resolve=True), end="")  # values, not ${...} references
     return 0
 
 
