@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 
 from pushpath.config import REPO_ROOT
+from pushpath.pipeline import check as check_module
 from pushpath.pipeline.check import (
     EXACT,
     STATISTICAL,
@@ -259,3 +260,14 @@ def test_the_fit_s_round_off_passes_and_a_changed_fit_fails(tmp_path):
         moved.loc[4, "cv_rmse"] *= factor
         moved.to_csv(tmp_path / FIT, index=False)
         assert len(report_for(tmp_path, FIT).exact) == drifts
+
+
+def test_an_estimate_with_a_zero_width_interval_passes_round_off_only(tmp_path):
+    committed = committed_copy(tmp_path / "committed", AGGREGATES) / AGGREGATES
+    table = pd.read_csv(committed)
+    table.loc[0, ["low", "high"]] = table.loc[0, "estimate"]
+    for factor, fails in ((1 + 1e-14, False), (1 + 1e-6, True)):
+        fresh = table.copy()
+        fresh.loc[0, ["estimate", "low", "high"]] *= factor
+        conclusions = check_module.conclusions_of(AGGREGATES, table, fresh)
+        assert bool(check_module.decide(conclusions)) == fails

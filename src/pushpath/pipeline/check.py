@@ -473,8 +473,8 @@ def _estimate_conclusions(rule: Estimates, file: str, committed, fresh):
         se = math.hypot(
             *((float(hi) - float(lo)) / (2 * z_level) for lo, hi in (bounds[:2], bounds[2:]))
         )
-        if difference == 0:
-            p = 1.0
+        if _close(float(row[rule.estimate]), float(fresh_row[rule.estimate]), TOLERANCES[-1]):
+            p = 1.0  # round-off: no evidence, even where both intervals have zero width
         else:
             p = 0.0 if se == 0 else float(2 * stats.norm.sf(abs(difference) / se))
         yield Conclusion(file, where, before, after, "z test from both intervals", p=p)
