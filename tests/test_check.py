@@ -9,7 +9,6 @@ import numpy as np
 import pandas as pd
 
 from pushpath.config import REPO_ROOT
-from pushpath.pipeline import check as check_module
 from pushpath.pipeline.check import (
     EXACT,
     STATISTICAL,
@@ -19,6 +18,7 @@ from pushpath.pipeline.check import (
     compare_tables,
     tier_of,
 )
+from pushpath.pipeline.conclusions import conclusions_of, decide
 
 
 def test_table_drift_is_named():
@@ -269,5 +269,5 @@ def test_an_estimate_with_a_zero_width_interval_passes_round_off_only(tmp_path):
     for factor, fails in ((1 + 1e-14, False), (1 + 1e-6, True)):
         fresh = table.copy()
         fresh.loc[0, ["estimate", "low", "high"]] *= factor
-        conclusions = check_module.conclusions_of(AGGREGATES, table, fresh)
-        assert bool(check_module.decide(conclusions)) == fails
+        conclusions = conclusions_of(AGGREGATES, table, fresh)
+        assert bool(decide(conclusions)) == fails
