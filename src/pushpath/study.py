@@ -1,4 +1,4 @@
-"""The study's own numbers, transcribed from the slides (shared/seeds), for comparison.
+"""The study's own numbers, transcribed from the slides (docs/study.md), for comparison.
 
 These are data, not config: notebook 00 sets them beside the values Hydra
 composes from ``conf/``, and the tests assert the defaults equal them.

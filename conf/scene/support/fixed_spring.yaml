@@ -1,6 +1,6 @@
 # Default support model: the object is pinched between a stiff thumb (s1, -y face) and a
 # spring ring finger (s2, +y face); the index finger pushes the -x face.
-# Ks = the pusher's stiffness (DESIGN.md: comparable, so the spring carries load); the thumb is
+# Ks = the pusher's stiffness (docs/design.md: comparable, so the spring carries load); the thumb is
 # 10x stiffer ("held stiff"), the most the explicit mount spring allows at the 2 ms step.
 # Preload: the ring finger's set-point 5 mm inside its face -> about 1.4 N of grip.
 defaults:

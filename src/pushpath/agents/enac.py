@@ -19,7 +19,7 @@ scale; ``g_n`` is proportional to the return's unit, so the standard step is not
 the slide's literal form, ``theta = (1 - alpha/n) theta + (alpha/n) g_n`` (``update: literal``) with
 ``n`` the 1-based index of the update (the slide leaves ``n`` undefined; as
 Algorithm 1's ``1/j``, it makes ``theta`` a damped running average of the
-``g_n``: a parameter set to a gradient, the dimensional oddity DESIGN.md notes).
+``g_n``: a parameter set to a gradient, the dimensional oddity docs/design.md notes).
 
 Why these formulas: ``(g_n, b)`` is the least-squares fit of the returns by the
 compatible function, ``R_i ~ psi_i^T w + b``; its normal equations

@@ -1,6 +1,6 @@
 """Gymnasium environment ``pushpath/BulletPush-v0``: learn a push path in the pybullet scene.
 
-The physical counterpart of the study's learning problem (DESIGN.md, "The
+The physical counterpart of the study's learning problem (docs/design.md, "The
 learning problem"): each of the ``H`` steps advances the pusher's set-point
 by ``P_max / H`` along the chosen direction, continuing the simulation (no
 reset between steps); the state is the cumulative set-point displacement as
