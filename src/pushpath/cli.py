@@ -66,6 +66,28 @@ def _check(args: argparse.Namespace) -> int:
         return 2
 
 
+def _results_page(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .pipeline.results_page import RESULTS_PAGE, write_results_page
+    from .runs import COMMITTED_RESULTS
+
+    results = Path(args.results) if args.results else COMMITTED_RESULTS
+    if not (results / "tables").is_dir():
+        print(
+            f"pushpath results-page: {results} holds no tables/: not a run's results",
+            file=sys.stderr,
+        )
+        return 2
+    out = (
+        Path(args.out)
+        if args.out
+        else (RESULTS_PAGE if not args.results else results / "results.md")
+    )
+    print(write_results_page(results, out))
+    return 0
+
+
 def _figures(args: argparse.Namespace) -> int:
     import time
     from pathlib import Path
@@ -209,6 +231,13 @@ def build_parser() -> argparse.ArgumentParser:
         "hydra/launcher=slurm (only launcher overrides: the canonical sweep, results/sweep/)",
     )
     sweep.set_defaults(func=_sweep)
+
+    page = sub.add_parser(
+        "results-page", help="regenerate docs/results.md (or a run's results.md) from its tables"
+    )
+    page.add_argument("--results", metavar="DIR", help="read from DIR (default: results/)")
+    page.add_argument("--out", metavar="FILE", help="default: docs/results.md, or DIR/results.md")
+    page.set_defaults(func=_results_page)
 
     config = sub.add_parser("config", help="print the composed, validated config")
     config.add_argument("overrides", nargs="*", help="Hydra overrides")

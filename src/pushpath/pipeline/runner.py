@@ -24,6 +24,7 @@ from ..config import REPO_ROOT, compose_config, to_validated, variant_overrides
 from ..files import file_sha256, tree_sha256, write_json_atomic
 from ..runs import COMMITTED_RESULTS, LOCAL_CACHE, open_run
 from .manifest import MANIFEST_DIR, Manifest, read_manifest
+from .results_page import write_results_page
 from .steps import SHARED_SOURCES, STEPS, Step, with_needs
 
 KERNEL_NAME = "pushpath"
@@ -240,6 +241,14 @@ class Target:
     canonical: bool
 
     @property
+    def results_page(self) -> Path:
+        """Where the run's generated results page goes: ``docs/results.md`` beside the
+        committed record for the canonical run, else ``results.md`` in the run folder."""
+        if self.canonical:
+            return self.results_dir.parent / "docs" / "results.md"
+        return self.results_dir / "results.md"
+
+    @property
     def failed_dir(self) -> Path:
         """Where executed copies of failed notebooks are kept (outside the results)."""
         return FAILED_DIR if self.canonical else self.results_dir / "failed"
@@ -335,6 +344,7 @@ def reproduce(
         if status == "ran":
             log(f"{head}: done in {wall_s:.1f} s, {len(outputs)} files")
         outcomes.append(StepOutcome(step, status, wall_s))
+    write_results_page(results_dir, target.results_page)
     return outcomes
 
 
