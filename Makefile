@@ -2,14 +2,17 @@
 #   make reproduce   create .venv from environment.lock (if missing or older), run every notebook
 #                    (FORCE=1 reruns all; OVERRIDES="..." writes a run folder under runs/)
 #   make test        create .venv likewise, run the test suite
-# Extra pip flags for other machines (see README, "Other machines"), e.g.
-#   make reproduce PIP_FLAGS="--extra-index-url https://download.pytorch.org/whl/cpu"
+# Extra pip flags for other machines (docs/usage.md, "Other machines"), e.g.
+#   make reproduce PIP_FLAGS="--index-url https://my.mirror/simple"
 
 PYTHON ?= python3.11
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.pushpath-installed
 PIP_FLAGS ?=
+# The lock's torch==2.13.0+cpu is served only by PyTorch's CPU index: the install retries
+# with it when the configured indexes lack a pinned wheel.
+TORCH_INDEX ?= https://download.pytorch.org/whl/cpu
 OVERRIDES ?=
 # FORCE=1 reruns every step; RUN=name writes to runs/name/.
 FORCE ?=
@@ -23,7 +26,10 @@ setup: $(STAMP)
 $(STAMP): environment.lock pyproject.toml Makefile
 	rm -rf $(VENV)
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --require-hashes --no-deps $(PIP_FLAGS) -r environment.lock
+	$(BIN)/python -m pip install --quiet --require-hashes --no-deps $(PIP_FLAGS) -r environment.lock \
+	|| { echo "make: a pinned wheel was not found; retrying with the PyTorch CPU index $(TORCH_INDEX)"; \
+	     $(BIN)/python -m pip install --quiet --require-hashes --no-deps $(PIP_FLAGS) \
+	         --extra-index-url $(TORCH_INDEX) -r environment.lock; }
 	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation --editable .
 	$(BIN)/python -m ipykernel install --sys-prefix --name pushpath --display-name "Python (pushpath)"
 	$(BIN)/python -m pushpath.pipeline.kernel

@@ -21,6 +21,7 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from ..files import tree_sha256
+from ..locks import exclusive
 from ..runs import cache_root
 from .dataset import dataset_config_hash, result_row
 from .grid import GridPush, grid_pushes
@@ -96,6 +97,16 @@ def run_grid(
     n_workers = max(1, min(n_workers or os.cpu_count() or 1, len(pushes)))
     partial_path = Path(partial_path or partial_path_for(cfg))
     partial_path.parent.mkdir(parents=True, exist_ok=True)
+    with exclusive(
+        partial_path.with_suffix(".lock"),
+        f"this grid's cache ({partial_path.name})",
+        "wait for it to finish; its pushes are then read from its data set",
+    ):
+        return _run_pushes(pushes, cfg, n_workers, partial_path, progress)
+
+
+def _run_pushes(pushes, cfg, n_workers: int, partial_path: Path, progress: bool) -> pd.DataFrame:
+    """The grid's rows, resuming from (and appending to) ``partial_path``."""
     done = _read_partial(partial_path, len(pushes))
     todo = [push for push in pushes if push.index not in done]
     bar = tqdm(

@@ -22,6 +22,7 @@ from omegaconf import OmegaConf
 from .. import __version__
 from ..config import REPO_ROOT, compose_config, to_validated, variant_overrides
 from ..files import file_sha256, tree_sha256, write_json_atomic
+from ..locks import Busy, exclusive
 from ..runs import COMMITTED_RESULTS, LOCAL_CACHE, open_run
 from .manifest import MANIFEST_DIR, Manifest, read_manifest
 from .results_page import write_results_page
@@ -297,6 +298,21 @@ def reproduce(
     _check_kernel()
     plan = with_needs(only, steps) if only is not None else list(steps)
     target = Target.of(overrides, results_dir, run)
+    try:
+        with exclusive(
+            target.cache_dir / "run.lock",
+            f"{target.results_dir}",
+            "wait for it to finish, or write elsewhere with --run NAME",
+        ):
+            return _reproduce(plan, overrides, cfg, target, force, notebooks_dir, log)
+    except Busy as busy:
+        raise PipelineError(str(busy)) from None
+
+
+def _reproduce(
+    plan: list[Step], overrides: list[str], cfg, target: Target, force: bool, notebooks_dir, log
+) -> list[StepOutcome]:
+    """:func:`reproduce`'s steps, run while it holds the target's lock."""
     results_dir = target.results_dir
     remove_stale_staging(results_dir)
     if not target.canonical:

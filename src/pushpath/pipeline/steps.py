@@ -39,6 +39,7 @@ class Step:
 
 SHARED_SOURCES = (
     *("__init__.py", "numerics.py", "config", "files.py", "results.py", "plotting.py", "study.py"),
+    "locks.py",
 )
 """Parts of ``pushpath`` every step depends on."""
 
