@@ -193,3 +193,25 @@ def test_outputs_a_step_no_longer_writes_are_removed(project):
     reproduce([], only="00", **project)
     assert not old.exists()
     assert (project["results_dir"] / "tables" / "sigma.csv").is_file()
+
+
+def test_a_run_copies_the_steps_whose_inputs_equal_its_reference_run(project, tmp_path):
+    earlier = project["results_dir"]
+    assert _statuses(reproduce(["agent.sigma=0.3"], only="00", **project)) == ["ran"]
+    later = dict(project, results_dir=tmp_path / "later")
+    copied = reproduce(["agent.sigma=0.3"], only="00", reference=earlier, **later)
+    assert _statuses(copied) == ["copied"]
+    table = "tables/sigma.csv"
+    assert (later["results_dir"] / table).read_bytes() == (earlier / table).read_bytes()
+    # another input than the reference's: recomputed
+    other = dict(project, results_dir=tmp_path / "other")
+    assert _statuses(reproduce(["agent.sigma=0.2"], only="00", reference=earlier, **other)) == [
+        "ran"
+    ]
+
+
+def test_a_reference_that_is_not_a_run_is_refused(project, tmp_path):
+    with pytest.raises(PipelineError, match="holds no manifests/"):
+        reproduce(["agent.sigma=0.3"], only="00", reference=tmp_path / "nothing", **project)
+    with pytest.raises(PipelineError, match="needs a run folder"):
+        reproduce([], reference=project["results_dir"])

@@ -21,7 +21,9 @@ def _reproduce(args: argparse.Namespace) -> int:
     from .pipeline import PipelineError, reproduce
 
     try:
-        reproduce(args.overrides, force=args.force, only=args.only, run=args.run)
+        reproduce(
+            args.overrides, force=args.force, only=args.only, run=args.run, reference=args.reference
+        )
     except (ConfigError, PipelineError, KeyError, ValueError) as error:
         print(f"pushpath reproduce: {error}", file=sys.stderr)
         return 2
@@ -191,6 +193,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--run",
         metavar="NAME",
         help="write to runs/NAME/ (default with overrides: a name made from them)",
+    )
+    run.add_argument(
+        "--reference",
+        metavar="DIR",
+        help="copy steps whose inputs equal those in DIR (an earlier run's folder; "
+        "default: the committed results/) instead of recomputing them",
     )
     run.set_defaults(func=_reproduce)
 

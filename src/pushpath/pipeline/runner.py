@@ -140,11 +140,12 @@ def _is_current(step: Step, prints: dict, cache_dir: Path, results_dir: Path) ->
     )
 
 
-def _committed_match(step: Step, prints: dict) -> Manifest | None:
-    """The committed record's manifest of the step, when it was made from the same inputs."""
-    manifest = read_manifest(COMMITTED_RESULTS, step.number)
+def _reference_match(step: Step, prints: dict, reference: Path) -> Manifest | None:
+    """``reference``'s manifest of the step (the committed record, or an earlier run's
+    folder), when it was made from the same inputs and its outputs are intact."""
+    manifest = read_manifest(reference, step.number)
     if manifest is not None and manifest.fingerprint == prints:
-        if manifest.outputs_intact(COMMITTED_RESULTS):
+        if manifest.outputs_intact(reference):
             return manifest
     return None
 
@@ -201,13 +202,13 @@ def _promote(staging: Path, results_dir: Path) -> dict[str, str]:
     return outputs
 
 
-def _copy_committed(manifest: Manifest, results_dir: Path) -> dict[str, str]:
-    """Copy a committed step's outputs into a run folder (write, then rename)."""
+def _copy_reference(manifest: Manifest, reference: Path, results_dir: Path) -> dict[str, str]:
+    """Copy a reference step's outputs into a run folder (write, then rename)."""
     for relative in manifest.outputs:
         target = results_dir / relative
         target.parent.mkdir(parents=True, exist_ok=True)
         part = target.with_name(f".{target.name}.part")
-        shutil.copyfile(COMMITTED_RESULTS / relative, part)
+        shutil.copyfile(reference / relative, part)
         os.replace(part, target)
     return dict(manifest.outputs)
 
@@ -240,6 +241,9 @@ class Target:
     results_dir: Path
     cache_dir: Path
     canonical: bool
+    reference: Path | None = None
+    """Where a step with the same inputs is copied from instead of recomputed (None: the
+    canonical run, which recomputes)."""
 
     @property
     def results_page(self) -> Path:
@@ -255,9 +259,21 @@ class Target:
         return FAILED_DIR if self.canonical else self.results_dir / "failed"
 
     @classmethod
-    def of(cls, overrides: list[str], results_dir: Path | None, run: str | None) -> Target:
-        """The committed record for the canonical run (no overrides), else a run folder."""
+    def of(
+        cls,
+        overrides: list[str],
+        results_dir: Path | None,
+        run: str | None,
+        reference: Path | None = None,
+    ) -> Target:
+        """The committed record for the canonical run (no overrides), else a run folder that
+        copies unchanged steps from ``reference`` (default: the committed record)."""
         if results_dir is None and run is None and not overrides:
+            if reference is not None:
+                raise PipelineError(
+                    "the canonical run recomputes every step; --reference needs a run folder "
+                    "(overrides or --run NAME)"
+                )
             return cls(COMMITTED_RESULTS, LOCAL_CACHE / "results", True)
         if results_dir is None:
             results_dir = open_run(overrides, name=run)
@@ -268,8 +284,18 @@ class Target:
                 f"only the canonical run (no overrides) writes {COMMITTED_RESULTS}; "
                 "drop results_dir to write a run folder under runs/"
             )
-        cache = LOCAL_CACHE / "results" if canonical else results_dir / MANIFEST_DIR
-        return cls(results_dir, cache, canonical)
+        if canonical:
+            return cls(results_dir, LOCAL_CACHE / "results", True)
+        if reference is None:
+            reference = COMMITTED_RESULTS
+        elif not (Path(reference) / MANIFEST_DIR).is_dir():
+            raise PipelineError(
+                f"--reference {reference} holds no {MANIFEST_DIR}/: name a results folder a "
+                "pushpath reproduce wrote (results/ or a run folder under runs/)"
+            )
+        elif Path(reference).resolve() == results_dir.resolve():
+            raise PipelineError(f"--reference {reference} is the folder this run writes")
+        return cls(results_dir, results_dir / MANIFEST_DIR, False, Path(reference))
 
 
 def reproduce(
@@ -281,14 +307,16 @@ def reproduce(
     notebooks_dir: Path = NOTEBOOKS_DIR,
     results_dir: Path | None = None,
     run: str | None = None,
+    reference: Path | None = None,
     log=print,
 ) -> list[StepOutcome]:
     """Run the pipeline (or ``only`` one step and what it needs) under ``overrides``.
 
     With no overrides (and no ``results_dir`` or ``run``) it is the canonical run and writes
     the committed ``results/``; otherwise it writes ``results_dir`` or ``runs/<run>/``
-    (default name from the overrides), where a step whose inputs equal the committed
-    record's is copied from ``results/`` instead of recomputed. A step reruns when its
+    (default name from the overrides), where a step whose inputs equal those of the same
+    step in ``reference`` (default: the committed ``results/``; or an earlier run's folder)
+    is copied from there instead of recomputed. A step reruns when its
     fingerprint differs from the one cached for that folder on this machine (never the
     committed manifests: a fresh clone recomputes every step).
     """
@@ -297,7 +325,7 @@ def reproduce(
     to_validated(cfg)  # a bad override fails here, before any notebook runs
     _check_kernel()
     plan = with_needs(only, steps) if only is not None else list(steps)
-    target = Target.of(overrides, results_dir, run)
+    target = Target.of(overrides, results_dir, run, reference)
     try:
         with exclusive(
             target.cache_dir / "run.lock",
@@ -332,13 +360,17 @@ def _reproduce(
             log(f"{head}: skipped (unchanged since its last run here)")
             outcomes.append(StepOutcome(step, "skipped", 0.0))
             continue
-        committed = None if (force or target.canonical) else _committed_match(step, prints)
+        reused = (
+            None
+            if (force or target.canonical)
+            else _reference_match(step, prints, target.reference)
+        )
         previous = read_manifest(results_dir, step.number)
         start = time.perf_counter()
-        if committed is not None:
-            outputs = _copy_committed(committed, results_dir)
-            wall_s, status = committed.wall_s, "copied"
-            log(f"{head}: same inputs as the committed record, copied from results/")
+        if reused is not None:
+            outputs = _copy_reference(reused, target.reference, results_dir)
+            wall_s, status = reused.wall_s, "copied"
+            log(f"{head}: same inputs as in {target.reference}, copied from there")
         else:
             log(f"{head}: running ...")
             outputs, status = _run_step(step, overrides, notebooks_dir, target), "ran"
