@@ -85,7 +85,7 @@ STEPS: tuple[Step, ...] = (
         "01",
         "01_model_evolution.ipynb",
         config_sections=("scene", "sensors", "evolution"),
-        sources=("steps/__init__.py", "steps/evolution.py", "scene"),
+        sources=("steps/__init__.py", "steps/evolution", "scene"),
         module="evolution",
         config_files=("scene",),
     ),
