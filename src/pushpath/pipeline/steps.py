@@ -166,7 +166,7 @@ STEPS: tuple[Step, ...] = (
         needs=("02", "03"),
         sources=(
             "steps/__init__.py",
-            "steps/robustness.py",
+            "steps/robustness",
             "robustness",
             "readings",
             "agents",

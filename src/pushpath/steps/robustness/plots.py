@@ -1,0 +1,138 @@
+"""Notebook 07's figures, drawn from the files :func:`~.step.run` wrote."""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+import seaborn as sns
+
+from ...plotting import THEME
+from ...readings.report import plot_verdicts
+from ...results import Results
+from .tables import OUTPUTS
+
+
+def travel_figure(travel: pd.DataFrame) -> plt.Figure:
+    """The tip's travel against the commanded P_l (mean and sd over directions), one line per
+    stiffness, one panel per support model; the dashed line is a tip that follows exactly."""
+    grid = sns.relplot(
+        data=travel,
+        x="length_mm",
+        y="tip_travel_mm",
+        hue="pusher_stiffness_n_per_m",
+        col="support",
+        kind="line",
+        marker="o",
+        errorbar="sd",
+        palette="viridis",
+        height=3.0,
+    )
+    for ax in grid.axes.flat:
+        top = travel.length_mm.max()
+        ax.plot([0, top], [0, top], "k--", lw=0.8)
+    grid.set_axis_labels("commanded P_l (mm)", "tip travel along d (mm)")
+    return grid.figure
+
+
+def hybrid_figure(hybrid: pd.DataFrame) -> plt.Figure:
+    """Straight-ahead yaw and the best straight push's r_stepV per support model and stiffness."""
+    fig, axes = plt.subplots(1, 2, figsize=(8, 3), layout="constrained")
+    for ax, (column, label) in zip(
+        axes,
+        (
+            ("straight_yaw_deg", "yaw, straight ahead at P_max (deg)"),
+            ("best_straight_r_stepV_deg", "best straight push r_stepV (deg)"),
+        ),
+        strict=True,
+    ):
+        sns.barplot(data=hybrid, x="pusher_stiffness_n_per_m", y=column, hue="support", ax=ax)
+        ax.set_xlabel("pusher stiffness (N/m)")
+        ax.set_ylabel(label)
+    return fig
+
+
+def transfer_figure(matrix: pd.DataFrame, valid: pd.DataFrame) -> plt.Figure:
+    """Left: the mean r_stepV (deg) in physics of each source's valid learned paths on each
+    target, annotated with the valid executions; right: each target's references."""
+    square, counts = matrix.set_index("learned on"), valid.set_index("learned on")
+    names = list(counts.index)
+    paths, references = square.loc[names].astype(float), square.drop(index=names).astype(float)
+    learners = int(counts.to_numpy().max())
+    text = (
+        paths.map(lambda v: "" if np.isnan(v) else f"{v:.2f}")
+        + "\n"
+        + counts.map(lambda n: f"{int(n)}/{learners} valid")
+    )
+    fig, axes = plt.subplots(
+        1, 2, figsize=(2.6 * len(names) + 2.0, 0.7 * len(names) + 2.0), layout="constrained"
+    )
+    low, high = np.nanmin(square.to_numpy(float)), np.nanmax(square.to_numpy(float))
+    for ax, data, annot in ((axes[0], paths, text), (axes[1], references.T, True)):
+        sns.heatmap(
+            data,
+            annot=annot,
+            fmt="" if annot is not True else ".2f",
+            cmap="viridis",
+            vmin=low,
+            vmax=high,
+            cbar=ax is axes[1],
+            annot_kws={"fontsize": 7},
+            ax=ax,
+        )
+    for i, j in zip(*np.nonzero(np.isnan(paths.to_numpy())), strict=True):  # seaborn skips NaN
+        axes[0].text(
+            j + 0.5, i + 0.5, text.iloc[i, j].strip(), ha="center", va="center", fontsize=7
+        )
+    axes[0].set(xlabel="executed on", ylabel="learned on")
+    axes[0].set_title("learned paths in physics: mean r_stepV of the valid ones (deg)", fontsize=8)
+    axes[1].set(xlabel="", ylabel="target object")
+    axes[1].set_title("each target's references (deg)", fontsize=8)
+    axes[1].tick_params(axis="x", labelrotation=20, labelsize=7)
+    return fig
+
+
+def simulators_figure(simulators: pd.DataFrame) -> plt.Figure:
+    """Off-grid physics RMSE of each simulator, one panel per output."""
+    long = simulators.melt(
+        id_vars="simulator",
+        value_vars=[f"offgrid_rmse_{o}" for o in OUTPUTS],
+        var_name="output",
+        value_name="rmse",
+    ).assign(output=lambda f: f.output.str.removeprefix("offgrid_rmse_"))
+    grid = sns.catplot(
+        data=long,
+        x="simulator",
+        y="rmse",
+        col="output",
+        kind="bar",
+        sharey=False,
+        height=2.6,
+        col_wrap=3,
+    )
+    grid.set_axis_labels("", "off-grid RMSE (deg | PDC)")
+    for ax in grid.axes.flat:
+        ax.tick_params(axis="x", labelrotation=30, labelsize=7)
+    return grid.figure
+
+
+def figures(out: Results) -> dict[str, plt.Figure]:
+    """Travel, hybrid vs fixed+spring, the transfer matrix, the simulators' off-grid error and
+    the verdicts per variant."""
+    tables, data = out.root / "tables", out.root / "data"
+    sns.set_theme(**THEME)  # as notebook 01: figure layouts do not depend on what ran before
+    variants_ = pd.read_csv(tables / "robustness_variants.csv")
+    verdicts = pd.read_csv(tables / "robustness_verdicts.csv")
+    primary = variants_.loc[variants_.canonical, "variant"].iloc[0]
+    return {
+        "robustness_travel": travel_figure(pd.read_csv(data / "robustness_travel.csv")),
+        "robustness_hybrid": hybrid_figure(pd.read_csv(tables / "robustness_hybrid.csv")),
+        "robustness_transfer_matrix": transfer_figure(
+            pd.read_csv(tables / "robustness_transfer_matrix.csv"),
+            pd.read_csv(tables / "robustness_transfer_valid.csv"),
+        ),
+        "robustness_simulators": simulators_figure(
+            pd.read_csv(tables / "robustness_simulators.csv")
+        ),
+        "robustness_verdicts": plot_verdicts(verdicts, list(verdicts.variant), primary),
+    }
