@@ -39,6 +39,7 @@ class Step:
 
 SHARED_SOURCES = (
     *("__init__.py", "numerics.py", "config", "files.py", "results.py", "plotting.py", "study.py"),
+    "vocabulary.py",
 )
 """Parts of ``pushpath`` every step depends on."""
 
@@ -135,7 +136,7 @@ STEPS: tuple[Step, ...] = (
         needs=("02", "03"),
         sources=(
             "steps/__init__.py",
-            "steps/comparison.py",
+            "steps/comparison",
             "agents",
             "metrics",
             "baselines",

@@ -1,0 +1,82 @@
+"""Notebook 06 in the physics scene: the learned paths executed there, and the animation."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from ...config import PushPathConfig
+from ...metrics.transfer import (
+    best_straight_push,
+    learned_directions,
+    search_for_task,
+    transfer_table,
+)
+from ...results import Results
+from ...scene import PushScene
+from ...scene.animation import record_path, side_by_side, write_gif
+from .labels import labelled
+from .training import Trained
+
+
+def transfer(
+    cfg: PushPathConfig, trained: Trained, frame: pd.DataFrame
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The learned paths of each agent's first ``metrics.n_transfer`` seeds (per condition)
+    in the pybullet scene, against the best continuous straight push found there
+    (:func:`~pushpath.metrics.transfer.search_for_task`): the table and the search's pushes."""
+    last_seed = cfg.seed + min(cfg.n_seeds, cfg.metrics.n_transfer)
+    tables = []
+    with PushScene(cfg.scene, cfg.sensors) as scene:
+        task = next(iter(trained.cells.values())).task
+        search = search_for_task(scene, task, frame, cfg.metrics)
+        for cell in trained.cells.values():
+            if cell.result is None:
+                continue
+            picks = [i for i, s in enumerate(cell.result.learners.seeds) if s < last_seed]
+            tables.append(
+                transfer_table(scene, cell.task, cell.result, frame, picks, continuous=search.best)
+            )
+    return labelled(pd.concat(tables, ignore_index=True)), search.evaluations
+
+
+ANIMATION = "push_animation"
+"""``figures/push_animation.gif``: the best transferred learned path beside the grid's
+best straight push, in the physics scene."""
+
+
+def animate(
+    cfg: PushPathConfig,
+    trained: Trained,
+    transferred: pd.DataFrame,
+    frame: pd.DataFrame,
+    out: Results,
+) -> Path:
+    """Render the learned path that achieved the most in physics and the grid's best
+    straight push from the animation camera, side by side (:mod:`pushpath.scene.animation`)."""
+    best = transferred.loc[transferred.achieved_r_stepV.idxmax()]
+    cell = trained.cells[best.agent]
+    result, task = cell.result, cell.task
+    directions, _ = learned_directions(task, result.policy, result.params[[int(best.learner)]])
+    straight = best_straight_push(frame, task.desired.numpy())
+    with PushScene(cfg.scene, cfg.sensors) as scene:
+        clips = [
+            record_path(
+                scene,
+                [tuple(d) for d in directions[0]],
+                task.step_mm,
+                cfg.animation,
+                f"{best.label} (seed {int(best.seed)})",
+            ),
+            record_path(
+                scene,
+                [(straight["theta_deg"], straight["alpha_deg"])],
+                straight["length_mm"],
+                cfg.animation,
+                f"straight push ({straight['theta_deg']:g}, {straight['alpha_deg']:g}) deg",
+            ),
+        ]
+    return write_gif(
+        side_by_side(clips, cfg.animation), out.root / "figures" / f"{ANIMATION}.gif", cfg.animation
+    )
