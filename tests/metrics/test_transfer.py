@@ -17,19 +17,21 @@ from pushpath.metrics.transfer import (
     FROM_GRID,
     FROM_SWEEP,
     SWEEP,
-    best_continuous_straight_push,
     best_push,
     best_straight_push,
+    transfer_metrics,
+    transfer_summary,
+)
+from pushpath.scene import PushScene, direction, push_params
+from pushpath.surrogate.synthetic import synthetic_frame
+from pushpath.transfer import (
+    best_continuous_straight_push,
     cumulative_push,
     initial_simplex,
     search_straight_push,
     straight_push_outcome,
-    transfer_metrics,
-    transfer_summary,
     transfer_table,
 )
-from pushpath.scene import PushScene, direction, push_params
-from pushpath.surrogate.synthetic import synthetic_frame
 
 ROTATION_TOLERANCE_DEG = 0.05  # 12 segments vs one push of the same length (measured <= 0.015)
 

@@ -1,9 +1,9 @@
 """The transfer figure: learned paths in physics against straight pushes, and the search.
 
 Drawn only from the two tables the transfer writes (so a step's ``figures(out)`` redraws
-it from files): the transfer table (:func:`pushpath.metrics.transfer.transfer_table`,
+it from files): the transfer table (:func:`pushpath.transfer.transfer_table`,
 with the ``continuous`` columns) and the search's evaluations
-(:func:`pushpath.metrics.transfer.search_straight_push`). Units: deg.
+(:func:`pushpath.transfer.search_straight_push`). Units: deg.
 """
 
 from __future__ import annotations

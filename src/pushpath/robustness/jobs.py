@@ -28,12 +28,13 @@ from ..density import load_dataset, run_grid
 from ..density.dataset import pk_reference, result_row
 from ..density.grid import GridPush
 from ..files import tree_sha256
-from ..metrics.transfer import VISUAL, best_continuous_straight_push, learned_directions
+from ..metrics.transfer import VISUAL
 from ..readings import ARMS
 from ..readings.cell import CONDITIONS, run_cell
 from ..runs import cache_root
 from ..scene import PushScene
 from ..surrogate import fit_simulator, load_simulator
+from ..transfer import best_continuous_straight_push, learned_directions
 from .variants import Variant
 
 PACKAGE = Path(__file__).resolve().parents[1]
@@ -308,7 +309,7 @@ def best_physics_straight_push(
     cache: Path, overrides: Sequence[str], frame: pd.DataFrame, desired: Sequence[float]
 ) -> dict:
     """The best straight push at ``P_max`` found in the physics of ``overrides``
-    (:func:`pushpath.metrics.transfer.best_continuous_straight_push`, started from the best
+    (:func:`pushpath.transfer.best_continuous_straight_push`, started from the best
     node of its grid ``frame``): theta, alpha, V_r, r_stepV (deg) and the pushes it took."""
 
     def compute() -> dict:

@@ -7,15 +7,11 @@ from pathlib import Path
 import pandas as pd
 
 from ...config import PushPathConfig
-from ...metrics.transfer import (
-    best_straight_push,
-    learned_directions,
-    search_for_task,
-    transfer_table,
-)
+from ...metrics.transfer import best_straight_push
 from ...results import Results
 from ...scene import PushScene
 from ...scene.animation import record_path, side_by_side, write_gif
+from ...transfer import learned_directions, search_for_task, transfer_table
 from .labels import labelled
 from .training import Trained
 
@@ -25,7 +21,7 @@ def transfer(
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The learned paths of each agent's first ``metrics.n_transfer`` seeds (per condition)
     in the pybullet scene, against the best continuous straight push found there
-    (:func:`~pushpath.metrics.transfer.search_for_task`): the table and the search's pushes."""
+    (:func:`~pushpath.transfer.search_for_task`): the table and the search's pushes."""
     last_seed = cfg.seed + min(cfg.n_seeds, cfg.metrics.n_transfer)
     tables = []
     with PushScene(cfg.scene, cfg.sensors) as scene:

@@ -17,9 +17,7 @@ from ...metrics.learned import (
 )
 from ...metrics.stats import ALL_CLAIMS, claim_family, comparison_table
 from ...metrics.survival import not_yet_learned_curves
-from ...metrics.transfer import (
-    transfer_metrics,
-)
+from ...metrics.transfer import transfer_metrics
 from ...results import Results
 from ...surrogate import load_simulator
 from ...vocabulary import PRIMARY_CRITERION, STUDY_AGENTS
