@@ -1,10 +1,11 @@
-"""The study's vocabulary, defined once: reward conditions, criteria, the primary reading
-and the study's agents.
+"""The study's vocabulary, defined once: reward conditions, criteria and the study's agents.
 
-Every module that names one of these imports it from here; what can be read from ``conf/``
-(the sweep's arms and axes, :mod:`pushpath.readings`) or from the agent registry (every
-registered agent, :func:`pushpath.agents.registry.known_agents`) is read there, not
-written again. ``docs/configuration.md`` has the glossary.
+Every module that names one of these imports it from here. What ``conf/`` holds is read from
+there, not written again: the sweep's arms (``conf/arm``), its axes (``conf/readings.yaml``)
+and the primary reading (the config's defaults) are :mod:`pushpath.readings`'
+:func:`~pushpath.readings.arms`, :func:`~pushpath.readings.sweep_axes` and
+:func:`~pushpath.readings.primary_reading`; every registered agent is
+:func:`pushpath.agents.registry.known_agents`.
 """
 
 from __future__ import annotations
@@ -26,13 +27,3 @@ RETURN_CRITERION: str = CRITERIA[1]
 STUDY_AGENTS: tuple[str, ...] = ("reinforce", "nac")
 """The study's agents (registered names, :mod:`pushpath.agents.registry`), in the order
 tables and figures show them; other registered agents follow them."""
-
-PRIMARY_READING: dict[str, object] = {
-    "visual_unit": "rad",
-    "lobe": "main",
-    "nac_update": "standard",
-    "reinforce_lr": 0.005,
-    "criterion": PRIMARY_CRITERION,
-}
-"""The primary reading of the sweep (:mod:`pushpath.readings.report`): the slides' evidence
-(the return in rad, the main lobe), the agents' tables and the primary criterion."""

@@ -30,7 +30,8 @@ import math
 
 import torch
 
-DTYPE = torch.float64
+from ..tasks import DTYPE
+
 PRIMES = (2, 3, 5, 7, 11, 13, 17, 19, 23, 29)
 
 

@@ -64,9 +64,8 @@ import torch
 from ..agents import LOG_COLUMNS
 from ..agents.evaluation import EVALUATION_COLUMNS, evaluation_episodes
 from ..metrics.optimum import open_loop_rollout, single_thread
-from ..tasks import BatchedTask, StudyReturn
+from ..tasks import DTYPE, BatchedTask, StudyReturn
 
-DTYPE = torch.float64
 AGENT = "cmaes"
 
 

@@ -59,9 +59,8 @@ from ..agents.evaluation import EVALUATION_COLUMNS, evaluation_episodes
 from ..metrics.optimum import single_thread
 from ..surrogate import RBFNPushTask
 from ..surrogate.vec_env import SurrogatePushVecEnv
-from ..tasks import StudyReturn
+from ..tasks import DTYPE, StudyReturn
 
-DTYPE = torch.float64
 AGENT = "ppo"
 
 

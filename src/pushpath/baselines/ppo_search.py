@@ -53,9 +53,9 @@ from ..files import write_csv_atomic, write_json_atomic
 from ..metrics import learned
 from ..metrics.optimum import visual_outcome_optimum
 from ..surrogate import RBFNPushTask, configured_simulator
+from ..vocabulary import CONDITIONS
 from .ppo import run_ppo_learners
 
-CONDITIONS = ("visual", "visual_haptic")
 SCORE_NAME = "search_score.json"
 EVALUATIONS_NAME = "search_evaluations.csv"
 

@@ -40,9 +40,7 @@ from dataclasses import dataclass
 import pandas as pd
 import torch
 
-from ..tasks import BatchedTask, StudyReturn
-
-DTYPE = torch.float64
+from ..tasks import DTYPE, BatchedTask, StudyReturn
 
 
 @contextlib.contextmanager

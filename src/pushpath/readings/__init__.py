@@ -1,22 +1,26 @@
 """The open choices of the comparison, swept as one experiment (issue 11).
 
 A *cell* trains one agent arm (:data:`ARMS`: an agent with one of its open settings)
-under both reward conditions for one reading of the task (the return's visual unit and
-the task's lobe) and measures both criteria (:mod:`.cell`). The sweep is the Hydra multirun
-grid over cells (:func:`sweep_grid`) (:mod:`.app`; any launcher: joblib, submitit/SLURM); a
-*reading* joins a NAC arm and a REINFORCE arm of one unit and lobe under one criterion,
-and :mod:`.report` gives each claim's verdict per reading.
+under both reward conditions for one reading of the task (one value of each sweep axis,
+:data:`SWEEP_AXES`: the return's visual unit and the task's lobe) and measures both criteria
+(:mod:`.cell`). The sweep is the Hydra multirun grid over cells (:func:`sweep_grid`)
+(:mod:`.app`; any launcher: joblib, submitit/SLURM); a *reading* joins a NAC arm and a
+REINFORCE arm of one value of every axis under one criterion, and :mod:`.report` gives each
+claim's verdict per reading.
+
+Everything here is read from ``conf/``: the arms are ``conf/arm/*.yaml``, the grid and its
+axes ``conf/readings.yaml``'s ``hydra.sweeper.params``, the primary reading the config's
+defaults. A new sweep axis is one line there (a dotted config key, or a config group whose
+files set the field of the group's name in their package, as ``conf/lobe`` sets
+``reward.lobe``); the cells' columns, the readings and the verdict tables follow.
 """
 
 from __future__ import annotations
 
-ARMS = {
-    "nac_standard": ("nac", "update", "standard"),
-    "nac_scale_free": ("nac", "update", "scale_free"),
-    "reinforce_lr_5e-3": ("reinforce", "learning_rate", 0.005),
-    "reinforce_lr_5e-4": ("reinforce", "learning_rate", 0.0005),
-}
-"""Arm name (``conf/arm/<name>.yaml``) -> (agent, agent field, value)."""
+from functools import cache
+
+ARM_KEY = "+arm"
+"""The grid's arm axis (``conf/arm/<name>.yaml``)."""
 
 SWEEP_CONFIG = "readings"
 """``conf/readings.yaml``: the sweep's primary config, whose ``hydra.sweeper.params`` is the
@@ -33,17 +37,88 @@ def sweep_grid() -> dict[str, list[str]]:
     return {key: str(values).split(",") for key, values in params.items()}
 
 
-CRITERIA = ("task_outcome", "return")
-"""The criteria every cell measures: the primary (task outcome) and the study's return."""
+@cache
+def arms() -> dict[str, tuple[str, str, object]]:
+    """Arm name (``conf/arm/<name>.yaml``) -> (agent, agent field, value), read from each
+    file (its ``override /agent`` and its one ``agent`` setting); the grid's arms first, in
+    its order. A file that is not one agent with one setting is a ConfigError naming it."""
+    from omegaconf import OmegaConf
 
-PRIMARY = {
-    "visual_unit": "rad",
-    "lobe": "main",
-    "nac_update": "standard",
-    "reinforce_lr": 0.005,
-    "criterion": "task_outcome",
-}
-"""The primary reading: the slides' evidence (units, lobe), their agents' tables, the task."""
+    from ..config import CONF_DIR, ConfigError
+
+    found = {}
+    for path in sorted((CONF_DIR / "arm").glob("*.yaml")):
+        node = OmegaConf.to_container(OmegaConf.load(path))
+        agents = [d["override /agent"] for d in node.get("defaults", []) if "override /agent" in d]
+        settings = node.get("agent", {})
+        if len(agents) != 1 or len(settings) != 1:
+            raise ConfigError(
+                f"{path}: an arm is one agent ('defaults: [override /agent: <name>]') with "
+                f"one setting ('agent: {{<field>: <value>}}'), got agents {agents} and "
+                f"settings {settings}"
+            )
+        ((field, value),) = settings.items()
+        found[path.stem] = (agents[0], field, value)
+    order = [a for a in sweep_grid().get(ARM_KEY, []) if a in found]
+    return {name: found[name] for name in [*order, *(n for n in found if n not in order)]}
+
+
+def axis_key(override: str) -> str:
+    """The config key a sweep axis sets: a dotted key as is (``reward.visual_unit``); a
+    group (``lobe``) the field of its name in the group's package (``reward.lobe``)."""
+    if "." in override:
+        return override
+    from ..config import CONF_DIR
+
+    files = sorted((CONF_DIR / override).glob("*.yaml"))
+    first = files[0].read_text().splitlines()[0] if files else ""
+    package = first.removeprefix("# @package").strip() if first.startswith("# @package") else ""
+    return f"{package}.{override}" if package and package != "_global_" else override
+
+
+@cache
+def sweep_axes() -> dict[str, str]:
+    """The sweep's axes besides the arm, from ``conf/readings.yaml``: column name (the key's
+    last part: ``visual_unit``, ``lobe``) -> the config key it reads (:func:`axis_key`)."""
+    keys = [axis_key(k) for k in sweep_grid() if k != ARM_KEY]
+    return {key.rsplit(".", 1)[-1]: key for key in keys}
+
+
+def axis_values(cfg) -> dict[str, object]:
+    """A composed config's value of every sweep axis (column name -> value)."""
+    from operator import attrgetter
+
+    return {column: attrgetter(key)(cfg) for column, key in sweep_axes().items()}
+
+
+READING_ARMS = {"nac_update": "nac", "reinforce_lr": "reinforce"}
+"""A reading's arm columns -> the agent whose arm each names: the claims compare a NAC arm
+with a REINFORCE arm (:data:`pushpath.metrics.stats.CLAIMS`)."""
+
+
+@cache
+def primary_reading() -> dict[str, object]:
+    """The primary reading: the config's defaults on every axis, the default setting of the
+    NAC and the REINFORCE arms (the agents' tables), and the primary criterion."""
+    from ..config import load_config
+    from ..vocabulary import PRIMARY_CRITERION
+
+    reading = axis_values(load_config())
+    for column, agent in READING_ARMS.items():
+        field = next(f for a, f, _ in arms().values() if a == agent)
+        reading[column] = getattr(load_config([f"agent={agent}"]).agent, field)
+    return {**reading, "criterion": PRIMARY_CRITERION}
+
+
+def __getattr__(name: str):
+    """``ARMS``, ``SWEEP_AXES`` and ``PRIMARY``: read from ``conf/`` when first asked."""
+    if name == "ARMS":
+        return arms()
+    if name == "SWEEP_AXES":
+        return sweep_axes()
+    if name == "PRIMARY":
+        return primary_reading()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def grid_overrides(grid: dict[str, list]) -> list[str]:

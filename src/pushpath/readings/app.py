@@ -29,7 +29,7 @@ from ..density import DatasetError
 from ..files import write_bytes_atomic, write_csv_atomic, write_json_atomic
 from ..surrogate import configured_simulator
 from ..surrogate.model import SurrogateFileError
-from . import SWEEP_CONFIG
+from . import SWEEP_CONFIG, axis_values
 from .cell import arm_of, run_cell
 
 LEARNED_NAME = "learned.csv"
@@ -57,8 +57,7 @@ def run_job(overrides: list[str], folder: Path) -> Path:
         folder / CELL_NAME,
         {
             "arm": cell.arm,
-            "visual_unit": family.cfg.reward.visual_unit,
-            "lobe": family.cfg.reward.lobe,
+            **axis_values(family.cfg),
             "overrides": list(overrides),
             "n_seeds": family.cfg.n_seeds,
             "n_diverged": len(cell.diverged),

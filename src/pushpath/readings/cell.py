@@ -37,10 +37,11 @@ from ..metrics.learned import (
 from ..metrics.optimum import Optimum, cem_optimum, single_thread, visual_outcome_optimum
 from ..surrogate import RBFNPushTask, Simulator
 from ..tasks import return_weights
-from . import ARMS, CRITERIA
+from ..vocabulary import CONDITIONS, CRITERIA, PRIMARY_CRITERION, RETURN_CRITERION
+from . import ARMS, axis_values, sweep_axes
 
-CONDITIONS = ("visual", "visual_haptic")
-CELL_COLUMNS = ["arm", "agent", "visual_unit", "lobe", "criterion"]
+CELL_COLUMNS = ["arm", "agent", *sweep_axes(), "criterion"]
+"""What names a cell's rows: its arm and agent, its value of every sweep axis, the criterion."""
 LEARNED_COLUMNS = [
     *CELL_COLUMNS,
     "condition",
@@ -140,8 +141,7 @@ def _run_cell(family: ConfigFamily, surrogate: Simulator, optima, conditions) ->
     learned = learned.assign(
         arm=arm,
         agent=cfg.agent.name,
-        visual_unit=cfg.reward.visual_unit,
-        lobe=cfg.reward.lobe,
+        **axis_values(cfg),
         diverged=learned.get("diverged", False),
     )
     learned["diverged"] = learned["diverged"].fillna(False).astype(bool)
@@ -181,8 +181,8 @@ def measure(
     aggregates = outcome[[*KEYS, "final_outcome", "auc_outcome"]]
     return pd.concat(
         [
-            outcome.assign(criterion="task_outcome"),
-            by_return.merge(aggregates, on=KEYS).assign(criterion="return"),
+            outcome.assign(criterion=PRIMARY_CRITERION),
+            by_return.merge(aggregates, on=KEYS).assign(criterion=RETURN_CRITERION),
         ],
         ignore_index=True,
     )

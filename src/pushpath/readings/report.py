@@ -23,12 +23,13 @@ from ..config import ConfigFamily, config_hash
 from ..metrics.stats import CLAIMS, Claim, claim_family
 from ..results import Results
 from ..surrogate import configured_simulator, data_folder, surrogate_folder
-from . import ARMS, PRIMARY, sweep_grid
+from . import ARM_KEY, ARMS, READING_ARMS, primary_reading, sweep_axes, sweep_grid
 from .app import CELL_NAME, LEARNED_NAME
 from .cell import run_cell
 
-READING_COLUMNS = ["visual_unit", "lobe", "nac_update", "reinforce_lr", "criterion"]
-"""What names a reading (the open choices of issue 11)."""
+READING_COLUMNS = [*sweep_axes(), *READING_ARMS, "criterion"]
+"""What names a reading (the open choices of issue 11): every sweep axis, the arms' settings,
+the criterion."""
 
 
 class IncompleteSweepError(RuntimeError):
@@ -109,16 +110,18 @@ def run_in_process(grid: dict[str, Sequence], base: Sequence[str] = ()) -> pd.Da
 def readings(learned: pd.DataFrame) -> Iterator[tuple[dict, pd.DataFrame]]:
     """Each reading (:data:`READING_COLUMNS` -> value) and its learners' rows: the NAC
     arm's and the REINFORCE arm's cells of one unit and lobe, under one criterion."""
-    nac = {arm: v for arm, (agent, _, v) in ARMS.items() if agent == "nac"}
-    reinforce = {arm: v for arm, (agent, _, v) in ARMS.items() if agent == "reinforce"}
-    by = ["visual_unit", "lobe", "criterion"]
+    settings = {
+        column: {arm: v for arm, (a, _, v) in ARMS.items() if a == agent}
+        for column, agent in READING_ARMS.items()
+    }
+    by = [*sweep_axes(), "criterion"]
     for key, part in learned.groupby(by, sort=True):
-        for nac_arm, reinforce_arm in itertools.product(nac, reinforce):
-            rows = part[part.arm.isin([nac_arm, reinforce_arm])]
-            if set(rows.arm) != {nac_arm, reinforce_arm}:
+        for pair in itertools.product(*settings.values()):
+            rows = part[part.arm.isin(pair)]
+            if set(rows.arm) != set(pair):
                 continue
             reading = dict(zip(by, key, strict=True))
-            reading.update(nac_update=nac[nac_arm], reinforce_lr=reinforce[reinforce_arm])
+            reading.update({c: settings[c][arm] for c, arm in zip(settings, pair, strict=True)})
             yield {c: reading[c] for c in READING_COLUMNS}, rows
 
 
@@ -163,7 +166,7 @@ def plot_verdicts(
     ``labels``: each verdict row's reading, in the order shown (default
     :func:`reading_label` of the sweep's columns, sorted); ``primary``: the label of the
     primary reading (default the sweep's)."""
-    primary = reading_label(pd.Series(PRIMARY)) if primary is None else primary
+    primary = reading_label(pd.Series(primary_reading())) if primary is None else primary
     given = labels is not None  # given labels keep their order; the sweep's are sorted
     labels = labels if given else [reading_label(r) for r in verdicts.itertuples()]
     frame = verdicts.assign(
@@ -251,10 +254,10 @@ def job_grid(config_overrides: Sequence[str]) -> dict[str, list[str]]:
     sweep = [f"{key}={','.join(values)}" for key, values in grid.items()]
     for job in train_jobs([*fixed, *sweep]):
         to_validated(compose_config(job))
-    agents = {ARMS[arm][0] for arm in grid["+arm"] if arm in ARMS}
-    if agents != {"nac", "reinforce"}:
+    agents = {ARMS[arm][0] for arm in grid[ARM_KEY] if arm in ARMS}
+    if agents != set(READING_ARMS.values()):
         raise ConfigError(
-            f"+arm={','.join(grid['+arm'])}: a reading needs a NAC arm and a REINFORCE arm "
+            f"+arm={','.join(grid[ARM_KEY])}: a reading needs a NAC arm and a REINFORCE arm "
             f"(arms: {', '.join(ARMS)})"
         )
     return grid

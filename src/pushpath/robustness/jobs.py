@@ -30,11 +30,12 @@ from ..density.grid import GridPush
 from ..files import tree_sha256
 from ..metrics.transfer import VISUAL
 from ..readings import ARMS
-from ..readings.cell import CONDITIONS, run_cell
+from ..readings.cell import run_cell
 from ..runs import cache_root
 from ..scene import PushScene
 from ..surrogate import fit_simulator, load_simulator
 from ..transfer import best_continuous_straight_push, learned_directions
+from ..vocabulary import CONDITIONS
 from .variants import Variant
 
 PACKAGE = Path(__file__).resolve().parents[1]

@@ -90,11 +90,11 @@ def variants(family: ConfigFamily) -> list[Variant]:
 def checked_variants(family: ConfigFamily) -> list[Variant]:
     """:func:`variants`, each composed and validated before any work, with the reading's arms
     (one NAC arm and one REINFORCE arm) and the finer grid's step checked."""
-    from ..readings import ARMS
+    from ..readings import ARMS, READING_ARMS
 
     cfg, rb = family.cfg, family.cfg.robustness
     agents = sorted(ARMS[arm][0] for arm in rb.reading_arms)
-    if agents != ["nac", "reinforce"]:
+    if agents != sorted(READING_ARMS.values()):
         raise ConfigError(
             f"robustness.reading_arms={list(rb.reading_arms)}: the primary reading compares one "
             "NAC arm with one REINFORCE arm"

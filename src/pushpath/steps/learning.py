@@ -40,8 +40,8 @@ from ..metrics.optimum import single_thread
 from ..results import Results
 from ..surrogate import RBFNPushTask, load_simulator
 from ..surrogate.report import reward_landscape
+from ..vocabulary import CONDITIONS
 
-CONDITIONS = ("visual", "visual_haptic")
 LABELS = {"return": "return (deg)", "visual_outcome": "visual outcome r_stepV(x_H) (deg)"}
 LANDSCAPE_STEP_DEG = 5.0
 """Spacing of the reward landscape under the paths, deg (over the measured range)."""

@@ -39,9 +39,8 @@ from dataclasses import dataclass
 
 import torch
 
+from .protocol import DTYPE
 from .returns import StudyReturn
-
-DTYPE = torch.float64
 
 
 @dataclass(frozen=True)

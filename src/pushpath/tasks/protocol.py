@@ -32,6 +32,9 @@ from typing import Protocol, runtime_checkable
 
 import torch
 
+DTYPE = torch.float64
+"""The dtype of every tensor a task takes and gives (and so of the learners' parameters)."""
+
 
 @runtime_checkable
 class BatchedTask(Protocol):

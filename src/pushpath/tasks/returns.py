@@ -31,7 +31,7 @@ from typing import Any
 
 import torch
 
-DTYPE = torch.float64
+from .protocol import DTYPE
 
 VISUAL_UNITS = {"deg": 1.0, "rad": math.pi / 180.0}
 """Factor from the tasks' r_stepV (deg) to each ``reward.visual_unit``."""

@@ -63,7 +63,7 @@ def run(
     trained = train_all(family, surrogate, agents, n_jobs)
     optima = optimum_table(trained.return_optima)
     optima = pd.concat(
-        [optima, optimum_table({"task_outcome": trained.visual_optimum})], ignore_index=True
+        [optima, optimum_table({PRIMARY_CRITERION: trained.visual_optimum})], ignore_index=True
     )
     out.table(optima, "comparison_optima")
     columns = [c for c in REFERENCE_COLUMNS if c in trained.references]

@@ -13,6 +13,7 @@ from ...baselines.blackbox import train_cmaes
 from ...baselines.ppo import start_ppo_learners
 from ...config import ConfigError, ConfigFamily
 from ...metrics.optimum import Optimum, single_thread
+from ...readings import sweep_axes
 from ...readings.cell import Cell, measure, run_cell
 from ...surrogate import RBFNPushTask, Simulator
 from ...vocabulary import CONDITIONS, STUDY_AGENTS
@@ -81,7 +82,7 @@ def train_all(
     for run in (ppo, cmaes):
         references = run.references.assign(r_opt=run.references.condition.map(r_opt))
         baselines.append((run.log, run.evaluations, references))
-    learned = [c.learned.drop(columns=["arm", "visual_unit", "lobe"]) for c in cells.values()]
+    learned = [c.learned.drop(columns=["arm", *sweep_axes()]) for c in cells.values()]
     learned += [measure(log, ev, refs, visual, cfg.metrics) for log, ev, refs in baselines]
     logs = [c.result.log for c in cells.values() if c.result is not None]
     return Trained(

@@ -20,10 +20,10 @@ from ...robustness.summaries import grid_row
 from ...scene.travel import push_travel
 from ...surrogate import APPROXIMATORS
 from ...surrogate.crossval import scores
+from ...vocabulary import PRIMARY_CRITERION
 
 OUTPUTS = tuple(c for columns in APPROXIMATORS.values() for c in columns)
 """The simulator's outputs scored off the grid: roll, pitch, yaw (deg), pk1, pk2, pk4 (PDC)."""
-PRIMARY_CRITERION = "task_outcome"
 
 
 def variant_table(results: Sequence[VariantResult], desired) -> pd.DataFrame:
