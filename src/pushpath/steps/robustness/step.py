@@ -7,6 +7,8 @@ import os
 import shutil
 import time
 from collections.abc import Hashable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
 
 from joblib import Parallel, delayed
 from tqdm.auto import tqdm
@@ -15,6 +17,7 @@ from ...config import ConfigFamily
 from ...config.variants import variant_overrides
 from ...results import Results
 from ...robustness.jobs import (
+    VariantResult,
     best_physics_straight_push,
     execute_paths,
     measure_simulator,
@@ -53,43 +56,92 @@ def parallel(calls: Mapping[Hashable, object], workers: int, desc: str, progress
     return dict(zip(calls, results, strict=True))
 
 
-def run(family: ConfigFamily, out: Results, progress: bool = True) -> RobustnessResult:
-    """Measure every variant and write every table of notebook 07."""
-    start = time.perf_counter()
+@dataclass(frozen=True)
+class Measured:
+    """The first round of jobs: every variant, the other simulators and the off-grid pushes."""
+
+    variants: list[Variant]
+    """Every variant, in :func:`~pushpath.robustness.variants.checked_variants` order."""
+    results: dict[str, VariantResult]
+    """Variant name -> what its job measured."""
+    other_simulators: dict[str, VariantResult]
+    """Simulator kind (``robustness.surrogates`` but the config's) -> its job's result."""
+    offgrid: object
+    """The fresh off-grid physics pushes (one row each)."""
+
+    @property
+    def canonical(self) -> Variant:
+        return next(v for v in self.variants if v.canonical)
+
+    @property
+    def fine(self) -> Variant:
+        return next(v for v in self.variants if v.grid_step_deg is not None)
+
+
+@dataclass(frozen=True)
+class Executed:
+    """The second round of jobs: learned paths and straight pushes in physics."""
+
+    objects: dict[str, VariantResult]
+    """Object -> its reading's variant (the object support, the scene's stiffness)."""
+    simulators: dict[str, VariantResult]
+    """Simulator name -> the variant that fitted it."""
+    peaks: dict[str, dict]
+    """Simulator name -> its straight-push peak (:func:`~.tables.straight_peak`)."""
+    paths_on: dict[str, object]
+    """Target object -> every object's learned paths executed on it."""
+    best_on: dict[str, dict]
+    """Target object -> its best straight push in physics."""
+    paths_on_scene: object
+    """Every simulator's learned paths executed in the user's scene."""
+    peak_pushes: object
+    """Each simulator's peak push executed in the user's scene."""
+
+
+def measure_all(
+    family: ConfigFamily, inputs: tuple[Path, Path], cache: Path, workers: int, progress: bool
+) -> Measured:
+    """Every variant's job (grid, simulator, reading), the other simulators' and the off-grid
+    pushes', longest first (the other simulators train slower than the RBFN, then the
+    readings), so that the workers finish together."""
     cfg, rb = family.cfg, family.cfg.robustness
-    desired = list(cfg.reward.desired_rotation)
-    workers = n_jobs(rb.n_workers)
     listed = checked_variants(family)  # every variant's config valid before any work
     canonical = next(v for v in listed if v.canonical)
-    fine = next(v for v in listed if v.grid_step_deg is not None)
-    canonical_inputs = (out.input("data"), out.input("surrogate"))
-    cache = run_cache(family.overrides)
     kinds = [k for k in rb.surrogates if k != cfg.surrogate.kind]
     scene = canonical.overrides(family)
-    # longest first (the other simulators train slower than the RBFN, then the readings),
-    # so that the workers finish together
     calls = {
         ("simulator", k): delayed(measure_simulator)(
-            cache, k, variant_overrides(scene, {"surrogate": k}), canonical_inputs[0], canonical
+            cache, k, variant_overrides(scene, {"surrogate": k}), inputs[0], canonical
         )
         for k in kinds
     }
     order = sorted(listed, key=lambda v: (not v.reading, v.grid_step_deg is None))
     for v in order:
-        calls["variant", v.name] = delayed(measure_variant)(
-            cache, v, v.overrides(family), canonical_inputs
-        )
+        calls["variant", v.name] = delayed(measure_variant)(cache, v, v.overrides(family), inputs)
     pushes = offgrid_pushes(cfg.grid, rb.offgrid_pushes, rb.offgrid_seed)
     calls["offgrid_pushes"] = delayed(push_rows)(cache, scene, pushes)
     done = parallel(calls, workers, "variants (grid, simulator, reading)", progress)
-    other_kinds = {k: done["simulator", k] for k in kinds}
-    results = {v.name: done["variant", v.name] for v in listed}
-    offgrid = done["offgrid_pushes"]
+    return Measured(
+        variants=listed,
+        results={v.name: done["variant", v.name] for v in listed},
+        other_simulators={k: done["simulator", k] for k in kinds},
+        offgrid=done["offgrid_pushes"],
+    )
 
+
+def execute_all(
+    family: ConfigFamily, measured: Measured, cache: Path, workers: int, progress: bool
+) -> Executed:
+    """Each object's learned paths on every object, each object's best straight push, and
+    every simulator's learned paths and straight-push peak in the user's scene."""
+    cfg, rb = family.cfg, family.cfg.robustness
+    desired = list(cfg.reward.desired_rotation)
+    results, canonical, fine = measured.results, measured.canonical, measured.fine
+    scene = canonical.overrides(family)
     scene_k = float(cfg.scene.physics.pusher_stiffness_n_per_m)
     objects = {
         v.object: results[v.name]
-        for v in listed
+        for v in measured.variants
         if v.reading
         and v.support == rb.object_support
         and v.grid_step_deg is None
@@ -100,7 +152,7 @@ def run(family: ConfigFamily, out: Results, progress: bool = True) -> Robustness
     kind = cfg.surrogate.kind
     simulators = {
         kind: results[canonical.name],
-        **other_kinds,
+        **measured.other_simulators,
         f"{kind}_step{fine.grid_step_deg:g}": results[fine.name],
     }
     bounds = (
@@ -126,6 +178,28 @@ def run(family: ConfigFamily, out: Results, progress: bool = True) -> Robustness
     )
     calls["peak_pushes"] = delayed(push_rows)(cache, scene, peak_pushes)
     done = parallel(calls, workers, "learned paths and straight pushes in physics", progress)
+    return Executed(
+        objects=objects,
+        simulators=simulators,
+        peaks=peaks,
+        paths_on={o: done["paths_on", o] for o in objects},
+        best_on={o: done["best_on", o] for o in objects},
+        paths_on_scene=done["paths_on_scene"],
+        peak_pushes=done["peak_pushes"],
+    )
+
+
+def run(family: ConfigFamily, out: Results, progress: bool = True) -> RobustnessResult:
+    """Measure every variant and write every table of notebook 07."""
+    start = time.perf_counter()
+    cfg, rb = family.cfg, family.cfg.robustness
+    desired = list(cfg.reward.desired_rotation)
+    workers = n_jobs(rb.n_workers)
+    cache = run_cache(family.overrides)
+    inputs = (out.input("data"), out.input("surrogate"))
+    measured = measure_all(family, inputs, cache, workers, progress)
+    executed = execute_all(family, measured, cache, workers, progress)
+    results, simulators = measured.results, executed.simulators
 
     table = variant_table(results.values(), desired)
     out.table(table, "robustness_variants")
@@ -140,20 +214,20 @@ def run(family: ConfigFamily, out: Results, progress: bool = True) -> Robustness
     hybrid = hybrid_table(table, rb.support_models, cfg.scene.object.name)
     out.table(hybrid, "robustness_hybrid")
     out.data(travel_data(results.values(), cfg.scene.object.name), "robustness_travel")
-    transfer = transfer_frames(
-        {o: done["paths_on", o] for o in objects},
-        {o: done["best_on", o] for o in objects},
-        objects,
-        desired,
-    )
+    transfer = transfer_frames(executed.paths_on, executed.best_on, executed.objects, desired)
     out.data(transfer.executed, "robustness_transfer_paths")
     out.table(transfer.matrix, "robustness_transfer_matrix")
     out.table(transfer.valid, "robustness_transfer_valid")
     out.table(transfer.fraction, "robustness_transfer_fraction")
-    out.data(offgrid, "robustness_offgrid_pushes")
-    offgrid_rmse = offgrid_scores(offgrid, {n: r.simulator for n, r in simulators.items()})
+    out.data(measured.offgrid, "robustness_offgrid_pushes")
+    offgrid_rmse = offgrid_scores(measured.offgrid, {n: r.simulator for n, r in simulators.items()})
     sims = simulator_table(
-        offgrid_rmse, simulators, done["paths_on_scene"], peaks, done["peak_pushes"], desired
+        offgrid_rmse,
+        simulators,
+        executed.paths_on_scene,
+        executed.peaks,
+        executed.peak_pushes,
+        desired,
     )
     out.table(sims, "robustness_simulators")
     seconds = time.perf_counter() - start
@@ -161,7 +235,7 @@ def run(family: ConfigFamily, out: Results, progress: bool = True) -> Robustness
     metrics["outcome_horizon"] = cfg.metrics.outcome_horizon
     metrics["seconds_per_job"] = {
         **{name: round(r.seconds, 1) for name, r in results.items()},
-        **{f"simulator_{k}": round(r.seconds, 1) for k, r in other_kinds.items()},
+        **{f"simulator_{k}": round(r.seconds, 1) for k, r in measured.other_simulators.items()},
     }
     out.metrics(metrics, "robustness")
     shutil.rmtree(cache, ignore_errors=True)  # written: nothing left to resume
