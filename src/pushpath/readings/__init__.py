@@ -17,7 +17,9 @@ files set the field of the group's name in their package, as ``conf/lobe`` sets
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from functools import cache
+from pathlib import Path
 
 ARM_KEY = "+arm"
 """The grid's arm axis (``conf/arm/<name>.yaml``)."""
@@ -37,17 +39,17 @@ def sweep_grid() -> dict[str, list[str]]:
     return {key: str(values).split(",") for key, values in params.items()}
 
 
-@cache
-def arms() -> dict[str, tuple[str, str, object]]:
-    """Arm name (``conf/arm/<name>.yaml``) -> (agent, agent field, value), read from each
-    file (its ``override /agent`` and its one ``agent`` setting); the grid's arms first, in
-    its order. A file that is not one agent with one setting is a ConfigError naming it."""
+def read_arms(conf_dir: Path, order: Sequence[str] = ()) -> dict[str, tuple[str, str, object]]:
+    """Arm name (``<conf_dir>/arm/<name>.yaml``) -> (agent, agent field, value), read from
+    each file (its ``override /agent`` and its one ``agent`` setting); the names in
+    ``order`` first, then the rest by name. A file that is not one agent with one setting is
+    a ConfigError naming it."""
     from omegaconf import OmegaConf
 
-    from ..config import CONF_DIR, ConfigError
+    from ..config import ConfigError
 
     found = {}
-    for path in sorted((CONF_DIR / "arm").glob("*.yaml")):
+    for path in sorted((conf_dir / "arm").glob("*.yaml")):
         node = OmegaConf.to_container(OmegaConf.load(path))
         agents = [d["override /agent"] for d in node.get("defaults", []) if "override /agent" in d]
         settings = node.get("agent", {})
@@ -59,18 +61,27 @@ def arms() -> dict[str, tuple[str, str, object]]:
             )
         ((field, value),) = settings.items()
         found[path.stem] = (agents[0], field, value)
-    order = [a for a in sweep_grid().get(ARM_KEY, []) if a in found]
-    return {name: found[name] for name in [*order, *(n for n in found if n not in order)]}
+    first = [a for a in order if a in found]
+    return {name: found[name] for name in [*first, *(n for n in found if n not in first)]}
 
 
-def axis_key(override: str) -> str:
+@cache
+def arms() -> dict[str, tuple[str, str, object]]:
+    """The arms of ``conf/arm`` (:func:`read_arms`), the grid's first, in its order."""
+    from ..config import CONF_DIR
+
+    return read_arms(CONF_DIR, sweep_grid().get(ARM_KEY, []))
+
+
+def axis_key(override: str, conf_dir: Path | None = None) -> str:
     """The config key a sweep axis sets: a dotted key as is (``reward.visual_unit``); a
     group (``lobe``) the field of its name in the group's package (``reward.lobe``)."""
     if "." in override:
         return override
-    from ..config import CONF_DIR
+    if conf_dir is None:
+        from ..config import CONF_DIR as conf_dir
 
-    files = sorted((CONF_DIR / override).glob("*.yaml"))
+    files = sorted((conf_dir / override).glob("*.yaml"))
     first = files[0].read_text().splitlines()[0] if files else ""
     package = first.removeprefix("# @package").strip() if first.startswith("# @package") else ""
     return f"{package}.{override}" if package and package != "_global_" else override
