@@ -2,12 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import pandas as pd
-
-if TYPE_CHECKING:
-    from .reading import Conclusion
 
 
 def difference_line(diff: pd.DataFrame, reference: str) -> str:
@@ -21,8 +16,9 @@ def difference_line(diff: pd.DataFrame, reference: str) -> str:
     )
 
 
-def conclusion_lines(conclusion: Conclusion) -> list[str]:
-    """The conclusion as sentences, one per finding."""
+def conclusion_lines(conclusion) -> list[str]:
+    """A :class:`~.reading.Conclusion` as sentences, one per finding (this module reads its
+    fields and imports nothing of :mod:`.reading`, which calls it)."""
     lines = []
     pick, ref = conclusion.recommended, conclusion.reference_name
     if pick is None:
