@@ -40,6 +40,7 @@ class Step:
 SHARED_SOURCES = (
     *("__init__.py", "numerics.py", "config", "files.py", "results.py", "plotting.py", "study.py"),
     "locks.py",
+    "vocabulary.py",
 )
 """Parts of ``pushpath`` every step depends on."""
 
@@ -86,7 +87,7 @@ STEPS: tuple[Step, ...] = (
         "01",
         "01_model_evolution.ipynb",
         config_sections=("scene", "sensors", "evolution"),
-        sources=("steps/__init__.py", "steps/evolution.py", "scene"),
+        sources=("steps/__init__.py", "steps/evolution", "scene"),
         module="evolution",
         config_files=("scene",),
     ),
@@ -136,9 +137,10 @@ STEPS: tuple[Step, ...] = (
         needs=("02", "03"),
         sources=(
             "steps/__init__.py",
-            "steps/comparison.py",
+            "steps/comparison",
             "agents",
             "metrics",
+            "transfer",
             "baselines",
             "readings",
             "surrogate",
@@ -167,11 +169,12 @@ STEPS: tuple[Step, ...] = (
         needs=("02", "03"),
         sources=(
             "steps/__init__.py",
-            "steps/robustness.py",
+            "steps/robustness",
             "robustness",
             "readings",
             "agents",
             "metrics",
+            "transfer",
             "surrogate",
             "tasks",
             "scene",
