@@ -17,13 +17,11 @@ from pathlib import Path
 import pandas as pd
 
 from ..files import write_text_atomic
-from ..readings import PRIMARY
 from ..runs import COMMITTED_RESULTS, REPO_ROOT
+from ..vocabulary import PRIMARY_CRITERION
 
 RESULTS_PAGE = REPO_ROOT / "docs" / "results.md"
 """Where the canonical run's page lives (committed)."""
-
-PRIMARY_CRITERION = PRIMARY["criterion"]
 
 
 class MissingResults(Exception):
