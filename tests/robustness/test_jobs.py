@@ -133,3 +133,25 @@ def test_transfer_averages_only_the_executions_that_kept_the_grasp():
     assert valid.loc["a", "a"] == 1 and valid.loc["b", "b"] == 0
     assert transfer.fraction.set_index("learned on").loc["a", "b"] == 1.0
     assert list(matrix.loc["best straight push (grid node)"]) == [1.0, 1.0]
+
+
+def test_a_users_agent_choice_does_not_turn_the_other_arm_into_its_agent():
+    """``pushpath reproduce agent=nac agent.sigma=0.3`` (a README example) once made step 07's
+    REINFORCE arm a NAC learner, so no REINFORCE paths were learned and the step crashed."""
+    from pushpath.surrogate import fit_surrogate
+    from pushpath.surrogate.synthetic import PK_REF, synthetic_frame
+
+    overrides = [*TINY, "agent=nac", "agent.sigma=0.3", "lobe=minor"]
+    simulator = fit_surrogate(synthetic_frame(), PK_REF, ConfigFamily(TINY).cfg.rbfn)[0]
+    learned, _, paths = jobs.train_reading(
+        overrides,
+        simulator,
+        ("nac_standard", "reinforce_lr_5e-3"),
+        n_seeds=1,
+        transfer=("reinforce", "visual"),
+    )
+    assert paths is not None and len(paths.seeds) == 1  # REINFORCE learned its paths
+    assert dict(zip(learned.arm, learned.agent, strict=True)) == {
+        "nac_standard": "nac",
+        "reinforce_lr_5e-3": "reinforce",
+    }

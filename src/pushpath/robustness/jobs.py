@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 import torch
 
-from ..config import ConfigError, ConfigFamily, config_hash
+from ..config import ConfigError, ConfigFamily, config_hash, variant_overrides
 from ..density import load_dataset, run_grid
 from ..density.dataset import pk_reference, result_row
 from ..density.grid import GridPush
@@ -158,8 +158,14 @@ def train_reading(
 
     The arms share the task, rewards and gamma, so the CEM optima are found once."""
     frames, shared, paths = [], None, None
+    selected_agent = ConfigFamily(overrides).cfg.agent.name
     for arm in arms:
-        family = ConfigFamily([*overrides, f"+arm={arm}", f"n_seeds={n_seeds}"])
+        # the arm's agent replaces the user's choice (agent=nac must not turn a REINFORCE arm
+        # into NAC), and the user's agent.* overrides follow the agent they selected
+        arm_overrides = variant_overrides(
+            overrides, {"agent": ARMS[arm][0]}, selected_agent=selected_agent
+        )
+        family = ConfigFamily([*arm_overrides, f"+arm={arm}", f"n_seeds={n_seeds}"])
         gamma = family.cfg.agent.gamma
         optima = shared[1] if shared and shared[0] == gamma else None
         cell = run_cell(family, simulator, optima, conditions)
