@@ -21,6 +21,7 @@ defaults:
   - blackbox: default
   - animation: default
   - robustness: default
+  - report: default  # notebooks 04 and 05: curve window, sensitivity runs
   - profile: full  # last: a profile resizes what the groups above set
   - override hydra/job_logging: stdout  # no log file: a run folder holds only finished results
 

@@ -77,4 +77,4 @@ def test_config_prints_resolved_values(capsys):
     assert main(["config", "agent=nac", "agent.batch_size=17"]) == 0
     printed = capsys.readouterr().out
     assert "${" not in printed
-    assert yaml.safe_load(printed)["agent"]["curve_window"] == 17  # ${.batch_size}
+    assert yaml.safe_load(printed)["report"]["curve_window"] == 17  # the agent's batch size

@@ -26,8 +26,4 @@ batch_size: 25
 ridge: 0.01
 # the divergence bound: W maps features that sum to 1 to angles in rad; 1e3 is far past sane.
 max_param_norm: 1000.0
-# Notebook 05 (decided here): learning curves smoothed over one batch of m episodes (they
-# share one policy; at most a tenth of the budget); the sensitivity runs add m = 15 (the
-# 21-unknown fit leans on the ridge) and m = 50 (half as many updates).
-curve_window: ${.batch_size}
-sensitivity_batch_sizes: [15, 50]
+# Notebook 05's curve window and sensitivity runs are the report group's (conf/report).

@@ -15,7 +15,4 @@ max_episodes: 2000
 # Decided here (not in the slides): the divergence bound. The MLP's weights act on inputs
 # in [-1, 1] and produce angles in rad; a norm of 1e3 is far past any meaningful policy.
 max_param_norm: 1000.0
-# Notebook 04 (decided here): learning curves smoothed over 50 episodes (at most a tenth of
-# the budget); the sensitivity runs divide the table's learning rate by 10 and by 100.
-curve_window: 50
-sensitivity_rate_factors: [10, 100]
+# Notebook 04's curve window and sensitivity runs are the report group's (conf/report).

@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from .config import ConfigError, compose_config, to_validated
+from .config.overrides import train_jobs
 
 MAX_DRIFTS_SHOWN = 20
 HYDRA_OWN_FLAGS = {
@@ -99,27 +100,6 @@ def _config(args: argparse.Namespace) -> int:
         return 2
     print(OmegaConf.to_yaml(cfg, resolve=True), end="")  # values, not ${...} references
     return 0
-
-
-def train_jobs(overrides: list[str]) -> list[list[str]]:
-    """The config overrides of every job a ``pushpath train`` command line would run.
-
-    Hydra's own flags (``-m``, ``--multirun``) and ``hydra...`` overrides are left out;
-    sweep values (``agent=reinforce,nac``) expand to one job each, as Hydra's basic
-    sweeper expands them.
-    """
-    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-
-    strings = [
-        o for o in overrides if not o.startswith("-") and not o.lstrip("+~").startswith("hydra")
-    ]
-    try:
-        parsed = OverridesParser.create().parse_overrides(strings)
-    except Exception as error:  # Hydra's OverrideParseException and its grammar errors
-        first = str(error).strip().splitlines()[0]
-        raise ConfigError(f"cannot parse the overrides {strings}: {first}") from None
-    return [list(job) for batch in BasicSweeper.split_arguments(parsed, None) for job in batch]
 
 
 def _train(args: argparse.Namespace) -> int:

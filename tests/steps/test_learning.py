@@ -32,21 +32,25 @@ def test_run_trains_on_the_configured_simulator_fitted_on_the_data(results):
 
 
 def test_curve_window_is_the_configured_one_capped_at_a_tenth_of_the_budget():
-    agent = types.SimpleNamespace(curve_window=50, max_episodes=2000)
-    assert learning.curve_window(agent) == 50
-    assert learning.curve_window(types.SimpleNamespace(curve_window=50, max_episodes=200)) == 20
-    assert learning.curve_window(types.SimpleNamespace(curve_window=50, max_episodes=5)) == 1
+    report = types.SimpleNamespace(curve_window=50)
+    window = learning.curve_window
+    assert window(types.SimpleNamespace(max_episodes=2000), report) == 50
+    assert window(types.SimpleNamespace(max_episodes=200), report) == 20
+    assert window(types.SimpleNamespace(max_episodes=5), report) == 1
 
 
 def test_the_nac_window_is_one_batch_and_follows_m():
-    assert load_config(["agent=nac"]).agent.curve_window == 25
-    assert load_config(["agent=nac", "agent.batch_size=40"]).agent.curve_window == 40
+    assert load_config(["agent=nac"]).report.curve_window == 25
+    assert load_config(["agent=nac", "agent.batch_size=40"]).report.curve_window == 40
+    assert load_config(["agent=reinforce"]).report.curve_window == 50  # no batches: 50
 
 
 def test_sweep_values_start_with_the_table_value():
-    reinforce, nac = load_config([]).agent, load_config(["agent=nac"]).agent
-    rates = learning.EXTRA_RUNS["reinforce"].sweeps[0].values(reinforce)
-    updates, sizes = (sweep.values(nac) for sweep in learning.EXTRA_RUNS["nac"].sweeps)
+    reinforce, nac = load_config([]), load_config(["agent=nac"])
+    rates = learning.EXTRA_RUNS["reinforce"].sweeps[0].values(reinforce.agent, reinforce.report)
+    updates, sizes = (
+        sweep.values(nac.agent, nac.report) for sweep in learning.EXTRA_RUNS["nac"].sweeps
+    )
     assert rates == [0.005, 0.0005, 5e-05]
     assert updates == ["standard", "scale_free", "literal"]
     assert sizes == [15, 25, 50]

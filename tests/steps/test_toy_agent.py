@@ -13,7 +13,7 @@ from pushpath.agents import app
 from pushpath.agents.policies import LinearGaussianPolicy
 from pushpath.agents.registry import AgentSpec, agent_spec, known_agents, register, unregister
 from pushpath.agents.reinforce import train_reinforce
-from pushpath.config import ConfigError, ConfigFamily, param
+from pushpath.config import AgentConfig, ConfigError, ConfigFamily, param
 from pushpath.metrics.stats import Claim, comparison_table
 from pushpath.steps import comparison, learning
 from pushpath.tasks.lqr import LinearQuadraticTask
@@ -22,7 +22,7 @@ from .conftest import SMOKE
 
 
 @dataclass
-class ToyConfig:
+class ToyConfig(AgentConfig):
     """REINFORCE on a linear policy of the raw state, under its own name."""
 
     name: str = param("agent", default="toy", choices=("toy",))
@@ -34,7 +34,6 @@ class ToyConfig:
     horizon: int = param("steps", default=12)
     max_episodes: int = param("episodes", default=40, ge=1)
     max_param_norm: float = param("divergence bound", default=1e3)
-    curve_window: int = param("curve window", default=5, ge=1)
 
 
 def toy_policy(task, cfg):

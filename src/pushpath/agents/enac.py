@@ -43,6 +43,7 @@ from dataclasses import dataclass
 import torch
 from tqdm.auto import tqdm
 
+from ..config import NACConfig
 from ..tasks import BatchedTask
 from .evaluation import Snapshots, snapshot_fields
 from .learners import Learners, TrainingResult, check_divergence
@@ -93,8 +94,9 @@ class NaturalGradient:
     baseline: torch.Tensor  # b (L,)
 
 
-def enac_policy(task: BatchedTask, cfg) -> RBFGaussianPolicy:
-    """The table's policy: Gaussian, linear in ``feature_dim`` normalised RBF features."""
+def enac_policy(task: BatchedTask, cfg: NACConfig) -> RBFGaussianPolicy:
+    """The table's policy: Gaussian, linear in ``feature_dim`` normalised RBF features
+    (reads ``cfg.feature_dim`` and ``cfg.sigma``)."""
     return RBFGaussianPolicy(
         task.state_low, task.state_high, cfg.feature_dim, task.action_dim, cfg.sigma
     )
@@ -156,7 +158,7 @@ def apply_update(
 
 def train_enac(
     task: BatchedTask,
-    cfg,
+    cfg: NACConfig,
     learners: Learners,
     *,
     policy: GaussianPolicy | None = None,
@@ -166,8 +168,10 @@ def train_enac(
 ) -> TrainingResult:
     """Train ``L`` independent eNAC learners together for ``cfg.max_episodes`` episodes.
 
-    ``cfg`` is a :class:`~pushpath.config.NACConfig` (``batch_size`` = m,
-    ``ridge``, ``update``). ``policy`` defaults to the table's RBF policy,
+    Reads the shared :class:`~pushpath.config.AgentConfig` fields (``max_episodes``,
+    ``gamma``, ``learning_rate``, ``max_param_norm``; ``state_dim``, ``action_dim`` and
+    ``horizon`` checked against the task) and NAC's own ``batch_size`` (m), ``ridge`` and
+    ``update``. ``policy`` defaults to the table's RBF policy,
     which starts at ``W = 0``. ``eval_every > 0`` keeps the parameters every that many
     episodes (:mod:`.evaluation`). Raises :class:`DivergenceError` naming seed and
     episode, :class:`SingularFisherError` if a solve is not positive definite.

@@ -1,15 +1,16 @@
 """The agent registry: one place maps an agent's name to its config schema, policy and trainer.
 
-Adding an agent is one module and one YAML file: the module defines the agent's
-config dataclass (``name`` plus what its trainer reads), its policy and its
-trainer, and calls :func:`register`; ``conf/agent/<name>.yaml`` starts with
-``defaults: [<name>_schema, _self_]``. Everything that trains "an agent" (the
-training app, notebooks 04/05, the comparison) looks the agent up here, so an
-unknown name is a :class:`~pushpath.config.ConfigError` listing the known ones.
+Adding an agent is one module and one YAML file: the module defines the agent's config
+dataclass (a :class:`~pushpath.config.AgentConfig` subclass: the shared fields plus what its
+trainer reads), its policy and its trainer, and calls :func:`register`;
+``conf/agent/<name>.yaml`` starts with ``defaults: [<name>_schema, _self_]``. Everything that
+trains "an agent" (the training app, notebooks 04/05, the comparison) looks the agent up
+here, so an unknown name is a :class:`~pushpath.config.ConfigError` listing the known ones.
 
 A trainer is ``train(task, cfg, learners, *, policy=None, initial_params=None,
-progress=False, eval_every=0) -> TrainingResult`` (as :func:`~.reinforce.train_reinforce`;
-``eval_every`` keeps parameter snapshots for the task-outcome criterion, :mod:`.evaluation`).
+progress=False, eval_every=0) -> TrainingResult``, ``cfg`` its agent's config (as
+:func:`~.reinforce.train_reinforce`; ``eval_every`` keeps parameter snapshots for the
+task-outcome criterion, :mod:`.evaluation`).
 """
 
 from __future__ import annotations
@@ -17,10 +18,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from hydra.core.config_store import ConfigStore
-
-from ..config import ConfigError
-from ..config.schema import NACConfig, ReinforceConfig
+from ..config import AgentConfig, ConfigError, NACConfig, ReinforceConfig
+from ..config.agent import register_agent_schema, unregister_agent_schema
 from ..tasks import BatchedTask
 from .enac import enac_policy, train_enac
 from .learners import Learners, TrainingResult
@@ -33,9 +32,9 @@ class AgentSpec:
     """An agent: its name (``agent.name``), config schema, policy and trainer."""
 
     name: str
-    schema: type
+    schema: type[AgentConfig]
     """The dataclass ``conf/agent/<name>.yaml`` is checked against (Hydra's ``<name>_schema``)."""
-    policy: Callable[[BatchedTask, object], GaussianPolicy]
+    policy: Callable[[BatchedTask, AgentConfig], GaussianPolicy]
     """``policy(task, agent_cfg)``: the agent's policy on the task."""
     trainer: Callable[..., TrainingResult]
     """``trainer(task, agent_cfg, learners, *, policy, initial_params, progress)``."""
@@ -43,7 +42,12 @@ class AgentSpec:
     """How figures and tables name it (default: the name)."""
 
     def train(
-        self, task: BatchedTask, cfg, learners: Learners, progress: bool = False, **kwargs
+        self,
+        task: BatchedTask,
+        cfg: AgentConfig,
+        learners: Learners,
+        progress: bool = False,
+        **kwargs,
     ) -> TrainingResult:
         """Train ``learners`` on ``task`` with this agent's policy and trainer."""
         policy = kwargs.pop("policy", None) or self.policy(task, cfg)
@@ -54,15 +58,17 @@ _AGENTS: dict[str, AgentSpec] = {}
 
 
 def register(spec: AgentSpec) -> AgentSpec:
-    """Add ``spec`` to the registry and its schema to Hydra's ConfigStore (group ``agent``)."""
+    """Add ``spec`` to the registry and its schema to the config's agent schemas
+    (:func:`~pushpath.config.agent.register_agent_schema`: Hydra's ``agent/<name>_schema``)."""
+    register_agent_schema(spec.name, spec.schema)
     _AGENTS[spec.name] = spec
-    ConfigStore.instance().store(group="agent", name=f"{spec.name}_schema", node=spec.schema)
     return spec
 
 
 def unregister(name: str) -> None:
-    """Remove an agent (tests register toy agents and remove them again)."""
+    """Remove an agent and its schema (tests register toy agents and remove them again)."""
     _AGENTS.pop(name, None)
+    unregister_agent_schema(name)
 
 
 def known_agents() -> tuple[str, ...]:

@@ -27,6 +27,7 @@ from __future__ import annotations
 import torch
 from tqdm.auto import tqdm
 
+from ..config import AgentConfig, ReinforceConfig
 from ..tasks import BatchedTask
 from .evaluation import Snapshots, snapshot_fields
 from .learners import Learners, TrainingResult, check_divergence
@@ -35,8 +36,9 @@ from .rollout import rollout
 from .start import TrainingStart
 
 
-def reinforce_policy(task: BatchedTask, cfg) -> MLPGaussianPolicy:
-    """The table's policy: Gaussian, tanh MLP mean on the state normalised by the task's box."""
+def reinforce_policy(task: BatchedTask, cfg: ReinforceConfig) -> MLPGaussianPolicy:
+    """The table's policy: Gaussian, tanh MLP mean on the state normalised by the task's box
+    (reads ``cfg.hidden_units`` and ``cfg.sigma``)."""
     return MLPGaussianPolicy(
         task.state_low, task.state_high, cfg.hidden_units, task.action_dim, cfg.sigma
     )
@@ -57,7 +59,7 @@ def reinforce_gradient(
 
 def train_reinforce(
     task: BatchedTask,
-    cfg,
+    cfg: AgentConfig,
     learners: Learners,
     *,
     policy: GaussianPolicy | None = None,
@@ -67,8 +69,11 @@ def train_reinforce(
 ) -> TrainingResult:
     """Train ``L`` independent REINFORCE learners together for ``cfg.max_episodes`` episodes.
 
-    ``cfg`` is a :class:`~pushpath.config.ReinforceConfig`. ``policy`` defaults
-    to the table's MLP; ``initial_params (L, P)`` default to each learner's
+    Reads only the shared :class:`~pushpath.config.AgentConfig` fields (``max_episodes``,
+    ``gamma``, ``learning_rate``, ``max_param_norm``; ``state_dim``, ``action_dim`` and
+    ``horizon`` are checked against the task), so any agent's config trains with it; the
+    default policy, the table's MLP (:func:`reinforce_policy`), needs a
+    :class:`~pushpath.config.ReinforceConfig`; ``initial_params (L, P)`` default to each learner's
     own draw (:meth:`GaussianPolicy.initial_params` from its generator, before
     any episode noise). ``eval_every > 0`` keeps the parameters every that many
     episodes (:mod:`.evaluation`). Raises :class:`DivergenceError` naming seed and episode.

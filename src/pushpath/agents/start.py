@@ -8,13 +8,14 @@ from dataclasses import dataclass
 
 import torch
 
+from ..config import AgentConfig
 from ..tasks import BatchedTask
 from .learners import EpisodeLog, Learners
 from .policies import DTYPE, GaussianPolicy
 from .rollout import EpisodeNoise
 
 
-def check_dimensions(task: BatchedTask, cfg) -> None:
+def check_dimensions(task: BatchedTask, cfg: AgentConfig) -> None:
     """The agent's table must describe the task it trains on."""
     pairs = {
         "state_dim": task.state_dim,
@@ -46,10 +47,10 @@ class TrainingStart:
     def of(
         cls,
         task: BatchedTask,
-        cfg,
+        cfg: AgentConfig,
         learners: Learners,
         policy: GaussianPolicy | None,
-        default_policy: Callable[[BatchedTask, object], GaussianPolicy],
+        default_policy: Callable[[BatchedTask, AgentConfig], GaussianPolicy],
         initial_params: torch.Tensor | None,
     ) -> TrainingStart:
         """Check the agent's table against the task, then build the start state; ``policy``

@@ -1,22 +1,16 @@
 """Structured configs: schema, validation, and loading from ``conf/``."""
 
+from .agent import AgentConfig, NACConfig, ReinforceConfig
 from .fields import ConfigError, doc_of, param, validate
-from .loader import (
-    CONF_DIR,
-    REPO_ROOT,
-    compose_config,
-    config_hash,
-    load_config,
-    to_validated,
-)
+from .loader import compose_config, config_hash, load_config, to_validated
+from .paths import CONF_DIR, REPO_ROOT
+from .report import ReportConfig
 from .schema import (
     GridConfig,
     MetricsConfig,
-    NACConfig,
     ProfileConfig,
     PushPathConfig,
     RBFNConfig,
-    ReinforceConfig,
     RewardConfig,
 )
 from .variants import (
@@ -25,6 +19,7 @@ from .variants import (
 )
 
 __all__ = [
+    "AgentConfig",
     "CONF_DIR",
     "ConfigFamily",
     "REPO_ROOT",
@@ -36,6 +31,7 @@ __all__ = [
     "PushPathConfig",
     "RBFNConfig",
     "ReinforceConfig",
+    "ReportConfig",
     "RewardConfig",
     "compose_config",
     "config_hash",

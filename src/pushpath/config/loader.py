@@ -15,11 +15,9 @@ from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from .fields import ConfigError, validate
-from .schema import GROUP_SCHEMAS, PushPathConfig
-from .store import register
-
-REPO_ROOT = Path(__file__).resolve().parents[3]
-CONF_DIR = REPO_ROOT / "conf"
+from .paths import CONF_DIR, require_conf_dir
+from .schema import PushPathConfig
+from .store import register, schema_entries
 
 
 def compose_config(
@@ -30,11 +28,12 @@ def compose_config(
     Clears Hydra's global state first, so a notebook cell can run it again.
     Raises :class:`ConfigError` for a wrong type, unknown key or missing value.
     """
+    conf_dir = require_conf_dir(conf_dir)
     register()
     GlobalHydra.instance().clear()
     overrides = list(overrides)
     try:
-        with initialize_config_dir(config_dir=str(Path(conf_dir).resolve()), version_base="1.3"):
+        with initialize_config_dir(config_dir=str(conf_dir), version_base="1.3"):
             cfg = compose(config_name="config", overrides=overrides)
         missing = sorted(OmegaConf.missing_keys(cfg))
         if missing:
@@ -54,7 +53,7 @@ def _explain(error: Exception, overrides: list[str]) -> str:
     options = re.search(r"Available options in '([^']+)':\n((?:\t.*\n?)+)", text)
     if options:  # the group's choices, without the internal *_schema entries of the store
         names = [n.strip() for n in options.group(2).splitlines()]
-        internal = {name for group, name, _ in GROUP_SCHEMAS if group == options.group(1)}
+        internal = {name for group, name, _ in schema_entries() if group == options.group(1)}
         shown = [n for n in names if n and n not in internal]
         parts.append(f"options for {options.group(1)}= are {', '.join(shown)}")
     cause = error.__cause__

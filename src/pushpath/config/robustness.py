@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .fields import ConfigError, param
+from .paths import CONF_DIR
 from .scene import OBJECTS, SUPPORT_MODELS
 from .surrogate import SURROGATE_KINDS
 
@@ -51,8 +52,6 @@ class RobustnessConfig:
     n_workers: int = param("worker processes; 0 = one per core", ge=0)
 
     def check(self, prefix: str) -> None:
-        from .loader import CONF_DIR
-
         unknown = [a for a in self.reading_arms if not (CONF_DIR / "arm" / f"{a}.yaml").is_file()]
         if unknown:
             arms = sorted(p.stem for p in (CONF_DIR / "arm").glob("*.yaml"))

@@ -14,6 +14,7 @@ from typing import Any
 
 from omegaconf import MISSING
 
+from .agent import AgentConfig
 from .animation import GROUP_SCHEMAS as ANIMATION_SCHEMAS
 from .animation import AnimationConfig
 from .comparison import GROUP_SCHEMAS as COMPARISON_SCHEMAS
@@ -23,6 +24,8 @@ from .evolution import EvolutionConfig
 from .fields import ConfigError, param
 from .learning import GROUP_SCHEMAS as LEARNING_SCHEMAS
 from .learning import TrainConfig
+from .report import GROUP_SCHEMAS as REPORT_SCHEMAS
+from .report import ReportConfig
 from .robustness import GROUP_SCHEMAS as ROBUSTNESS_SCHEMAS
 from .robustness import RobustnessConfig
 from .scene import GROUP_SCHEMAS as SCENE_SCHEMAS
@@ -139,66 +142,6 @@ class RewardConfig:
 
 
 @dataclass
-class ReinforceConfig:
-    """Williams' episodic REINFORCE: the study's parameter table."""
-
-    name: str = param("agent", choices=("reinforce",))
-    state_dim: int = param("state dimensions n_s", ge=1)
-    action_dim: int = param("action dimensions n_u", ge=1)
-    hidden_units: int = param("hidden layer units n_h of the tanh MLP mean", ge=1)
-    learning_rate: float = param("learning rate alpha", gt=0.0)
-    gamma: float = param("discount factor gamma", gt=0.0, le=1.0)
-    sigma: float = param("fixed policy standard deviation sigma, in action units", gt=0.0)
-    horizon: int = param("steps in one episode H", ge=1)
-    max_episodes: int = param("maximum episode number n_ep", ge=1)
-    max_param_norm: float = param(
-        "divergence bound: a learner stops with an error when ||theta|| exceeds this", gt=0.0
-    )
-    curve_window: int = param(
-        "moving-average window of notebook 04's learning curves, episodes "
-        "(at most a tenth of max_episodes)",
-        ge=1,
-    )
-    sensitivity_rate_factors: list[float] = param(
-        "extra runs of notebook 04 (not the study's setting): learning_rate divided by each",
-        gt=0.0,
-    )
-
-
-@dataclass
-class NACConfig:
-    """Peters' episodic Natural Actor-Critic: the study's parameter table."""
-
-    name: str = param("agent", choices=("nac",))
-    state_dim: int = param("state dimensions n_s", ge=1)
-    feature_dim: int = param("state feature dimensions n_sf (normalised Gaussian RBFs)", ge=1)
-    action_dim: int = param("action dimensions n_u", ge=1)
-    learning_rate: float = param("learning rate alpha", gt=0.0)
-    gamma: float = param("discount factor gamma", gt=0.0, le=1.0)
-    sigma: float = param("fixed policy standard deviation sigma, in action units", gt=0.0)
-    horizon: int = param("steps in one episode n_step", ge=1)
-    max_episodes: int = param("maximum episode number n_ep", ge=1)
-    update: str = param(
-        "'standard': theta += alpha g_n; 'scale_free': theta += alpha g_n / ||g_n||; "
-        "'literal': (1 - alpha/n) theta + (alpha/n) g_n",
-        choices=("standard", "scale_free", "literal"),
-    )
-    batch_size: int = param("episodes m per eNAC batch (one natural-gradient update each)", ge=1)
-    ridge: float = param("ridge lambda added to the mean Fisher <psi psi^T> in the solves", ge=0.0)
-    max_param_norm: float = param(
-        "divergence bound: a learner stops with an error when ||theta|| exceeds this", gt=0.0
-    )
-    curve_window: int = param(
-        "moving-average window of notebook 05's learning curves, episodes "
-        "(at most a tenth of max_episodes)",
-        ge=1,
-    )
-    sensitivity_batch_sizes: list[int] = param(
-        "extra runs of notebook 05: other batch sizes m (batch_size itself joins them)", ge=1
-    )
-
-
-@dataclass
 class MetricsConfig:
     """'Episodes before learned': normalised return, moving average, threshold."""
 
@@ -296,7 +239,7 @@ class PushPathConfig:
     rbfn: RBFNConfig = MISSING
     surrogate: Any = MISSING  # RBFN-, GP- or ThinPlateSurrogateConfig, chosen by the group
     reward: RewardConfig = MISSING
-    agent: Any = MISSING  # ReinforceConfig | NACConfig, chosen by the agent group
+    agent: AgentConfig = MISSING  # an AgentConfig subclass, chosen by the agent group
     metrics: MetricsConfig = MISSING
     evolution: EvolutionConfig = MISSING
     task: Any = MISSING  # RBFNTaskConfig | LQRTaskConfig, chosen by the task group
@@ -306,13 +249,14 @@ class PushPathConfig:
     profile: ProfileConfig = MISSING
     animation: AnimationConfig = MISSING
     robustness: RobustnessConfig = MISSING
+    report: ReportConfig = MISSING
 
     def check(self, prefix: str) -> None:
         # the agent's state and action sizes are the task's, not settings (study.py keeps
         # them as table rows): a mismatch is a config error here, not a run-time error
         for key in ("state_dim", "action_dim"):
-            given, task_value = getattr(self.agent, key, None), getattr(self.task, key.upper())
-            if given is not None and given != task_value:
+            given, task_value = getattr(self.agent, key), getattr(self.task, key.upper())
+            if given != task_value:
                 raise ConfigError(
                     f"{prefix}agent.{key}={given}, but the {self.task.name!r} task has "
                     f"{key}={task_value}: it is the task's size, not a setting (drop the override)"
@@ -327,13 +271,12 @@ GROUP_SCHEMAS: list[tuple[str, str, type]] = [
     *LEARNING_SCHEMAS,
     *COMPARISON_SCHEMAS,
     *ROBUSTNESS_SCHEMAS,
+    *REPORT_SCHEMAS,
     *ANIMATION_SCHEMAS,
     *SURROGATE_SCHEMAS,
     ("grid", "schema", GridConfig),
     ("rbfn", "schema", RBFNConfig),
     ("reward", "schema", RewardConfig),
-    ("agent", "reinforce_schema", ReinforceConfig),
-    ("agent", "nac_schema", NACConfig),
     ("metrics", "schema", MetricsConfig),
     ("profile", "schema", ProfileConfig),
 ]

@@ -7,20 +7,27 @@ import os
 from hydra.core.config_store import ConfigStore
 from omegaconf import OmegaConf
 
+from .agent import AGENT_SCHEMAS
+from .paths import REPO_ROOT
 from .schema import GROUP_SCHEMAS, PushPathConfig
 
 ROOT_SCHEMA = "pushpath_schema"
 
 
+def schema_entries() -> list[tuple[str, str, type]]:
+    """(group, schema name, dataclass) of every group's schema, each registered agent's
+    (``agent/<name>_schema``, :data:`~.agent.AGENT_SCHEMAS`) included."""
+    agents = [("agent", f"{name}_schema", schema) for name, schema in AGENT_SCHEMAS.items()]
+    return [*GROUP_SCHEMAS, *agents]
+
+
 def register() -> None:
-    """Store the root schema and every group's schema (idempotent); register the
+    """Store the root schema and every group's and agent's schema (idempotent); register the
     ``${repo_root:}`` (the repo's folder, whatever the current directory) and ``${pid:}``
     resolvers."""
-    from .loader import REPO_ROOT
-
     OmegaConf.register_new_resolver("repo_root", lambda: str(REPO_ROOT), replace=True)
     OmegaConf.register_new_resolver("pid", os.getpid, replace=True)
     store = ConfigStore.instance()
     store.store(name=ROOT_SCHEMA, node=PushPathConfig)
-    for group, name, node in GROUP_SCHEMAS:
+    for group, name, node in schema_entries():
         store.store(group=group, name=name, node=node)

@@ -50,6 +50,7 @@ def _learning_step(number: str, agent: str) -> Step:
         f"{number}_{agent}.ipynb",
         config_sections=(
             "agent",
+            "report",
             "reward",
             "task",
             "rbfn",

@@ -239,8 +239,8 @@ def job_grid(config_overrides: Sequence[str]) -> dict[str, list[str]]:
     line sweeps or sets replaced by its values. Every job's config is composed and
     validated here (a ConfigError names a bad override before any job runs), and the grid
     must hold a NAC arm and a REINFORCE arm (else no reading: a ConfigError)."""
-    from ..cli import train_jobs
     from ..config import ConfigError, compose_config, to_validated
+    from ..config.overrides import train_jobs
 
     grid = dict(sweep_grid())
     for override in config_overrides:

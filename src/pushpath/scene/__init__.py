@@ -16,16 +16,17 @@ Its Gymnasium env ``pushpath/BulletPush-v0`` is registered by ``import pushpath`
 from .env import ENV_ID, BulletPushEnv
 from .geometry import direction, push_params
 from .haptics import haptic_reward, pdc
-from .push import PushExecution, check_push_input, push, push_path
+from .push import PushExecution, PushScene, check_push_input, push, push_path
 from .result import PushResult
 from .vision import TagCamera, apriltag_errors, relative_rotvec_deg, rotvec_deg
-from .world import FINGERS, Contacts, PushScene
+from .world import FINGERS, Contacts, GraspWorld
 
 __all__ = [
     "ENV_ID",
     "FINGERS",
     "BulletPushEnv",
     "Contacts",
+    "GraspWorld",
     "PushExecution",
     "PushResult",
     "PushScene",

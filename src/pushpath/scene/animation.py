@@ -24,7 +24,7 @@ import pybullet as p
 from ..config.animation import AnimationConfig
 from ..files import write_bytes_atomic
 from .evolution import recording_steps
-from .world import PushScene
+from .push import PushScene
 
 
 @dataclass(frozen=True)

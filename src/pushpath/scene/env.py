@@ -58,8 +58,7 @@ from gymnasium import spaces
 from ..registration import BULLET_ENV_ID
 from .geometry import direction, push_params
 from .haptics import haptic_reward
-from .push import PushExecution
-from .world import PushScene
+from .push import PushExecution, PushScene
 
 ENV_ID = BULLET_ENV_ID  # the id gym.make knows this env by (registered by import pushpath)
 

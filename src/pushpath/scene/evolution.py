@@ -39,10 +39,9 @@ from ..config.scene import SceneConfig
 from ..config.sensors import SensorsConfig
 from ..study import HAPTIC
 from .haptics import pdc
-from .push import check_push_input, push
+from .push import PushScene, check_push_input, push
 from .result import PushResult
 from .vision import apriltag_errors
-from .world import PushScene
 
 Push = tuple[float, float, float]
 """A straight push ``(theta_deg, alpha_deg, length_mm)``."""

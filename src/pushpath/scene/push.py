@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -27,9 +26,7 @@ from .geometry import direction, push_params
 from .haptics import noise_rng, pdc
 from .result import PushResult
 from .vision import NAN3, relative_rotvec_deg, rotvec_deg
-
-if TYPE_CHECKING:  # push runs on a scene; the scene's own push methods import this module
-    from .world import PushScene
+from .world import GraspWorld
 
 
 def check_push_input(
@@ -62,7 +59,7 @@ class PushExecution:
     uses this directly; :func:`push` and :func:`push_path` wrap it.
     """
 
-    def __init__(self, scene: PushScene) -> None:
+    def __init__(self, scene: GraspWorld) -> None:
         self.scene = scene
         self.steps = 0
         self.displacement_mm = np.zeros(3)
@@ -187,7 +184,7 @@ class PushExecution:
 class _SavedState:
     """Keep the current simulation state across a block (saveState/restoreState)."""
 
-    def __init__(self, scene: PushScene) -> None:
+    def __init__(self, scene: GraspWorld) -> None:
         self.scene = scene
 
     def __enter__(self) -> None:
@@ -203,7 +200,7 @@ class _SavedState:
 
 
 def push(
-    scene: PushScene, theta_deg: float, alpha_deg: float, length_mm: float, repeat: int = 0
+    scene: GraspWorld, theta_deg: float, alpha_deg: float, length_mm: float, repeat: int = 0
 ) -> PushResult:
     """One straight push ``P = [theta, alpha, P_l]`` from the saved grasp.
 
@@ -231,7 +228,7 @@ def push(
 
 
 def push_path(
-    scene: PushScene, directions_deg: Sequence[tuple[float, float]], step_mm: float
+    scene: GraspWorld, directions_deg: Sequence[tuple[float, float]], step_mm: float
 ) -> PushResult:
     """A multi-segment push: each ``(theta_deg, alpha_deg)`` followed for ``step_mm`` mm.
 
@@ -263,3 +260,20 @@ def _with_params(result: PushResult, theta: float, alpha: float, length: float) 
     from dataclasses import replace
 
     return replace(result, theta_deg=theta, alpha_deg=alpha, length_mm=length)
+
+
+class PushScene(GraspWorld):
+    """A built, settled grasp with its pushes: :class:`~.world.GraspWorld` plus
+    :func:`push` and :func:`push_path` as methods (units: mm, deg)."""
+
+    def push(
+        self, theta_deg: float, alpha_deg: float, length_mm: float, repeat: int = 0
+    ) -> PushResult:
+        """One straight push from the saved grasp (deg, deg, mm): see :func:`push`."""
+        return push(self, theta_deg, alpha_deg, length_mm, repeat)
+
+    def push_path(
+        self, directions_deg: Sequence[tuple[float, float]], step_mm: float
+    ) -> PushResult:
+        """A multi-segment push (list of (theta, alpha) deg, step mm): see :func:`push_path`."""
+        return push_path(self, directions_deg, step_mm)

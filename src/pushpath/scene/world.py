@@ -1,6 +1,6 @@
 """The in-hand push scene: build the grasp, settle it, save it, and step it.
 
-:class:`PushScene` owns one pybullet ``DIRECT`` client (several scenes can
+:class:`GraspWorld` owns one pybullet ``DIRECT`` client (several scenes can
 live in one process). It builds, from a :class:`~pushpath.config.scene.SceneConfig`:
 
 * the elastic palm (soft contact), top surface at ``z = 0``;
@@ -10,13 +10,16 @@ live in one process). It builds, from a :class:`~pushpath.config.scene.SceneConf
   capsule fingertip with mass on a :class:`~.mounts.CartesianMount`;
 
 then lets the grasp settle for ``physics.settle_s`` and saves the state.
-Every push starts from that state (:meth:`PushScene.reset`: ``restoreState``
+Every push starts from that state (:meth:`GraspWorld.reset`: ``restoreState``
 then every mount command re-sent). Units: SI inside; the push API is in mm/deg.
+The pushes themselves are :mod:`.push`'s (its :class:`~.push.PushScene` is this world with
+push methods): this module does not know them.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Self
 
 import numpy as np
 import pybullet as p
@@ -27,7 +30,6 @@ from ..study import FINGERS
 from . import bodies
 from .diagnostics import capture_c_stdout
 from .mounts import CartesianMount
-from .push import push, push_path
 from .vision import TagCamera
 
 COLOURS = {"pusher": (0.2, 0.4, 0.9, 1.0), "s1": (0.9, 0.3, 0.2, 1.0), "s2": (0.2, 0.7, 0.3, 1.0)}
@@ -61,8 +63,8 @@ def _check_names(scene: SceneConfig) -> None:
         )
 
 
-class PushScene:
-    """A built, settled grasp ready for pushes (see :mod:`pushpath.scene.push`)."""
+class GraspWorld:
+    """A built, settled grasp ready for pushes (:class:`~.push.PushScene` adds them)."""
 
     def __init__(self, scene: SceneConfig, sensors: SensorsConfig | None = None) -> None:
         _check_names(scene)
@@ -252,14 +254,6 @@ class PushScene:
         sink = max([0.0] + [-c[8] * 1e3 for c in palm])
         return Contacts(obj_f, tip_f, pen, palm_f, sink)
 
-    def push(self, theta_deg: float, alpha_deg: float, length_mm: float, repeat: int = 0):
-        """One straight push from the saved grasp (deg, deg, mm): see :func:`.push.push`."""
-        return push(self, theta_deg, alpha_deg, length_mm, repeat)
-
-    def push_path(self, directions_deg, step_mm: float):
-        """A multi-segment push (list of (theta, alpha) deg, step mm): :func:`.push.push_path`."""
-        return push_path(self, directions_deg, step_mm)
-
     def render(self) -> np.ndarray:
         """RGB image (H x W x 3, uint8) of the configured camera (needs sensors config)."""
         return self.camera().render()
@@ -283,7 +277,7 @@ class PushScene:
             p.disconnect(self.cid)
         self.cid = None
 
-    def __enter__(self) -> PushScene:
+    def __enter__(self) -> Self:
         return self
 
     def __exit__(self, *exc) -> None:

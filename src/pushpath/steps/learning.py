@@ -7,8 +7,8 @@ diagnostics and the learned push paths over the reward landscape, then the agent
 labelled extra runs (:data:`EXTRA_RUNS`: other values of one agent field, same learners).
 Every file is named ``<agent>_...``. :func:`figures` redraws every figure from the files.
 
-The curves' window is ``agent.curve_window`` capped at a tenth of the budget
-(:func:`curve_window`); sweep values are the agent's ``sensitivity_*`` fields (conf/agent).
+The curves' window is ``report.curve_window`` capped at a tenth of the budget
+(:func:`curve_window`); sweep values are the report's ``sensitivity_*`` fields (conf/report).
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ from ..agents.curves import (
     train_reporting_divergence,
 )
 from ..agents.registry import agent_spec
-from ..config import ConfigError, ConfigFamily
+from ..config import AgentConfig, ConfigError, ConfigFamily, ReportConfig
 from ..metrics.optimum import single_thread
 from ..results import Results
 from ..surrogate import RBFNPushTask, load_simulator
@@ -56,10 +56,10 @@ DIAGNOSTIC_MEANS = (
 )
 
 
-def curve_window(agent_cfg) -> int:
-    """The learning curves' moving-average window: ``agent.curve_window``, at most a tenth
+def curve_window(agent_cfg: AgentConfig, report: ReportConfig) -> int:
+    """The learning curves' moving-average window: ``report.curve_window``, at most a tenth
     of ``agent.max_episodes`` (so a short run still shows a curve), at least 1."""
-    return max(1, min(agent_cfg.curve_window, agent_cfg.max_episodes // 10))
+    return max(1, min(report.curve_window, agent_cfg.max_episodes // 10))
 
 
 def value_key(value) -> str:
@@ -69,7 +69,8 @@ def value_key(value) -> str:
 
 @dataclass(frozen=True)
 class Sweep:
-    """Extra runs: the same learners with one agent field set to each of ``values(agent)``.
+    """Extra runs: the same learners with one agent field set to each of
+    ``values(agent, report)``.
 
     The first value is the table's own (its run is the main one, reused); files are
     ``tables/<agent>_<prefix>_diverged``, ``data/<agent>_<prefix>_curves`` and
@@ -77,7 +78,7 @@ class Sweep:
     """
 
     field: str
-    values: Callable[[object], list]
+    values: Callable[[AgentConfig, ReportConfig], list]
     prefix: str
     table: str
     key: str
@@ -87,17 +88,17 @@ class Sweep:
     """Add the mean final parameter norm and the fraction of mean actions beyond 2 sigma."""
 
 
-def _rates(agent) -> list[float]:
+def _rates(agent: AgentConfig, report: ReportConfig) -> list[float]:
     rate = agent.learning_rate
-    return [rate] + [float(f"{rate / f:.6g}") for f in agent.sensitivity_rate_factors]
+    return [rate] + [float(f"{rate / f:.6g}") for f in report.sensitivity_rate_factors]
 
 
-def _updates(agent) -> list[str]:
+def _updates(agent: AgentConfig, report: ReportConfig) -> list[str]:
     return [agent.update] + [u for u in ("standard", "scale_free", "literal") if u != agent.update]
 
 
-def _batch_sizes(agent) -> list[int]:
-    return sorted({*agent.sensitivity_batch_sizes, agent.batch_size})
+def _batch_sizes(agent: AgentConfig, report: ReportConfig) -> list[int]:
+    return sorted({*report.sensitivity_batch_sizes, agent.batch_size})
 
 
 @dataclass(frozen=True)
@@ -201,7 +202,7 @@ def _run(family: ConfigFamily, out: Results, agent: str) -> LearningStep:
     )
     task = RBFNPushTask.from_config(surrogate, cfg)
     learners = Learners.grid([cfg.seed + i for i in range(cfg.n_seeds)], rewards)
-    window = curve_window(cfg.agent)
+    window = curve_window(cfg.agent, cfg.report)
 
     def train(agent_cfg):
         return train_reporting_divergence(spec.train, task, agent_cfg, learners)
@@ -250,7 +251,9 @@ def _run(family: ConfigFamily, out: Results, agent: str) -> LearningStep:
     metrics["landscape_best_r_stepV"] = float(landscape.r_stepV.max())
     sweeps = {}
     for sweep in report.sweeps:
-        table = sweep_runs(sweep, agent, cfg.agent, result, diverged, train, task, window, out)
+        table = sweep_runs(
+            sweep, agent, cfg.agent, cfg.report, result, diverged, train, task, window, out
+        )
         sweeps[sweep.table] = table
         titles[f"{agent}_{sweep.table}"] = sweep.title.format(agent=cfg.agent)
         metrics.update(sweep_metrics(table, sweep))
@@ -280,13 +283,22 @@ def _run(family: ConfigFamily, out: Results, agent: str) -> LearningStep:
 
 
 def sweep_runs(
-    sweep: Sweep, agent: str, agent_cfg, result, diverged, train, task, window: int, out: Results
+    sweep: Sweep,
+    agent: str,
+    agent_cfg: AgentConfig,
+    report: ReportConfig,
+    result,
+    diverged,
+    train,
+    task,
+    window: int,
+    out: Results,
 ) -> pd.DataFrame:
     """Train the sweep's runs (reusing the main ``result`` at the table's value), write its
     diverged learners, curves and table; returns the table (:func:`summarise` per value)."""
     column, by = sweep.field, [sweep.field, "condition"]
     runs, lost = {}, []
-    for value in dict.fromkeys(sweep.values(agent_cfg)):
+    for value in dict.fromkeys(sweep.values(agent_cfg, report)):
         if value == getattr(agent_cfg, column):
             runs[value], lost_here = result, diverged
         else:

@@ -1,0 +1,39 @@
+"""Command-line overrides: the jobs a Hydra command line runs, with Hydra's public parser."""
+
+from __future__ import annotations
+
+import itertools
+
+from hydra.core.override_parser.overrides_parser import OverridesParser
+
+from .fields import ConfigError
+
+
+def train_jobs(overrides: list[str]) -> list[list[str]]:
+    """The config overrides of every job a ``pushpath train`` command line would run.
+
+    Hydra's own flags (``-m``, ``--multirun``) and ``hydra...`` overrides are left out;
+    sweep values (``agent=reinforce,nac``, ``range(...)``) expand to one job each, in the
+    order of Hydra's basic sweeper (the cartesian product, the last key fastest).
+    """
+    strings = [
+        o for o in overrides if not o.startswith("-") and not o.lstrip("+~").startswith("hydra")
+    ]
+    try:
+        parsed = OverridesParser.create().parse_overrides(strings)
+    except Exception as error:  # Hydra's OverrideParseException and its grammar errors
+        first = str(error).strip().splitlines()[0]
+        raise ConfigError(f"cannot parse the overrides {strings}: {first}") from None
+    choices = []
+    for override in parsed:
+        key = override.get_key_element()
+        if not override.is_sweep_override():
+            choices.append([f"{key}={override.get_value_element_as_str()}"])
+        elif override.is_discrete_sweep():
+            choices.append([f"{key}={value}" for value in override.sweep_string_iterator()])
+        else:
+            raise ConfigError(
+                f"{override.input_line}: an interval sweep has no list of jobs "
+                "(fix: list the values, a,b,c, or use range(start,stop,step))"
+            )
+    return [list(job) for job in itertools.product(*choices)]

@@ -1,0 +1,42 @@
+"""Where pushpath finds its config tree (``conf/``) and where its folders live.
+
+The config tree ships inside the package as ``pushpath/conf``: in a source checkout that
+is a symlink to the checkout's ``conf/`` (an editable install reads the files you edit), in
+an installed wheel a copy. The repo root is the checkout holding that ``conf/`` (results/,
+runs/ and notebooks/ live there); outside a checkout (an installed wheel) it is the current
+directory.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .fields import ConfigError
+
+PACKAGE_DIR = Path(__file__).resolve().parent.parent
+"""The installed ``pushpath`` package folder."""
+
+CONF_DIR = (PACKAGE_DIR / "conf").resolve()
+"""The config tree Hydra composes (``config.yaml`` and one folder per group)."""
+
+
+def _repo_root() -> Path:
+    checkout = CONF_DIR.parent
+    if (checkout / "pyproject.toml").is_file() and (checkout / "src" / "pushpath").is_dir():
+        return checkout
+    return Path.cwd()
+
+
+REPO_ROOT = _repo_root()
+"""The source checkout (``conf/``'s parent), or the current directory outside one."""
+
+
+def require_conf_dir(conf_dir: Path = CONF_DIR) -> Path:
+    """``conf_dir``, resolved, if it holds ``config.yaml``; a one-line ConfigError otherwise."""
+    conf_dir = Path(conf_dir).resolve()
+    if not (conf_dir / "config.yaml").is_file():
+        raise ConfigError(
+            f"config tree not found: {conf_dir} has no config.yaml (fix: reinstall pushpath, "
+            "whose wheel ships pushpath/conf, or in a checkout restore conf/)"
+        )
+    return conf_dir
