@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 
 from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.errors import HydraException
 
 from .fields import ConfigError
 
@@ -24,16 +25,20 @@ def train_jobs(overrides: list[str]) -> list[list[str]]:
     except Exception as error:  # Hydra's OverrideParseException and its grammar errors
         first = str(error).strip().splitlines()[0]
         raise ConfigError(f"cannot parse the overrides {strings}: {first}") from None
-    choices = []
-    for override in parsed:
-        key = override.get_key_element()
+    return [list(job) for job in itertools.product(*(_choices(o) for o in parsed))]
+
+
+def _choices(override) -> list[str]:
+    """``key=value`` for each value an override takes (one, unless it sweeps)."""
+    key = override.get_key_element()
+    try:
         if not override.is_sweep_override():
-            choices.append([f"{key}={override.get_value_element_as_str()}"])
-        elif override.is_discrete_sweep():
-            choices.append([f"{key}={value}" for value in override.sweep_string_iterator()])
-        else:
-            raise ConfigError(
-                f"{override.input_line}: an interval sweep has no list of jobs "
-                "(fix: list the values, a,b,c, or use range(start,stop,step))"
-            )
-    return [list(job) for job in itertools.product(*choices)]
+            return [f"{key}={override.get_value_element_as_str()}"]
+        if override.is_discrete_sweep():
+            return [f"{key}={value}" for value in override.sweep_string_iterator()]
+    except HydraException as error:  # e.g. glob(...), which needs the composed config
+        raise ConfigError(f"cannot expand {override.input_line}: {error}") from None
+    raise ConfigError(
+        f"{override.input_line}: an interval sweep has no list of jobs "
+        "(fix: list the values, a,b,c, or use range(start,stop,step))"
+    )
