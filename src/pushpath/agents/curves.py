@@ -32,6 +32,8 @@ import torch
 from matplotlib import colors
 from scipy import stats
 
+from ..config import AgentConfig
+from ..tasks import BatchedTask
 from .enac import SingularFisherError
 from .learners import DivergenceError, Learners, TrainingResult
 from .policies import MLPGaussianPolicy, normalise
@@ -149,7 +151,11 @@ def summarise(
 
 
 def train_reporting_divergence(
-    train: Callable[..., TrainingResult], task, cfg, learners: Learners, **kwargs
+    train: Callable[..., TrainingResult],
+    task: BatchedTask,
+    cfg: AgentConfig,
+    learners: Learners,
+    **kwargs,
 ) -> tuple[TrainingResult | None, pd.DataFrame]:
     """``train(task, cfg, learners, **kwargs)``, dropping and reporting diverged learners.
 
