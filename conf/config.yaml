@@ -35,7 +35,7 @@ n_seeds: 30  # docs/design.md: many seeds, 30 by default
 hydra:
   output_subdir: null
   run:
-    dir: ${repo_root:}/runs/train/${agent.name}_${reward.name}/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
+    dir: ${runs_root:}/train/${agent.name}_${reward.name}/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
   sweep:
-    dir: ${repo_root:}/runs/train/sweep/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
+    dir: ${runs_root:}/train/sweep/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
     subdir: ${agent.name}_${reward.name}

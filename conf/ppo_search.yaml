@@ -6,7 +6,7 @@ defaults:
 
 hydra:
   run:
-    dir: ${repo_root:}/runs/ppo_search/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
+    dir: ${runs_root:}/ppo_search/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
   sweep:
-    dir: ${repo_root:}/runs/ppo_search/sweep/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
+    dir: ${runs_root:}/ppo_search/sweep/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
     subdir: ${hydra.job.num}

@@ -7,7 +7,7 @@ defaults:
 
 hydra:
   sweep:
-    dir: ${repo_root:}/runs/sweep/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
+    dir: ${runs_root:}/sweep/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
     subdir: ${hydra.job.num}
   sweeper:
     params:

@@ -18,11 +18,12 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .config import REPO_ROOT
+from .config.paths import runs_dir
 from .files import write_json_atomic
 
 COMMITTED_RESULTS = REPO_ROOT / "results"
 """The record of the canonical run (committed)."""
-RUNS_DIR = Path(os.environ.get("PUSHPATH_RUNS", REPO_ROOT / "runs"))
+RUNS_DIR = runs_dir()
 """Users' own runs, one folder each (ignored by git; ``$PUSHPATH_RUNS`` moves it)."""
 
 

@@ -9,6 +9,7 @@ directory.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from .fields import ConfigError
@@ -29,6 +30,11 @@ def _repo_root() -> Path:
 
 REPO_ROOT = _repo_root()
 """The source checkout (``conf/``'s parent), or the current directory outside one."""
+
+
+def runs_dir() -> Path:
+    """Users' own runs, one folder each: ``$PUSHPATH_RUNS``, default ``<repo>/runs``."""
+    return Path(os.environ.get("PUSHPATH_RUNS", REPO_ROOT / "runs"))
 
 
 def require_conf_dir(conf_dir: Path = CONF_DIR) -> Path:

@@ -8,7 +8,7 @@ from hydra.core.config_store import ConfigStore
 from omegaconf import OmegaConf
 
 from .agent import AGENT_SCHEMAS
-from .paths import REPO_ROOT
+from .paths import REPO_ROOT, runs_dir
 from .schema import GROUP_SCHEMAS, PushPathConfig
 
 ROOT_SCHEMA = "pushpath_schema"
@@ -23,9 +23,10 @@ def schema_entries() -> list[tuple[str, str, type]]:
 
 def register() -> None:
     """Store the root schema and every group's and agent's schema (idempotent); register the
-    ``${repo_root:}`` (the repo's folder, whatever the current directory) and ``${pid:}``
-    resolvers."""
+    ``${repo_root:}`` (the repo's folder, whatever the current directory), ``${runs_root:}``
+    (where runs write: ``$PUSHPATH_RUNS`` or ``<repo>/runs``) and ``${pid:}`` resolvers."""
     OmegaConf.register_new_resolver("repo_root", lambda: str(REPO_ROOT), replace=True)
+    OmegaConf.register_new_resolver("runs_root", lambda: str(runs_dir()), replace=True)
     OmegaConf.register_new_resolver("pid", os.getpid, replace=True)
     store = ConfigStore.instance()
     store.store(name=ROOT_SCHEMA, node=PushPathConfig)

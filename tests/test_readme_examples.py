@@ -1,0 +1,120 @@
+"""Every command the README shows runs, at the smallest profile that exercises it.
+
+The commands are read from README.md's ``bash`` blocks, so a new example without a test
+here fails :func:`test_every_readme_command_has_a_test`. Each runs as a user would type it
+(a subprocess of the venv's tools, from the repo root), with ``profile=smoke`` added where it
+computes; pipeline runs copy the steps their inputs share with one smoke run of the whole
+pipeline (``--reference``), so each recomputes only what its own overrides change.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shlex
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+BIN = Path(sys.executable).parent
+SMOKE = "profile=smoke"
+
+BASE = 'make reproduce OVERRIDES="profile=smoke"'
+"""The example that makes the smoke run every other pipeline example copies from."""
+
+SMOKE_FORM = {
+    BASE: None,  # run by the `smoke_run` fixture
+    ".venv/bin/pushpath reproduce agent=nac agent.sigma=0.3": [
+        "pushpath reproduce agent=nac agent.sigma=0.3 profile=smoke --reference {smoke}"
+    ],
+    ".venv/bin/pushpath reproduce --only 04 reward.visual_unit=deg": [
+        "pushpath reproduce --only 04 reward.visual_unit=deg profile=smoke --reference {smoke}"
+    ],
+    ".venv/bin/pushpath figures": ["pushpath figures"],
+    ".venv/bin/pushpath config agent=nac": ["pushpath config agent=nac"],
+    ".venv/bin/pushpath train agent=nac reward=visual_haptic n_seeds=30": [
+        "pushpath train agent=nac reward=visual_haptic n_seeds=30 profile=smoke"
+    ],
+    ".venv/bin/pushpath train -m agent=reinforce,nac hydra/launcher=joblib": [
+        "pushpath train -m agent=reinforce,nac hydra/launcher=joblib profile=smoke"
+    ],
+}
+"""README command -> the commands this test runs for it (``{smoke}``: the smoke run)."""
+
+COVERED_ELSEWHERE = {
+    "make reproduce": "the canonical run itself (27 min); its smoke form is the base run here",
+    "make test": "this test suite (CI's .ci/run calls it)",
+    ".venv/bin/pushpath sweep": "the 16-cell multirun; tests/readings/test_sweep.py runs a "
+    "2x2 corner of the same multirun in a subprocess and checks it against in-process cells",
+}
+"""README commands not run here, each with where it is run instead."""
+
+
+def readme_commands(readme: Path = REPO / "README.md") -> list[str]:
+    """The commands of the README's ``bash`` blocks, comments stripped."""
+    blocks = re.findall(r"```bash\n(.*?)```", readme.read_text(), flags=re.S)
+    lines = (line.split(" #")[0].strip() for block in blocks for line in block.splitlines())
+    return [line for line in lines if line]
+
+
+def run(command: str, **format_args) -> subprocess.CompletedProcess:
+    """``command`` from the repo root, the venv's tools first on PATH; fails on non-zero."""
+    argv = shlex.split(command.format(**format_args))
+    env = dict(os.environ, PATH=f"{BIN}{os.pathsep}{os.environ['PATH']}")
+    done = subprocess.run(argv, cwd=REPO, env=env, capture_output=True, text=True, timeout=1800)
+    assert done.returncode == 0, f"{command}: exit {done.returncode}\n{done.stderr[-3000:]}"
+    return done
+
+
+def test_every_readme_command_has_a_test():
+    commands = readme_commands()
+    assert BASE in commands
+    untested = [c for c in commands if c not in SMOKE_FORM and c not in COVERED_ELSEWHERE]
+    assert not untested, f"README commands without a test in {Path(__file__).name}: {untested}"
+    stale = [c for c in (*SMOKE_FORM, *COVERED_ELSEWHERE) if c not in commands]
+    assert not stale, f"tests of commands the README no longer shows: {stale}"
+
+
+@pytest.fixture(scope="module")
+def smoke_run() -> Path:
+    """The README's smoke reproduction, run through make as written; its run folder."""
+    stale = subprocess.run(["make", "-q", "setup"], cwd=REPO, capture_output=True)
+    assert stale.returncode == 0, "make would rebuild .venv under this test: run `make setup`"
+    done = run(BASE)
+    folders = re.findall(
+        r"writing to (\S+) \(the committed results/ are not touched\)", done.stdout
+    )
+    assert folders, done.stdout[-2000:]
+    return Path(folders[-1])
+
+
+@pytest.mark.slow
+def test_the_smoke_reproduction_runs_every_step(smoke_run):
+    assert sorted(p.name for p in (smoke_run / "manifests").glob("0*.json")) == [
+        f"0{n}.json" for n in range(8)
+    ]
+    assert (smoke_run / "results.md").is_file()
+
+
+def _examples(needs_smoke_run: bool) -> list[str]:
+    return [
+        command
+        for command, forms in SMOKE_FORM.items()
+        if forms and any("{smoke}" in form for form in forms) == needs_smoke_run
+    ]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("readme_command", _examples(True), ids=lambda c: c[14:])
+def test_readme_pipeline_command_runs(readme_command, smoke_run):
+    for command in SMOKE_FORM[readme_command]:
+        run(command, smoke=smoke_run)
+
+
+@pytest.mark.parametrize("readme_command", _examples(False), ids=lambda c: c[14:])
+def test_readme_command_runs(readme_command):
+    for command in SMOKE_FORM[readme_command]:
+        run(command)
