@@ -32,7 +32,7 @@ from .scene import GROUP_SCHEMAS as SCENE_SCHEMAS
 from .scene import SceneConfig
 from .sensors import GROUP_SCHEMAS as SENSOR_SCHEMAS
 from .sensors import SensorsConfig
-from .surrogate import GROUP_SCHEMAS as SURROGATE_SCHEMAS
+from .surrogate import SurrogateConfig
 
 ANGLE_LIMIT_DEG = 90.0
 
@@ -237,7 +237,7 @@ class PushPathConfig:
     sensors: SensorsConfig = MISSING
     grid: GridConfig = MISSING
     rbfn: RBFNConfig = MISSING
-    surrogate: Any = MISSING  # RBFN-, GP- or ThinPlateSurrogateConfig, chosen by the group
+    surrogate: SurrogateConfig = MISSING  # a SurrogateConfig subclass, chosen by the group
     reward: RewardConfig = MISSING
     agent: AgentConfig = MISSING  # an AgentConfig subclass, chosen by the agent group
     metrics: MetricsConfig = MISSING
@@ -273,7 +273,6 @@ GROUP_SCHEMAS: list[tuple[str, str, type]] = [
     *ROBUSTNESS_SCHEMAS,
     *REPORT_SCHEMAS,
     *ANIMATION_SCHEMAS,
-    *SURROGATE_SCHEMAS,
     ("grid", "schema", GridConfig),
     ("rbfn", "schema", RBFNConfig),
     ("reward", "schema", RewardConfig),

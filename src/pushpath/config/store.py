@@ -10,15 +10,20 @@ from omegaconf import OmegaConf
 from .agent import AGENT_SCHEMAS
 from .paths import REPO_ROOT, runs_dir
 from .schema import GROUP_SCHEMAS, PushPathConfig
+from .surrogate import SURROGATE_SCHEMAS
 
 ROOT_SCHEMA = "pushpath_schema"
 
 
 def schema_entries() -> list[tuple[str, str, type]]:
     """(group, schema name, dataclass) of every group's schema, each registered agent's
-    (``agent/<name>_schema``, :data:`~.agent.AGENT_SCHEMAS`) included."""
+    (``agent/<name>_schema``, :data:`~.agent.AGENT_SCHEMAS`) and simulator's
+    (``surrogate/<kind>_schema``, :data:`~.surrogate.SURROGATE_SCHEMAS`) included."""
     agents = [("agent", f"{name}_schema", schema) for name, schema in AGENT_SCHEMAS.items()]
-    return [*GROUP_SCHEMAS, *agents]
+    simulators = [
+        ("surrogate", f"{kind}_schema", schema) for kind, schema in SURROGATE_SCHEMAS.items()
+    ]
+    return [*GROUP_SCHEMAS, *agents, *simulators]
 
 
 def register() -> None:

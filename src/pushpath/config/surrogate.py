@@ -11,20 +11,28 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .fields import param
+from .fields import ConfigError, param
 
 SURROGATE_KINDS = ("rbfn", "gp", "thin_plate")
+"""The built-in simulators (notebook 07 compares these)."""
 
 
 @dataclass
-class RBFNSurrogateConfig:
+class SurrogateConfig:
+    """What every simulator's config holds: its kind (``surrogate=<kind>``)."""
+
+    kind: str = param("regressor the simulator is made of")
+
+
+@dataclass
+class RBFNSurrogateConfig(SurrogateConfig):
     """The study's RBFN simulator (hyper-parameter candidates in the ``rbfn`` group)."""
 
     kind: str = param("regressor the simulator is made of", choices=("rbfn",))
 
 
 @dataclass
-class GPSurrogateConfig:
+class GPSurrogateConfig(SurrogateConfig):
     """scikit-learn GP per approximator: constant x anisotropic RBF + white noise kernel."""
 
     kind: str = param("regressor the simulator is made of", choices=("gp",))
@@ -46,7 +54,7 @@ class GPSurrogateConfig:
 
 
 @dataclass
-class ThinPlateSurrogateConfig:
+class ThinPlateSurrogateConfig(SurrogateConfig):
     """scipy RBFInterpolator (thin-plate spline) per approximator, on normalised inputs."""
 
     kind: str = param("regressor the simulator is made of", choices=("thin_plate",))
@@ -58,8 +66,32 @@ class ThinPlateSurrogateConfig:
     )
 
 
-GROUP_SCHEMAS = [
-    ("surrogate", "rbfn_schema", RBFNSurrogateConfig),
-    ("surrogate", "gp_schema", GPSurrogateConfig),
-    ("surrogate", "thin_plate_schema", ThinPlateSurrogateConfig),
-]
+SURROGATE_SCHEMAS: dict[str, type[SurrogateConfig]] = {
+    "rbfn": RBFNSurrogateConfig,
+    "gp": GPSurrogateConfig,
+    "thin_plate": ThinPlateSurrogateConfig,
+}
+"""Simulator kind -> its config schema; :func:`pushpath.config.store.register` stores each
+in Hydra's ConfigStore as ``surrogate/<kind>_schema``."""
+
+
+def register_surrogate_schema(kind: str, schema: type) -> None:
+    """Make ``schema`` the config schema of simulator ``kind`` (idempotent for the same
+    schema); a ConfigError when it is no SurrogateConfig or ``kind`` has another."""
+    if not (isinstance(schema, type) and issubclass(schema, SurrogateConfig)):
+        raise ConfigError(
+            f"simulator {kind!r}: its config schema {schema!r} must subclass "
+            "pushpath.config.surrogate.SurrogateConfig"
+        )
+    known = SURROGATE_SCHEMAS.get(kind)
+    if known is not None and known is not schema:
+        raise ConfigError(
+            f"simulator {kind!r} already has the schema {known.__name__}, not {schema.__name__}"
+        )
+    SURROGATE_SCHEMAS[kind] = schema
+
+
+def unregister_surrogate_schema(kind: str) -> None:
+    """Forget simulator ``kind``'s schema (tests add toy simulators and remove them again)."""
+    if kind not in SURROGATE_KINDS:
+        SURROGATE_SCHEMAS.pop(kind, None)

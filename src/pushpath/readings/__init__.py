@@ -29,13 +29,15 @@ SWEEP_CONFIG = "readings"
 grid (the single place it is written)."""
 
 
-def sweep_grid() -> dict[str, list[str]]:
-    """The multirun grid of ``conf/readings.yaml``: Hydra override key -> its values."""
+def sweep_grid(conf_dir: Path | None = None) -> dict[str, list[str]]:
+    """The multirun grid of ``conf/readings.yaml`` (or ``conf_dir``'s): Hydra override key ->
+    its values."""
     from omegaconf import OmegaConf
 
-    from ..config import CONF_DIR
+    if conf_dir is None:
+        from ..config import CONF_DIR as conf_dir
 
-    params = OmegaConf.load(CONF_DIR / f"{SWEEP_CONFIG}.yaml").hydra.sweeper.params
+    params = OmegaConf.load(conf_dir / f"{SWEEP_CONFIG}.yaml").hydra.sweeper.params
     return {key: str(values).split(",") for key, values in params.items()}
 
 
@@ -88,10 +90,11 @@ def axis_key(override: str, conf_dir: Path | None = None) -> str:
 
 
 @cache
-def sweep_axes() -> dict[str, str]:
-    """The sweep's axes besides the arm, from ``conf/readings.yaml``: column name (the key's
-    last part: ``visual_unit``, ``lobe``) -> the config key it reads (:func:`axis_key`)."""
-    keys = [axis_key(k) for k in sweep_grid() if k != ARM_KEY]
+def sweep_axes(conf_dir: Path | None = None) -> dict[str, str]:
+    """The sweep's axes besides the arm, from ``conf/readings.yaml`` (or ``conf_dir``'s):
+    column name (the key's last part: ``visual_unit``, ``lobe``) -> the config key it reads
+    (:func:`axis_key`)."""
+    keys = [axis_key(k, conf_dir) for k in sweep_grid(conf_dir) if k != ARM_KEY]
     return {key.rsplit(".", 1)[-1]: key for key in keys}
 
 

@@ -4,7 +4,7 @@ thin-plate spline chosen by the ``surrogate`` config group), as batched task and
 Its Gymnasium env ``pushpath/SurrogatePush-v0`` is registered by ``import pushpath``.
 """
 
-from .backends import RegressorSimulator
+from .backends import Regressor, RegressorSimulator, register_regressor, unregister_regressor
 from .choice import (
     Simulator,
     configured_simulator,
@@ -27,7 +27,10 @@ __all__ = [
     "VISUAL",
     "RBFNHyper",
     "RBFNPushTask",
+    "Regressor",
     "RegressorSimulator",
+    "register_regressor",
+    "unregister_regressor",
     "Simulator",
     "Surrogate",
     "SurrogatePushEnv",

@@ -9,23 +9,27 @@ validated data set (deterministic, tested).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import pandas as pd
 import torch
 
+from ..config.surrogate import register_surrogate_schema, unregister_surrogate_schema
 from ..study import HAPTIC
 from .baselines import best_smoothing, fit_gp, fit_thin_plate, normaliser
-from .model import APPROXIMATORS, simulator_card, training_set
+from .model import APPROXIMATORS, TrainingSet, simulator_card, training_set
 
 
 @dataclass
 class RegressorSimulator:
     """Fitted regressors standing in for the RBFN (the interface :class:`RBFNPushTask` uses).
 
-    ``models``: approximator name -> a fitted ``GaussianProcessRegressor`` (``kind='gp'``)
-    or ``RBFInterpolator`` (``'thin_plate'``) of normalised inputs. ``low``/``high``
+    ``models``: approximator name -> a fitted model of normalised inputs (a
+    ``GaussianProcessRegressor`` for ``kind='gp'``, an ``RBFInterpolator`` for
+    ``'thin_plate'``; :data:`REGRESSORS` says how each kind predicts). ``low``/``high``
     ``(3,)``: the trusted input range; ``pk_ref`` ``(3,)``: pK' (PDC).
     """
 
@@ -43,8 +47,7 @@ class RegressorSimulator:
         """Approximator ``name``'s outputs ``(B, K)`` at push parameters ``x (B, 3)``:
         the fitted model's own prediction (the GP's through :func:`gp_mean`)."""
         model, z = self.models[name], self._normalise(x)
-        values = gp_mean(model, z) if self.kind == "gp" else model(z)
-        return values.reshape(len(x), -1)
+        return REGRESSORS[self.kind].predict(model, z).reshape(len(x), -1)
 
     def _torch(self, names, x: torch.Tensor) -> torch.Tensor:
         x = x.detach().numpy()
@@ -74,39 +77,95 @@ def gp_mean(model, z: np.ndarray) -> np.ndarray:
     return model._y_train_std * mean + model._y_train_mean
 
 
+@dataclass(frozen=True)
+class Regressor:
+    """One kind of regressor simulator: how one approximator group is fitted and predicted.
+
+    The simulator fits one model per group (visual: roll, pitch, yaw; then pk1, pk2, pk4) on
+    inputs normalised to [-1, 1] over the data's ``low``/``high``, the zero-push anchor rows
+    included, as the RBFN is.
+    """
+
+    fit: Callable[[TrainingSet, tuple[str, ...], Any, Any], tuple[object, dict]]
+    """``fit(data, columns, surrogate_cfg, rbfn_cfg) -> (model, settings)``: a model of the
+    group ``columns`` (``surrogate_cfg``: conf/surrogate/<kind>.yaml; ``rbfn_cfg``: the
+    folds a choice by cross-validation uses) and what the simulator's card records of it."""
+    predict: Callable[[object, np.ndarray], np.ndarray]
+    """``predict(model, z (B, 3)) -> (B, K)`` at normalised inputs."""
+
+
+def stacked(data: TrainingSet, columns) -> tuple[np.ndarray, np.ndarray]:
+    """Normalised inputs ``z (N + M, 3)`` and targets ``(N + M, K)`` of ``columns``: the
+    valid pushes, then the anchors."""
+    z = normaliser(data.low, data.high)(np.vstack([data.x, data.x_anchor]))
+    y, y_anchor = data.targets(columns)
+    return z, np.vstack([y, y_anchor])
+
+
+def _fit_gp(data, columns, surrogate_cfg, rbfn_cfg) -> tuple[object, dict]:
+    model = fit_gp(*stacked(data, columns), surrogate_cfg)
+    return model, {"kernel": str(model.kernel_)}
+
+
+def _fit_thin_plate(data, columns, surrogate_cfg, rbfn_cfg) -> tuple[object, dict]:
+    y, y_anchor = data.targets(columns)
+    smoothing, table = best_smoothing(
+        surrogate_cfg.smoothings,
+        data.low,
+        data.high,
+        data.x,
+        y,
+        data.x_anchor,
+        y_anchor,
+        data.folds(rbfn_cfg.folds, rbfn_cfg.fit_seed),
+        columns,
+    )
+    model = fit_thin_plate(*stacked(data, columns), smoothing)
+    return model, {"smoothing": smoothing, "cv_rmse": table.rmse.tolist()}
+
+
+REGRESSORS: dict[str, Regressor] = {
+    "gp": Regressor(_fit_gp, gp_mean),
+    "thin_plate": Regressor(_fit_thin_plate, lambda model, z: model(z)),
+}
+"""Regressor simulator kind (``surrogate=<kind>``) -> how it is fitted and predicted; more
+by :func:`register_regressor`. The RBFN (``rbfn``) is the study's own, fitted and saved
+by notebook 03 (:mod:`.model`)."""
+
+
+def register_regressor(kind: str, regressor: Regressor, schema: type) -> None:
+    """Make ``surrogate=<kind>`` a simulator of ``regressor``, its config checked against
+    ``schema`` (a :class:`~pushpath.config.surrogate.SurrogateConfig` subclass, Hydra's
+    ``surrogate/<kind>_schema``). Registered in this process: worker processes that load the
+    simulator must import the module that registers it."""
+    register_surrogate_schema(kind, schema)
+    REGRESSORS[kind] = regressor
+
+
+def unregister_regressor(kind: str) -> None:
+    """Forget a registered kind (tests add toy simulators and remove them again)."""
+    if kind in ("gp", "thin_plate"):
+        raise ValueError(f"{kind!r} is a built-in simulator")
+    REGRESSORS.pop(kind, None)
+    unregister_surrogate_schema(kind)
+
+
 def fit_regressor_simulator(
     kind: str, frame: pd.DataFrame, pk_ref: np.ndarray, surrogate_cfg, rbfn_cfg, data_hash: str = ""
 ) -> RegressorSimulator:
-    """Fit a ``kind`` (``'gp'``/``'thin_plate'``) simulator on the valid pushes of ``frame``.
+    """Fit a ``kind`` simulator (:data:`REGRESSORS`) on the valid pushes of ``frame``.
 
     ``surrogate_cfg``: conf/surrogate/<kind>.yaml; ``rbfn_cfg``: the folds (``folds``,
     ``fit_seed``) a thin plate's smoothing is chosen on, as notebook 03 does.
     """
+    if kind not in REGRESSORS:
+        raise ValueError(
+            f"no regressor simulator of kind {kind!r}: known are {sorted(REGRESSORS)} "
+            "(register one with pushpath.surrogate.register_regressor)"
+        )
     data = training_set(frame, pk_ref)
-    z_all = normaliser(data.low, data.high)(np.vstack([data.x, data.x_anchor]))
-    splits = data.folds(rbfn_cfg.folds, rbfn_cfg.fit_seed)
     models, settings = {}, {}
     for name, columns in APPROXIMATORS.items():
-        y, y_anchor = data.targets(columns)
-        y_all = np.vstack([y, y_anchor])
-        if kind == "gp":
-            models[name] = model = fit_gp(z_all, y_all, surrogate_cfg)
-            settings[name] = {"kernel": str(model.kernel_)}
-        elif kind == "thin_plate":
-            smoothing, table = best_smoothing(
-                surrogate_cfg.smoothings,
-                data.low,
-                data.high,
-                data.x,
-                y,
-                data.x_anchor,
-                y_anchor,
-                splits,
-                columns,
-            )
-            models[name] = fit_thin_plate(z_all, y_all, smoothing)
-            settings[name] = {"smoothing": smoothing, "cv_rmse": table.rmse.tolist()}
-        else:
-            raise ValueError(f"no regressor simulator of kind {kind!r}: 'gp' or 'thin_plate'")
+        models[name], settings[name] = REGRESSORS[kind].fit(data, columns, surrogate_cfg, rbfn_cfg)
     card = simulator_card(data, pk_ref, data_hash, kind=kind, fitted=settings)
     return RegressorSimulator(kind, models, data.low, data.high, np.asarray(pk_ref, float), card)
