@@ -35,7 +35,7 @@ n_seeds: 30  # docs/design.md: many seeds, 30 by default
 hydra:
   output_subdir: null
   run:
-    dir: ${runs_root:}/train/${agent.name}_${reward.name}/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
+    dir: ${runs_root:}/train/${train_name:${agent.name},${reward.name},${task.name}}/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
   sweep:
     dir: ${runs_root:}/train/sweep/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
-    subdir: ${agent.name}_${reward.name}
+    subdir: ${hydra.job.num}_${train_name:${agent.name},${reward.name},${task.name}}

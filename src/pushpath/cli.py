@@ -6,7 +6,7 @@ import argparse
 import sys
 
 from .config import ConfigError, compose_config, to_validated
-from .config.overrides import train_jobs
+from .config.overrides import check_launcher, train_jobs
 
 MAX_DRIFTS_SHOWN = 20
 HYDRA_OWN_FLAGS = {
@@ -131,6 +131,7 @@ def _train(args: argparse.Namespace) -> int:
 
     if not HYDRA_OWN_FLAGS & set(args.overrides):
         try:
+            check_launcher(args.overrides)
             for job in train_jobs(args.overrides):
                 to_validated(compose_config(job))  # every job, before any trains
         except ConfigError as error:
@@ -148,6 +149,7 @@ def _sweep(args: argparse.Namespace) -> int:
 
     start = time.perf_counter()
     try:
+        check_launcher(args.overrides)
         folder, verdicts = run_sweep(args.overrides)
     except (ConfigError, RuntimeError, IncompleteSweepError) as error:
         print(f"pushpath sweep: {error}", file=sys.stderr)
@@ -234,6 +236,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from .config.paths import mark_launcher
+
+    mark_launcher()  # the runs this command starts are named after it, in any worker
     argv = sys.argv[1:] if argv is None else argv
     if argv[:1] == ["train"]:  # everything after `train` is Hydra's, --help included
         return _train(argparse.Namespace(overrides=argv[1:]))

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
+from pathlib import Path
 from types import SimpleNamespace
 
 import pandas as pd
@@ -96,3 +98,44 @@ def test_joblib_multirun_sweeps_agents_and_rewards(tmp_path, smoke_run):
     _, in_process = smoke_run
     worker = pd.read_csv(jobs[("nac", "visual_haptic")] / LOG_NAME)
     pd.testing.assert_frame_equal(worker, in_process)
+
+
+@pytest.mark.slow
+def test_a_multirun_writes_one_folder_with_its_jobs_by_number_in_any_worker():
+    """Workers resolve ``${pid:}`` to the launching command's pid (they once each named
+    their own folder), and jobs are filed by number and by what ran (task=lqr included)."""
+    sweeps = Path(os.environ["PUSHPATH_RUNS"]) / "train" / "sweep"
+    before = set(sweeps.glob("*")) if sweeps.is_dir() else set()
+    pushpath = Path(sys.executable).with_name("pushpath")
+    command = [str(pushpath), "train", "-m", "agent=reinforce,nac", "task=lqr", "profile=smoke"]
+    subprocess.run(
+        [*command, "hydra/launcher=joblib", "hydra.launcher.n_jobs=2"],
+        check=True,
+        timeout=300,
+        capture_output=True,
+    )
+    (folder,) = set(sweeps.glob("*")) - before
+    assert (folder / "multirun.yaml").is_file()
+    jobs = sorted(p.name for p in folder.iterdir() if p.is_dir())
+    assert jobs == ["0_reinforce_lqr", "1_nac_lqr"]
+    assert all((folder / job / LOG_NAME).is_file() for job in jobs)
+
+
+def test_a_launcher_this_machine_cannot_start_is_one_line_before_any_folder(
+    tmp_path, monkeypatch, capsys
+):
+    from pushpath import cli
+
+    monkeypatch.setenv("PATH", str(tmp_path))  # no srun here
+    monkeypatch.setenv("PUSHPATH_RUNS", str(tmp_path / "runs"))
+    assert cli.main(["train", "-m", "agent=reinforce,nac", "hydra/launcher=slurm"]) == 2
+    error = capsys.readouterr().err.strip()
+    assert error.count("\n") == 0 and "no srun on PATH" in error and "joblib" in error
+    assert not (tmp_path / "runs").exists()
+
+
+def test_training_runs_are_named_after_what_ran():
+    from pushpath.config.paths import train_run_name
+
+    assert train_run_name("nac", "visual_haptic", "rbfn") == "nac_visual_haptic"
+    assert train_run_name("reinforce", "visual", "lqr") == "reinforce_lqr"

@@ -158,4 +158,7 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
+    from ..config.paths import mark_launcher
+
+    mark_launcher()
     main()

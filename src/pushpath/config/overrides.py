@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import shutil
 
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException
@@ -42,3 +43,20 @@ def _choices(override) -> list[str]:
         f"{override.input_line}: an interval sweep has no list of jobs "
         "(fix: list the values, a,b,c, or use range(start,stop,step))"
     )
+
+
+LAUNCHER_COMMANDS = {"slurm": "srun", "submitit_slurm": "srun"}
+"""Launcher option (``hydra/launcher=<name>``) -> the command it needs on PATH."""
+
+
+def check_launcher(overrides: list[str]) -> None:
+    """A ConfigError naming the fix when the chosen launcher cannot start on this machine
+    (SLURM's ``srun`` missing), before any job folder is made."""
+    for override in overrides:
+        group, _, option = override.lstrip("+~").partition("=")
+        needed = LAUNCHER_COMMANDS.get(option) if group == "hydra/launcher" else None
+        if needed and shutil.which(needed) is None:
+            raise ConfigError(
+                f"{override}: this machine has no {needed} on PATH (not a SLURM node); run "
+                "from a SLURM login node, or use hydra/launcher=joblib (local processes)"
+            )

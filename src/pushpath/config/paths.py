@@ -37,6 +37,28 @@ def runs_dir() -> Path:
     return Path(os.environ.get("PUSHPATH_RUNS", REPO_ROOT / "runs"))
 
 
+LAUNCHER_PID = "PUSHPATH_LAUNCHER_PID"
+"""The environment variable holding the pid of the command that started a run."""
+
+
+def mark_launcher() -> None:
+    """Make this process the launcher of the runs it starts: a multirun's worker processes
+    (joblib, submitit) inherit the variable, so every job resolves the same folder."""
+    os.environ[LAUNCHER_PID] = str(os.getpid())
+
+
+def launcher_pid() -> int:
+    """The pid a run's folder is named after (``${pid:}``): its launcher's (set by
+    :func:`mark_launcher`), else this process's."""
+    return int(os.environ.get(LAUNCHER_PID) or os.getpid())
+
+
+def train_run_name(agent: str, reward: str, task: str) -> str:
+    """A training run's folder name (``${train_name:...}``) after what ran: ``nac_visual``
+    on the simulator, ``reinforce_lqr`` on the LQR test task (which has no reward choice)."""
+    return f"{agent}_{reward}" if task == "rbfn" else f"{agent}_{task}"
+
+
 def require_conf_dir(conf_dir: Path = CONF_DIR) -> Path:
     """``conf_dir``, resolved, if it holds ``config.yaml``; a one-line ConfigError otherwise."""
     conf_dir = Path(conf_dir).resolve()

@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-import os
-
 from hydra.core.config_store import ConfigStore
 from omegaconf import OmegaConf
 
 from .agent import AGENT_SCHEMAS
-from .paths import REPO_ROOT, runs_dir
+from .paths import REPO_ROOT, launcher_pid, runs_dir, train_run_name
 from .schema import GROUP_SCHEMAS, PushPathConfig
 from .surrogate import SURROGATE_SCHEMAS
 
@@ -29,10 +27,13 @@ def schema_entries() -> list[tuple[str, str, type]]:
 def register() -> None:
     """Store the root schema and every group's and agent's schema (idempotent); register the
     ``${repo_root:}`` (the repo's folder, whatever the current directory), ``${runs_root:}``
-    (where runs write: ``$PUSHPATH_RUNS`` or ``<repo>/runs``) and ``${pid:}`` resolvers."""
+    (where runs write: ``$PUSHPATH_RUNS`` or ``<repo>/runs``), ``${pid:}`` (the launching
+    command's pid, :func:`~.paths.launcher_pid`) and ``${train_name:agent,reward,task}``
+    resolvers."""
     OmegaConf.register_new_resolver("repo_root", lambda: str(REPO_ROOT), replace=True)
     OmegaConf.register_new_resolver("runs_root", lambda: str(runs_dir()), replace=True)
-    OmegaConf.register_new_resolver("pid", os.getpid, replace=True)
+    OmegaConf.register_new_resolver("pid", launcher_pid, replace=True)
+    OmegaConf.register_new_resolver("train_name", train_run_name, replace=True)
     store = ConfigStore.instance()
     store.store(name=ROOT_SCHEMA, node=PushPathConfig)
     for group, name, node in schema_entries():
