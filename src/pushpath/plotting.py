@@ -98,13 +98,28 @@ def parity(held_out: pd.DataFrame) -> plt.Figure:
     return grid.figure
 
 
+def budget_note(learned: pd.DataFrame) -> str:
+    """Where the censored runs of ``learned`` (``label``, ``budget``) are drawn, in words:
+    ``'2000 episodes (REINFORCE visual, ...), 1000 (the others)'``."""
+    budgets = learned.groupby("label", sort=False).budget.max().astype(int)
+    if budgets.nunique() == 1:
+        return f"{budgets.iloc[0]} episodes"
+    common = budgets.mode().iloc[0]
+    others = budgets[budgets != common]
+    named = ", ".join(
+        f"{budget} ({', '.join(group.index)})" for budget, group in others.groupby(others)
+    )
+    return f"{named}, {common} (the others)"
+
+
 def plot_episodes_before_learned(
     learned: pd.DataFrame, study_range: tuple[float, float], order: list[str]
 ) -> plt.Figure:
-    """Episodes before learned per condition: box, seeds as points, censored runs as crosses.
+    """Episodes before learned per condition: box, seeds as points, censored runs as crosses
+    drawn at their learner's budget (named on the figure).
 
-    ``learned``: one row per learner (``label``, ``episodes_before_learned``, ``learned``);
-    the study's reported range is drawn as a band.
+    ``learned``: one row per learner (``label``, ``episodes_before_learned``, ``learned``,
+    ``budget``); the study's reported range is drawn as a band.
     """
     fig, ax = plt.subplots(figsize=(8.5, 4.2), layout="constrained")
     ax.axhspan(
@@ -135,7 +150,7 @@ def plot_episodes_before_learned(
                 "color": "firebrick",
                 "marker": "X",
                 "s": 36,
-                "label": "never learned (censored at the budget)",
+                "label": f"never learned, drawn at its budget: {budget_note(learned)}",
             },
         ),
     ]:
@@ -162,17 +177,26 @@ def plot_not_yet_learned(curves: pd.DataFrame, order: list[str]) -> plt.Figure:
     ends at its group's horizon.
     """
     fig, ax = plt.subplots(figsize=(8.5, 4.2), layout="constrained")
+    never = [n for n in order if curves[curves.label == n].not_yet_learned.min() >= 1.0]
     for i, name in enumerate(order):
+        if name in never:
+            continue  # drawn once below: these curves lie on one another at 1.0
         part = curves[curves.label == name].sort_values("episode")
         colour = f"C{i % 10}"
         ax.step(part.episode, part.not_yet_learned, where="post", color=colour, lw=1.3, label=name)
         ax.fill_between(
             part.episode, part.low, part.high, step="post", color=colour, alpha=0.12, lw=0
         )
-    ax.set_ylim(-0.02, 1.02)
-    ax.set_xlabel("training episodes")
+    horizon = curves.episode.max()
+    if never:
+        ax.plot([0, horizon], [1.0, 1.0], color="0.4", ls="--", lw=1.3, label="never learned:")
+        for name in never:  # one legend line each, no colour to look for
+            ax.plot([], [], " ", label=f"  {name}")
+    ax.set_xlim(0, horizon)
+    ax.set_ylim(-0.02, 1.04)
+    ax.set_xlabel(f"training episodes (up to the comparison's common horizon, {horizon:.0f})")
     ax.set_ylabel("share not yet learned (Kaplan-Meier)")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
     return fig
 
 

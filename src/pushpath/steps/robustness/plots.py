@@ -32,6 +32,7 @@ def travel_figure(travel: pd.DataFrame) -> plt.Figure:
         top = travel.length_mm.max()
         ax.plot([0, top], [0, top], "k--", lw=0.8)
     grid.set_axis_labels("commanded P_l (mm)", "tip travel along d (mm)")
+    grid.legend.set_title("pusher stiffness (N/m)")
     return grid.figure
 
 
@@ -76,11 +77,13 @@ def transfer_figure(matrix: pd.DataFrame, valid: pd.DataFrame) -> plt.Figure:
             cmap="viridis",
             vmin=low,
             vmax=high,
-            cbar=ax is axes[1],
+            cbar=True,
+            cbar_kws={"label": "r_stepV (deg)"},
             annot_kws={"fontsize": 7},
             ax=ax,
         )
     for i, j in zip(*np.nonzero(np.isnan(paths.to_numpy())), strict=True):  # seaborn skips NaN
+        axes[0].add_patch(plt.Rectangle((j, i), 1, 1, color="0.9", lw=0))  # no valid path
         axes[0].text(
             j + 0.5, i + 0.5, text.iloc[i, j].strip(), ha="center", va="center", fontsize=7
         )
