@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .fields import ConfigError, param
+from .fields import SchemaTable, param
 
 
 @dataclass
@@ -56,34 +56,10 @@ class NACConfig(AgentConfig):
     ridge: float = param("ridge lambda added to the mean Fisher <psi psi^T> in the solves", ge=0.0)
 
 
-AGENT_SCHEMAS: dict[str, type[AgentConfig]] = {}
-"""Agent name -> its config schema; :func:`pushpath.config.store.register` stores each in
-Hydra's ConfigStore as ``agent/<name>_schema``."""
+AGENT_SCHEMAS = SchemaTable("agent", AgentConfig, {"reinforce": ReinforceConfig, "nac": NACConfig})
+"""Agent name -> its config schema (Hydra's ``agent/<name>_schema``)."""
 
-
-def register_agent_schema(name: str, schema: type) -> None:
-    """Make ``schema`` the config schema of agent ``name`` (idempotent for the same schema).
-
-    Raises ConfigError when ``schema`` is no AgentConfig subclass or ``name`` has another.
-    """
-    if not (isinstance(schema, type) and issubclass(schema, AgentConfig)):
-        raise ConfigError(
-            f"agent {name!r}: its config schema {schema!r} must subclass "
-            "pushpath.config.agent.AgentConfig (the fields every trainer reads)"
-        )
-    known = AGENT_SCHEMAS.get(name)
-    if known is not None and known is not schema:
-        raise ConfigError(
-            f"agent {name!r} already has the schema {known.__name__}, not {schema.__name__} "
-            "(fix: another name, or unregister the agent first)"
-        )
-    AGENT_SCHEMAS[name] = schema
-
-
-def unregister_agent_schema(name: str) -> None:
-    """Forget agent ``name``'s schema (tests add toy agents and remove them again)."""
-    AGENT_SCHEMAS.pop(name, None)
-
-
-register_agent_schema("reinforce", ReinforceConfig)
-register_agent_schema("nac", NACConfig)
+register_agent_schema = AGENT_SCHEMAS.register
+"""Make a schema the config schema of an agent (:meth:`SchemaTable.register`)."""
+unregister_agent_schema = AGENT_SCHEMAS.unregister
+"""Forget an agent's schema (:meth:`SchemaTable.unregister`)."""

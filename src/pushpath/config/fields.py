@@ -117,3 +117,39 @@ def validate(node: Any, prefix: str = "") -> None:
     check = getattr(node, "check", None)
     if callable(check):
         check(prefix)
+
+
+class SchemaTable(dict):
+    """Option name -> config schema of a group whose options register themselves (agents,
+    simulators); :func:`pushpath.config.store.register` stores each in Hydra's ConfigStore
+    as ``<group>/<name>_schema``. The built-in options cannot be unregistered."""
+
+    def __init__(self, what: str, base: type, builtin: dict[str, type]) -> None:
+        super().__init__()
+        self.what, self.base = what, base
+        for name, schema in builtin.items():
+            self.register(name, schema)
+        self.builtin = frozenset(builtin)
+
+    def register(self, name: str, schema: type) -> None:
+        """Make ``schema`` the config schema of ``name`` (idempotent for the same schema).
+
+        Raises ConfigError when ``schema`` is no subclass of the base or ``name`` has another.
+        """
+        if not (isinstance(schema, type) and issubclass(schema, self.base)):
+            raise ConfigError(
+                f"{self.what} {name!r}: its config schema {schema!r} must subclass "
+                f"{self.base.__module__}.{self.base.__qualname__}"
+            )
+        known = self.get(name)
+        if known is not None and known is not schema:
+            raise ConfigError(
+                f"{self.what} {name!r} already has the schema {known.__name__}, not "
+                f"{schema.__name__} (fix: another name, or unregister it first)"
+            )
+        self[name] = schema
+
+    def unregister(self, name: str) -> None:
+        """Forget ``name``'s schema (tests add toy options and remove them again)."""
+        if name not in getattr(self, "builtin", ()):
+            self.pop(name, None)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .fields import ConfigError, param
+from .fields import SchemaTable, param
 
 SURROGATE_KINDS = ("rbfn", "gp", "thin_plate")
 """The built-in simulators (notebook 07 compares these)."""
@@ -66,32 +66,14 @@ class ThinPlateSurrogateConfig(SurrogateConfig):
     )
 
 
-SURROGATE_SCHEMAS: dict[str, type[SurrogateConfig]] = {
-    "rbfn": RBFNSurrogateConfig,
-    "gp": GPSurrogateConfig,
-    "thin_plate": ThinPlateSurrogateConfig,
-}
-"""Simulator kind -> its config schema; :func:`pushpath.config.store.register` stores each
-in Hydra's ConfigStore as ``surrogate/<kind>_schema``."""
+SURROGATE_SCHEMAS = SchemaTable(
+    "simulator",
+    SurrogateConfig,
+    {"rbfn": RBFNSurrogateConfig, "gp": GPSurrogateConfig, "thin_plate": ThinPlateSurrogateConfig},
+)
+"""Simulator kind -> its config schema (Hydra's ``surrogate/<kind>_schema``)."""
 
-
-def register_surrogate_schema(kind: str, schema: type) -> None:
-    """Make ``schema`` the config schema of simulator ``kind`` (idempotent for the same
-    schema); a ConfigError when it is no SurrogateConfig or ``kind`` has another."""
-    if not (isinstance(schema, type) and issubclass(schema, SurrogateConfig)):
-        raise ConfigError(
-            f"simulator {kind!r}: its config schema {schema!r} must subclass "
-            "pushpath.config.surrogate.SurrogateConfig"
-        )
-    known = SURROGATE_SCHEMAS.get(kind)
-    if known is not None and known is not schema:
-        raise ConfigError(
-            f"simulator {kind!r} already has the schema {known.__name__}, not {schema.__name__}"
-        )
-    SURROGATE_SCHEMAS[kind] = schema
-
-
-def unregister_surrogate_schema(kind: str) -> None:
-    """Forget simulator ``kind``'s schema (tests add toy simulators and remove them again)."""
-    if kind not in SURROGATE_KINDS:
-        SURROGATE_SCHEMAS.pop(kind, None)
+register_surrogate_schema = SURROGATE_SCHEMAS.register
+"""Make a schema the config schema of a simulator kind (:meth:`SchemaTable.register`)."""
+unregister_surrogate_schema = SURROGATE_SCHEMAS.unregister
+"""Forget a simulator kind's schema; the built-in kinds stay (:meth:`SchemaTable.unregister`)."""
