@@ -1,4 +1,6 @@
-"""Shared fixtures: no test writes into the repo's runs/, .cache/ or committed results/.
+"""Shared fixtures: no test writes into the repo's runs/, .cache/ or committed results/; the
+objects several test packages need (the study's rewards, the LQR, a fitted RBFN simulator) are
+built once per session here.
 
 The session moves ``runs/`` and every cache (``$PUSHPATH_RUNS``, ``$PUSHPATH_CACHE``) to a
 temporary folder before ``pushpath`` is imported, so processes the tests start (notebook
@@ -8,6 +10,10 @@ session if a test left a file in the checkout anyway.
 
 from __future__ import annotations
 
+import copy
+import dataclasses
+import functools
+import inspect
 import os
 import shutil
 import subprocess
@@ -22,6 +28,42 @@ os.environ["PUSHPATH_RUNS"] = str(SESSION_ROOT / "runs")
 os.environ["PUSHPATH_CACHE"] = str(SESSION_ROOT / ".cache")
 
 import pushpath  # noqa: E402, F401  (its numerical pins, before a test module loads numpy)
+import pushpath.config.loader as loader  # noqa: E402
+from pushpath.config import load_config  # noqa: E402
+from pushpath.tasks.lqr import LinearQuadraticTask  # noqa: E402
+
+
+def _composed_once(compose):
+    """``compose`` (the loader's :func:`compose_config`) remembered per override list for the
+    repo's ``conf/``, which :func:`working_tree_untouched` keeps unchanged for the session.
+
+    Hydra's composition costs about a second; the suite composes the same few dozen override
+    lists hundreds of times. Only calls with the default ``conf_dir`` are remembered. Each
+    caller gets its own deep copy, and :func:`load_config` still validates every time, so a
+    test sees exactly what an uncached composition gives. Failed compositions are not
+    remembered (each raises afresh). The uncached function is
+    ``loader.compose_config.__wrapped__`` (tests of Hydra's global state use it).
+    """
+    memo: dict[tuple[str, ...], object] = {}
+    signature = inspect.signature(compose)
+    defaults = [p.default for p in list(signature.parameters.values())[1:]]
+
+    @functools.wraps(compose)
+    def compose_config(*args, **kwargs):
+        bound = signature.bind(*args, **kwargs)
+        bound.apply_defaults()
+        overrides, *rest = bound.arguments.values()
+        if rest != defaults:  # another conf/ than the repo's: compose it
+            return compose(*args, **kwargs)
+        key = tuple(overrides)
+        if key not in memo:
+            memo[key] = compose(*args, **kwargs)
+        return copy.deepcopy(memo[key])
+
+    return compose_config
+
+
+loader.compose_config = _composed_once(loader.compose_config)
 
 IGNORED_NOISE = ("__pycache__", ".pytest_cache", ".ruff_cache")
 """Caches of the tools themselves (Python's bytecode, pytest's, ruff's): not the tests'."""
@@ -72,3 +114,74 @@ def isolated_run_folders(tmp_path_factory, monkeypatch):
     monkeypatch.setattr(runner, "LOCAL_CACHE", root / ".cache" / "pipeline")
     monkeypatch.setattr(runner, "FAILED_DIR", root / ".cache" / "pipeline" / "failed")
     return root
+
+
+# Built once per session and shared by the agents, baselines, metrics, steps and surrogate tests.
+
+
+@pytest.fixture(scope="session")
+def cfg():
+    """The default composed config (the full profile)."""
+    return load_config([])
+
+
+@pytest.fixture(scope="session")
+def rewards():
+    """The study's two reward conditions (visual, visual-haptic) as composed from conf/."""
+    # r_stepV in the return as the tasks give it (the LQR's rewards have no degrees to convert)
+    unit = "reward.visual_unit=deg"
+    return [load_config([f"reward={name}", unit]).reward for name in ("visual", "visual_haptic")]
+
+
+@pytest.fixture(scope="session")
+def surrogate():
+    """A small RBFN simulator fitted (smoke search) on the synthetic push data with a known
+    response (seconds, no physics)."""
+    from pushpath.surrogate import fit_surrogate
+    from pushpath.surrogate.synthetic import PK_REF, synthetic_frame
+
+    return fit_surrogate(synthetic_frame(), PK_REF, load_config(["profile=smoke"]).rbfn)[0]
+
+
+@pytest.fixture(scope="session")
+def rbfn_task(surrogate):
+    """The study's push task on :func:`surrogate`; the synthetic response's lobe is positive
+    yaw (tests/surrogate's known surface), so the task aims at the minor lobe."""
+    from pushpath.surrogate import RBFNPushTask
+
+    return RBFNPushTask.from_config(surrogate, load_config(["lobe=minor"]))
+
+
+@pytest.fixture(scope="session")
+def lqr():
+    """The push-shaped LQR with 10x the control gain: its optimum lies inside the +-60 deg box."""
+    base = LinearQuadraticTask.default()
+    return dataclasses.replace(base, control=10.0 * base.control)
+
+
+@pytest.fixture(scope="session")
+def lqr_optimum():
+    """:func:`lqr_open_loop_optimum`, for the tests."""
+    return lqr_open_loop_optimum
+
+
+def lqr_open_loop_optimum(task: LinearQuadraticTask, k):
+    """The exact best open-loop sequence ``(H, A)`` (a torch tensor) of the study's return on
+    the LQR ``task`` with reward weights ``k``, unclipped.
+
+    With ``A = I``, ``x_t = x_0 + B S_t`` with ``S_t = u_0 + .. + u_{t-1}``; the
+    return is a sum over t of concave quadratics each in its own ``S_t`` (the
+    ``S_t`` are an invertible transform of ``U``), so each ``S_t`` is maximised
+    alone: for t < H of ``-k_V q_V - k_H q_H`` (the discount factors out), for
+    ``t = H`` of ``-q_V`` (r_end is visual only). Then ``u_t = S_{t+1} - S_t``.
+    """
+    import torch
+
+    b, qv, qh = task.control, task.visual_weight, task.haptic_weight
+    c, x0 = task.visual_target, task.initial_mean
+    kv, kh = k
+    m = kv * qv + kh * qh
+    s_mid = -torch.linalg.solve(b.T @ m @ b, b.T @ (m @ x0 - kv * qv @ c))
+    s_end = -torch.linalg.solve(b.T @ qv @ b, b.T @ (qv @ x0 - qv @ c))
+    s = torch.stack([s_mid] * (task.horizon - 1) + [s_end])
+    return torch.diff(torch.cat([torch.zeros(1, 2, dtype=s.dtype), s]), dim=0)

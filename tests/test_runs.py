@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import subprocess
+import sys
 
 import pytest
 
@@ -13,11 +15,24 @@ import pushpath.runs as runs
 from pushpath.pipeline import PipelineError, reproduce
 from pushpath.pipeline.manifest import read_manifest
 from pushpath.results import Results
-from tests.test_pipeline import WRITE_TABLE, _notebook, _statuses
+from tests.pipeline.test_pipeline import WRITE_TABLE, _notebook, _statuses
 
 
-def test_run_names_are_stable_readable_and_distinct():
-    assert runs.run_name(["profile=smoke"]) == runs.run_name(["profile=smoke"])
+def test_run_names_are_stable_across_processes_readable_and_distinct():
+    """A run's folder is found again by a later process: the name does not depend on the
+    interpreter's string-hash seed."""
+    code = "import sys; from pushpath.runs import run_name; print(run_name(sys.argv[1:]))"
+    names = {
+        subprocess.run(
+            [sys.executable, "-c", code, "profile=smoke", "agent.sigma=0.3"],
+            env={**os.environ, "PYTHONHASHSEED": seed},
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
+        for seed in ("1", "2")
+    }
+    assert names == {runs.run_name(["profile=smoke", "agent.sigma=0.3"])}
     assert runs.run_name(["profile=smoke"]).startswith("profile-smoke-")
     assert runs.run_name(["a=1", "b=2"]) != runs.run_name(["b=2", "a=1"])
     assert runs.run_name([], prefix="manual").startswith("manual-defaults-")
@@ -73,6 +88,7 @@ def record(tmp_path, monkeypatch):
     return dict(steps=steps, notebooks_dir=notebooks, log=lambda _: None), committed
 
 
+@pytest.mark.slow
 def test_a_fresh_clone_recomputes_then_a_second_run_skips(record):
     project, committed = record
     assert _statuses(reproduce([], **project)) == ["ran"]  # canonical: writes the record
@@ -84,6 +100,7 @@ def test_a_fresh_clone_recomputes_then_a_second_run_skips(record):
     assert _statuses(reproduce([], **project)) == ["skipped"]
 
 
+@pytest.mark.slow
 def test_a_run_with_overrides_never_touches_the_record(record):
     project, committed = record
     reproduce([], **project)
@@ -128,6 +145,7 @@ def test_overrides_never_write_the_record_even_when_asked(record):
         reproduce(["agent.sigma=0.3"], results_dir=committed, **project)
 
 
+@pytest.mark.slow
 def test_a_failed_notebook_is_kept_outside_the_results(tmp_path, record):
     project, committed = record
     _notebook(project["notebooks_dir"] / "00_table.ipynb", "raise ValueError('boom')")

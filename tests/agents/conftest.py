@@ -11,14 +11,6 @@ from pushpath.tasks.lqr import LinearQuadraticTask
 
 
 @pytest.fixture(scope="session")
-def rewards():
-    """The study's two reward conditions (visual, visual-haptic) as composed from conf/."""
-    # r_stepV in the return as the tasks give it (the LQR's rewards have no degrees to convert)
-    unit = "reward.visual_unit=deg"
-    return [load_config([f"reward={name}", unit]).reward for name in ("visual", "visual_haptic")]
-
-
-@pytest.fixture(scope="session")
 def task():
     return LinearQuadraticTask.default()
 

@@ -80,6 +80,7 @@ for agent, train, episodes in runs:
 """
 
 
+@pytest.mark.slow
 def test_same_numbers_in_a_separate_process(task, learners, tmp_path):
     code = SUBPROCESS.format(**EPISODES)
     subprocess.run([sys.executable, "-c", code, str(tmp_path)], check=True, timeout=120)

@@ -36,6 +36,7 @@ def multirun(tmp_path_factory):
     return folder
 
 
+@pytest.mark.slow
 def test_a_corner_of_the_multirun_equals_the_in_process_run(multirun):
     there = collect(multirun).drop(columns=["job", "seconds"])
     here = run_in_process(CORNER, BASE)
@@ -46,7 +47,7 @@ def test_a_corner_of_the_multirun_equals_the_in_process_run(multirun):
     assert set(here.arm) == set(CORNER["+arm"]) and set(here.visual_unit) == {"rad", "deg"}
 
 
-def test_an_unfinished_job_is_named(multirun, tmp_path):
+def test_an_unfinished_job_is_named(tmp_path):
     (tmp_path / "0").mkdir()
     with pytest.raises(IncompleteSweepError, match="job.s. 0 did not finish"):
         collect(tmp_path)
@@ -120,6 +121,7 @@ def test_the_verdict_figure_puts_the_primary_reading_first():
     assert labels[0].startswith("* rad, main lobe") and not labels[1].startswith("*")
 
 
+@pytest.mark.slow
 def test_a_launchers_own_folder_is_not_a_job(multirun, tmp_path):
     import shutil
 
@@ -139,6 +141,7 @@ def test_the_sweep_command_checks_its_grid_before_any_job():
         job_grid(["agent.sigma=-1"])
 
 
+@pytest.mark.slow
 def test_the_cells_table_has_one_row_per_job(multirun):
     cells = cells_table(multirun)
     assert cells.job.tolist() == [0, 1, 2, 3] and set(cells.arm) == set(CORNER["+arm"])

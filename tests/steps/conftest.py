@@ -1,5 +1,5 @@
-"""Fixtures of the step tests: a tiny density push run (density and RBFN steps) and a
-synthetic RBFN simulator (learning and comparison steps)."""
+"""Fixtures of the step tests: a tiny density push run (density and RBFN steps); the synthetic
+RBFN simulator (learning and comparison steps) is tests/conftest.py's ``surrogate``."""
 
 from __future__ import annotations
 
@@ -7,8 +7,6 @@ import pytest
 
 from pushpath.config import ConfigFamily, load_config
 from pushpath.results import Results
-from pushpath.surrogate import fit_surrogate
-from pushpath.surrogate.synthetic import PK_REF, synthetic_frame
 
 SMOKE = ["profile=smoke"]
 TINY_GRID = ["profile=smoke", "grid.lengths_mm=[4.0,10.0]", "grid.n_workers=1"]
@@ -24,12 +22,6 @@ def density_run(tmp_path_factory):
     root = tmp_path_factory.mktemp("density")
     out = Results(root, root)
     return cfg, out, density.run(cfg, out, progress=False)
-
-
-@pytest.fixture(scope="session")
-def surrogate():
-    """A small RBFN simulator fitted on the synthetic push data (seconds, no physics)."""
-    return fit_surrogate(synthetic_frame(), PK_REF, load_config(SMOKE).rbfn)[0]
 
 
 @pytest.fixture(scope="session")

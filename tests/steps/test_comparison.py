@@ -40,6 +40,7 @@ def trained(surrogate, family):
     return train_all(family, surrogate, n_jobs=1)
 
 
+@pytest.mark.slow
 def test_every_agent_and_baseline_is_trained_and_measured(trained, family):
     cfg = family.cfg
     seeds = trained.learned.groupby(["criterion", "agent", "condition"]).seed.nunique()
@@ -59,6 +60,7 @@ def test_every_agent_and_baseline_is_trained_and_measured(trained, family):
     assert (censored.episodes_before_learned == censored.budget).all()
 
 
+@pytest.mark.slow
 def test_agent_overrides_reach_the_selected_agent_only(surrogate):
     family = ConfigFamily([*SYNTHETIC, "n_seeds=1", "agent=nac", "agent.max_episodes=10"])
     other = train_all(family, surrogate, n_jobs=1)
@@ -76,6 +78,7 @@ def test_an_unknown_agent_is_a_config_error_not_a_fallback(surrogate, family):
         train_all(family, surrogate, agents=("reinforce", "sarsa"))
 
 
+@pytest.mark.slow
 def test_sensitivity_covers_both_criteria(trained, family):
     table = sensitivity_table(trained, [0.8, 0.9], [5], family.cfg)
     assert set(table.criterion) == {PRIMARY, "return"}
@@ -135,6 +138,7 @@ def test_labels_and_their_order():
     assert in_label_order(table).i.tolist() == [3, 2, 1, 0]
 
 
+@pytest.mark.slow
 def test_verdict_lines_and_metrics(trained):
     tests = pd.DataFrame(
         {

@@ -13,6 +13,8 @@ from pushpath.density import load_dataset
 from pushpath.results import Results
 from pushpath.steps import density
 
+pytestmark = pytest.mark.slow  # pushes the tiny density grid in pybullet
+
 
 def test_run_writes_the_data_set_tables_and_metrics(density_run):
     cfg, out, result = density_run

@@ -243,6 +243,7 @@ def test_metrics_hold_the_choice_and_every_model(read_tables):
     assert metrics["apriltag_error_deg"]["missed"] == 1
 
 
+@pytest.mark.slow
 def test_run_writes_every_output_and_figures_redraw_from_them(family, tmp_path):
     out = Results(tmp_path, tmp_path)
     result = step.run(family, out)

@@ -15,6 +15,7 @@ from pushpath.steps import learning
 from .conftest import SMOKE
 
 
+@pytest.mark.slow
 def test_run_trains_on_the_configured_simulator_fitted_on_the_data(results):
     """surrogate=thin_plate: refitted from inputs/data (no saved RBFN needed), then trained."""
     from pushpath.density import DatasetError, save_dataset
@@ -57,6 +58,7 @@ def test_value_keys_as_the_metrics_name_them():
 
 
 @pytest.mark.parametrize("agent", ["reinforce", "nac"])
+@pytest.mark.slow
 def test_run_writes_every_file_and_the_figures_redraw_from_them(agent, results):
     step = learning.run(ConfigFamily(SMOKE), results, agent)
     report = learning.EXTRA_RUNS[agent]
@@ -88,6 +90,7 @@ def test_run_writes_every_file_and_the_figures_redraw_from_them(agent, results):
     assert set(figures) == expected
 
 
+@pytest.mark.slow
 def test_the_learning_step_trains_on_the_simulator_only(results):
     with pytest.raises(ConfigError, match="drop the task= override"):
         learning.run(ConfigFamily([*SMOKE, "task=lqr"]), results, "reinforce")

@@ -20,6 +20,8 @@ from pushpath.tasks import StudyReturn
 
 from .conftest import TINY_GRID
 
+pytestmark = pytest.mark.slow  # fits on the tiny density grid pushed in pybullet
+
 TINY_FIT = [
     "rbfn.centre_counts=[8]",
     "rbfn.betas=[1.0]",

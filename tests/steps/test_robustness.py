@@ -15,6 +15,8 @@ from pushpath.surrogate import fit_surrogate
 
 from .conftest import TINY_GRID
 
+pytestmark = pytest.mark.slow  # pybullet pushes of the tiny grid and its variants
+
 TINY = [*TINY_GRID, "robustness.n_seeds=2", "robustness.objects=[box,remote]"]
 VERDICTS = {"supported", "contradicted", "inconclusive"}
 

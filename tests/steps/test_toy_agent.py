@@ -69,6 +69,7 @@ def test_the_app_trains_the_toy_agent(toy):
     assert len(result.log) == cfg.n_seeds * cfg.agent.max_episodes
 
 
+@pytest.mark.slow
 def test_the_comparison_trains_and_tests_the_toy_agent(toy, surrogate):
     family = ConfigFamily([*SMOKE, "lobe=minor"])  # the synthetic simulator's lobe
     measured = comparison.train_all(family, surrogate, agents=("nac", "toy"), n_jobs=1)
@@ -82,6 +83,7 @@ def test_the_comparison_trains_and_tests_the_toy_agent(toy, surrogate):
     assert comparison.label("toy", "visual") == "Toy visual"
 
 
+@pytest.mark.slow
 def test_the_learning_step_runs_the_toy_agent(toy, results):
     step = learning.run(ConfigFamily(SMOKE), results, "toy")
     assert step.sweeps == {}  # no extra runs were defined for it

@@ -7,16 +7,14 @@ import pytest
 from pushpath.config import ConfigError, load_config
 
 
-def test_metrics_and_ppo_compose():
-    cfg = load_config([])
-    assert cfg.metrics.learned_threshold == 0.9 and cfg.metrics.window == 20
-    assert cfg.metrics.cem_population >= 2 and 0 < cfg.metrics.cem_elite_fraction <= 1
+def test_ppo_follows_the_nac_budget_and_smoke_shrinks_the_searches():
+    """PPO and the agents censor at the same budget, in every profile; the smoke profile
+    shortens CEM."""
+    cfg, smoke = load_config([]), load_config(["profile=smoke"])
     assert cfg.ppo.max_episodes == load_config(["agent=nac"]).agent.max_episodes
-    smoke = load_config(["profile=smoke"])
-    assert smoke.ppo.max_episodes == smoke.agent.max_episodes
+    assert smoke.ppo.max_episodes == smoke.agent.max_episodes < cfg.ppo.max_episodes
     assert smoke.metrics.cem_iterations < cfg.metrics.cem_iterations
-    assert (cfg.metrics.test_alpha, cfg.metrics.confidence) == (0.05, 0.95)
-    assert cfg.metrics.bootstrap_resamples == 9999
+    assert cfg.metrics.cem_population >= 2 and 0 < cfg.metrics.cem_elite_fraction <= 1
 
 
 @pytest.mark.parametrize(

@@ -1,4 +1,5 @@
-"""The composed config: the study's tables exactly, and bad input rejected at load."""
+"""The composed config: what composition does with groups, profiles and overrides, and bad
+input rejected at load (tests/steps/test_parameters.py checks the defaults against study.py)."""
 
 from __future__ import annotations
 
@@ -11,54 +12,21 @@ import pytest
 
 from pushpath.config import REPO_ROOT, ConfigError, load_config
 from pushpath.config.schema import GROUP_SCHEMAS, PushPathConfig
-from pushpath.study import AGENT_TABLES
-
-# The study's two parameter tables (docs/design.md "Agents"; slides "Learning Parameters").
-REINFORCE = dict(
-    state_dim=3,
-    action_dim=2,
-    hidden_units=8,
-    learning_rate=0.005,
-    gamma=0.8,
-    sigma=0.4,
-    horizon=12,
-    max_episodes=2000,
-)
-NAC = dict(
-    state_dim=3,
-    feature_dim=10,
-    action_dim=2,
-    learning_rate=0.5,
-    gamma=0.8,
-    sigma=0.2,
-    horizon=12,
-    max_episodes=1000,
-)
-
-
-@pytest.mark.parametrize(("agent", "table"), [("reinforce", REINFORCE), ("nac", NAC)])
-def test_agent_defaults_are_the_study_table(agent, table):
-    composed = load_config([f"agent={agent}"]).agent
-    assert {key: getattr(composed, key) for key in table} == table
-    assert composed.name == agent
-
-
-def test_study_transcription_matches_the_tables():
-    for agent, table in (("reinforce", REINFORCE), ("nac", NAC)):
-        assert {row.config_key: row.value for row in AGENT_TABLES[agent]} == table
 
 
 def test_nac_uses_the_standard_update_by_default():
     assert load_config(["agent=nac"]).agent.update == "standard"
 
 
-@pytest.mark.parametrize(("reward", "k"), [("visual", [1.0, 0.0]), ("visual_haptic", [1.0, 0.01])])
-def test_reward_weights(reward, k):
-    cfg = load_config([f"reward={reward}"])
-    assert cfg.reward.k == k
-    assert cfg.reward.end_factor == 10.0
-    assert cfg.reward.desired_rotation == [0.0, 0.0, -1.0]  # the main lobe (next test)
-    assert cfg.reward.visual_unit == "rad"
+def test_the_two_reward_conditions_differ_only_in_the_haptic_weight():
+    """The comparison of the conditions isolates the haptic term: everything else in the
+    reward (end factor, desired rotation, visual unit, visual weight) is shared."""
+    visual = dataclasses.asdict(load_config(["reward=visual"]).reward)
+    haptic = dataclasses.asdict(load_config(["reward=visual_haptic"]).reward)
+    differing = {key for key in visual if visual[key] != haptic[key]}
+    assert differing == {"name", "k"}
+    assert visual["k"][0] == haptic["k"][0]
+    assert visual["k"][1] == 0.0 < haptic["k"][1]
 
 
 def test_the_default_task_is_the_lobe_of_the_datas_largest_rotation():
@@ -70,14 +38,15 @@ def test_the_default_task_is_the_lobe_of_the_datas_largest_rotation():
     assert along.max() > 3.0 * (-along).max()  # main lobe ~6.2 deg, the other ~1.2 deg
 
 
-def test_density_grid_is_the_studys_405_pushes():
-    grid = load_config().grid
-    assert grid.lengths_mm == [2.0, 4.0, 6.0, 8.0, 10.0]
-    assert (grid.theta_min_deg, grid.theta_max_deg, grid.theta_step_deg) == (-60.0, 60.0, 15.0)
-    assert (grid.alpha_min_deg, grid.alpha_max_deg, grid.alpha_step_deg) == (-60.0, 60.0, 15.0)
-    n_theta = int((grid.theta_max_deg - grid.theta_min_deg) / grid.theta_step_deg) + 1
-    n_alpha = int((grid.alpha_max_deg - grid.alpha_min_deg) / grid.alpha_step_deg) + 1
-    assert n_theta * n_alpha * len(grid.lengths_mm) == 405
+def test_the_default_grid_expands_to_the_studys_405_pushes():
+    from pushpath.density.grid import grid_pushes
+
+    pushes = grid_pushes(load_config().grid)
+    assert len(pushes) == 405
+    axis = [-60.0 + 15.0 * i for i in range(9)]
+    assert sorted({p.theta_deg for p in pushes}) == sorted({p.alpha_deg for p in pushes}) == axis
+    assert sorted({p.length_mm for p in pushes}) == [2.0, 4.0, 6.0, 8.0, 10.0]
+    assert len({(p.theta_deg, p.alpha_deg, p.length_mm) for p in pushes}) == 405  # no repeats
 
 
 def test_fine_grid_halves_the_step_and_is_notebook_07_s():
@@ -103,8 +72,18 @@ def test_override_after_profile_wins():
     assert load_config(["profile=smoke", "n_seeds=5"]).n_seeds == 5
 
 
-def test_composition_is_deterministic():
-    assert load_config(["agent=nac"]) == load_config(["agent=nac"])
+def test_composition_keeps_no_state_between_calls(monkeypatch):
+    """Hydra's global state does not leak: a composition is unaffected by the ones before."""
+    from pushpath.config import loader
+
+    # Hydra itself each time, not tests/conftest.py's memo of the compositions
+    monkeypatch.setattr(loader, "compose_config", loader.compose_config.__wrapped__)
+    first = load_config(["agent=nac"])
+    overridden = load_config(["agent=nac", "agent.sigma=0.3", "profile=smoke"])
+    assert overridden.agent.sigma == 0.3 and overridden.profile.name == "smoke"
+    again = load_config(["agent=nac"])
+    assert again == first and again.agent.sigma == first.agent.sigma != 0.3
+    assert again.profile.name == "full"
 
 
 @pytest.mark.parametrize(

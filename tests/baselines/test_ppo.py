@@ -23,6 +23,8 @@ from pushpath.metrics import episodes_before_learned
 from pushpath.surrogate.vec_env import SurrogatePushVecEnv
 from pushpath.tasks import StudyReturn
 
+pytestmark = pytest.mark.slow  # trains PPO (stable-baselines3)
+
 
 @pytest.fixture(scope="module")
 def smoke():

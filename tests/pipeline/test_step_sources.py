@@ -11,6 +11,8 @@ import pytest
 
 from pushpath.pipeline.steps import SHARED_SOURCES, STEPS
 
+pytestmark = pytest.mark.slow  # a Python subprocess per step
+
 PACKAGE = Path(__import__("pushpath").__file__).parent
 NOT_RESULTS = ("pipeline/", "registration.py", "runs.py", "cli.py")
 """Imported along the way, but they decide where and how a step runs, not its numbers."""

@@ -59,6 +59,7 @@ def _statuses(outcomes):
     return [o.status for o in outcomes]
 
 
+@pytest.mark.slow
 def test_second_run_skips_and_changes_rerun(project):
     first = reproduce([], only="00", **project)
     assert _statuses(first) == ["ran"]
@@ -80,6 +81,7 @@ def test_second_run_skips_and_changes_rerun(project):
     assert table.read_text() == "sigma\n0.3\n"
 
 
+@pytest.mark.slow
 def test_manifest_records_hashes_and_time(project):
     reproduce(["agent=nac"], only="00", **project)
     manifest = read_manifest(project["results_dir"], "00")
@@ -92,6 +94,7 @@ def test_manifest_records_hashes_and_time(project):
     assert raw["package_version"]
 
 
+@pytest.mark.slow
 def test_failing_step_names_cell_and_keeps_earlier_results(project):
     reproduce([], only="00", **project)
     before = (project["results_dir"] / "tables" / "sigma.csv").read_text()
@@ -105,6 +108,7 @@ def test_failing_step_names_cell_and_keeps_earlier_results(project):
     assert not (project["results_dir"] / "notebooks" / "01_fail.ipynb").exists()
 
 
+@pytest.mark.slow
 def test_only_runs_what_the_step_needs(project):
     with pytest.raises(PipelineError):
         reproduce([], only="01", **project)
@@ -163,6 +167,7 @@ def test_config_files_hash_follows_the_listed_conf_files(tmp_path):
         config_files_hash(Step("07", "n", config_sections=(), config_files=("missing",)), tmp_path)
 
 
+@pytest.mark.slow
 def test_scalar_keys_and_step_overrides_are_fingerprinted(project):
     from pushpath.config import compose_config, config_hash
 
@@ -180,6 +185,7 @@ def test_scalar_keys_and_step_overrides_are_fingerprinted(project):
     assert _statuses(reproduce(["n_seeds=3"], **run)) == ["skipped"]
 
 
+@pytest.mark.slow
 def test_outputs_a_step_no_longer_writes_are_removed(project):
     (project["notebooks_dir"] / "00_table.ipynb").unlink()
     _notebook(

@@ -14,10 +14,6 @@ from pushpath.pipeline.runner import NOTEBOOKS_DIR
 NOTEBOOKS = sorted(NOTEBOOKS_DIR.glob("*.ipynb"))
 
 
-def test_there_are_notebooks():
-    assert NOTEBOOKS, "notebooks/ is empty"
-
-
 def test_every_notebook_is_a_pipeline_step():
     assert sorted(p.name for p in NOTEBOOKS) == sorted(s.notebook for s in STEPS)
     assert [s.number for s in STEPS] == sorted(s.number for s in STEPS)
@@ -49,6 +45,7 @@ def smoke_results(tmp_path_factory):
     return results, outcomes
 
 
+@pytest.mark.slow
 def test_every_notebook_runs_under_smoke(smoke_results):
     results, outcomes = smoke_results
     assert [o.status for o in outcomes] == ["ran"] * len(STEPS)
@@ -57,6 +54,7 @@ def test_every_notebook_runs_under_smoke(smoke_results):
         assert (results / "manifests" / f"{step.number}.json").is_file()
 
 
+@pytest.mark.slow
 def test_parameters_notebook_reports_smoke_changes(smoke_results):
     results, _ = smoke_results
     table = pd.read_csv(results / "tables" / "parameters.csv")
@@ -70,6 +68,7 @@ def test_parameters_notebook_reports_smoke_changes(smoke_results):
     assert not (results / ".staging").exists() or not any((results / ".staging").iterdir())
 
 
+@pytest.mark.slow
 def test_parameters_notebook_full_profile_matches_study(tmp_path):
     reproduce([], only="00", results_dir=tmp_path, log=lambda _: None)
     table = pd.read_csv(tmp_path / "tables" / "parameters.csv")
@@ -77,6 +76,7 @@ def test_parameters_notebook_full_profile_matches_study(tmp_path):
     assert len(table) == 27
 
 
+@pytest.mark.slow
 def test_figures_redraw_from_the_data_byte_for_byte(smoke_results, tmp_path):
     """``pushpath figures`` in this process draws what the notebooks' kernels drew: the
     figures are a reproducible function of the data files (seeded jitter, no timestamps)."""
@@ -90,6 +90,7 @@ def test_figures_redraw_from_the_data_byte_for_byte(smoke_results, tmp_path):
         assert path.read_bytes() == (results / "figures" / f"{name}.png").read_bytes(), name
 
 
+@pytest.mark.slow
 def test_no_table_cell_holds_a_newline(smoke_results):
     results, _ = smoke_results
     for path in [*results.glob("tables/*.csv"), *results.glob("data/*.csv")]:
@@ -98,6 +99,7 @@ def test_no_table_cell_holds_a_newline(smoke_results):
         assert not text.apply(lambda col: col.astype(str).str.contains("\n")).any().any(), path
 
 
+@pytest.mark.slow
 def test_the_comparison_writes_the_push_animation(smoke_results):
     from PIL import Image
 
