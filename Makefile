@@ -2,6 +2,7 @@
 #   make reproduce   create .venv from environment.lock (if missing or older), run every notebook
 #                    (FORCE=1 reruns all; OVERRIDES="..." writes a run folder under runs/)
 #   make test        create .venv likewise, run the test suite
+#   make test-fast   the unit tests only (not the `slow` ones), no lint: a quick check while editing
 # Extra pip flags for other machines (see README, "Other machines"), e.g.
 #   make reproduce PIP_FLAGS="--extra-index-url https://download.pytorch.org/whl/cpu"
 
@@ -15,7 +16,7 @@ OVERRIDES ?=
 FORCE ?=
 RUN ?=
 
-.PHONY: setup reproduce sweep test check lint lock clean-venv
+.PHONY: setup reproduce sweep test test-fast check lint lock clean-venv
 
 setup: $(STAMP)
 
@@ -46,6 +47,11 @@ test: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks notebooks
 	$(BIN)/ruff format --check src tests benchmarks notebooks
 	$(BIN)/python -m pytest
+
+# The fast tier: every test not marked `slow` (notebooks, pybullet grids, long learning runs,
+# subprocess pipelines are). No ruff here (`make lint`). Exit 5 (nothing collected) fails too.
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -m "not slow"
 
 check: $(STAMP)
 	$(BIN)/pushpath check

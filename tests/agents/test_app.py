@@ -72,6 +72,7 @@ def test_invalid_config_is_rejected_before_training(tmp_path):
     assert not (tmp_path / LOG_NAME).exists()
 
 
+@pytest.mark.slow
 def test_joblib_multirun_sweeps_agents_and_rewards(tmp_path, smoke_run):
     command = [
         sys.executable,

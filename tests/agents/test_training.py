@@ -102,6 +102,7 @@ def zero_mean_start(agent, task, n_learners):
 
 
 @pytest.mark.parametrize("agent", ["reinforce", "nac"])
+@pytest.mark.slow
 def test_both_agents_improve_on_the_lqr_from_the_same_start(agent, task, learners):
     policy, start = zero_mean_start(agent, task, len(learners))
     result = run(agent, task, learners, episodes=300, initial_params=start)

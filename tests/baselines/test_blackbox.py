@@ -197,6 +197,7 @@ def test_every_applied_action_lies_within_the_box(rbfn_task, rewards, smoke):
     assert (actions.amax(0) > high - 0.01 * (high - low)).all()
 
 
+@pytest.mark.slow
 def test_cmaes_gets_near_the_known_lqr_optimum_and_beats_random_search(lqr, lqr_optimum, smoke):
     """On the LQR (noisy start, std 0.05) with 3000 episodes; measured gaps 0.07-0.12.
 

@@ -46,6 +46,7 @@ def test_collect_reads_one_row_per_job_best_first(tmp_path):
         collect(tmp_path / "empty")
 
 
+@pytest.mark.slow
 def test_a_smoke_job_scores_both_conditions_on_the_search_seeds():
     overrides = ["profile=smoke", "metrics.eval_every=10", "ppo.search_seeds=[1000]"]
     result = score_configuration(load_config(overrides), overrides)

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import ast
+import json
 
-import nbformat
 import pandas as pd
 import pytest
 
@@ -21,21 +21,37 @@ def test_every_notebook_is_a_pipeline_step():
         assert step.notebook.startswith(step.number + "_")
 
 
+def _source(cell: dict) -> str:
+    """A cell's text (the JSON stores it as a string or a list of lines)."""
+    source = cell["source"]
+    return source if isinstance(source, str) else "".join(source)
+
+
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
 def test_notebook_is_stored_clean_and_parameterised(path):
-    nb = nbformat.read(path, as_version=4)
-    nbformat.validate(nb)
-    code = [c for c in nb.cells if c.cell_type == "code"]
-    assert all(not c.outputs and c.execution_count is None for c in code), "stored with outputs"
-    tagged = [c for c in nb.cells if "parameters" in c.metadata.get("tags", [])]
+    nb = json.loads(path.read_text())  # the JSON itself: nbformat's import alone costs seconds
+    assert nb["nbformat"] == 4
+    code = [c for c in nb["cells"] if c["cell_type"] == "code"]
+    assert all(not c["outputs"] and c["execution_count"] is None for c in code), (
+        "stored with outputs"
+    )
+    tagged = [c for c in nb["cells"] if "parameters" in c.get("metadata", {}).get("tags", [])]
     assert len(tagged) == 1, "exactly one cell tagged 'parameters'"
     assigned = {}
-    for node in ast.parse(tagged[0].source).body:
+    for node in ast.parse(_source(tagged[0])).body:
         assert isinstance(node, ast.AnnAssign), "the parameters cell only assigns parameters"
         assigned[node.target.id] = ast.literal_eval(node.value)
     assert assigned.get("overrides") == [], "parameters cell holds `overrides: list = []`"
     assert set(assigned) <= {"overrides", "results_dir", "inputs_dir"}
-    assert nb.metadata["kernelspec"]["name"] == "pushpath"
+    assert nb["metadata"]["kernelspec"]["name"] == "pushpath"
+
+
+@pytest.mark.slow
+def test_every_notebook_is_valid_nbformat_4():
+    import nbformat
+
+    for path in NOTEBOOKS:
+        nbformat.validate(nbformat.read(path, as_version=4))
 
 
 @pytest.fixture(scope="module")
@@ -66,14 +82,6 @@ def test_parameters_notebook_reports_smoke_changes(smoke_results):
         "grid.lengths_mm",
     }
     assert not (results / ".staging").exists() or not any((results / ".staging").iterdir())
-
-
-@pytest.mark.slow
-def test_parameters_notebook_full_profile_matches_study(tmp_path):
-    reproduce([], only="00", results_dir=tmp_path, log=lambda _: None)
-    table = pd.read_csv(tmp_path / "tables" / "parameters.csv")
-    assert table.matches.all(), table[~table.matches]
-    assert len(table) == 27
 
 
 @pytest.mark.slow

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 
-import nbformat
 import pytest
 
 from pushpath.pipeline import PipelineError, Step, reproduce
@@ -28,18 +27,23 @@ raise RuntimeError(f"deliberate failure after reading sigma={sigma}")
 
 
 def _notebook(path, body):
-    nb = nbformat.v4.new_notebook()
-    nb.metadata["kernelspec"] = {
-        "name": "pushpath",
-        "display_name": "pushpath",
-        "language": "python",
+    """Write an nbformat 4.5 notebook: the parameters cell, then ``body`` (plain JSON: the
+    nbformat package's import alone costs seconds)."""
+
+    def cell(cell_id, source, tags=()):
+        metadata = {"tags": list(tags)} if tags else {}
+        return dict(cell_type="code", id=cell_id, metadata=metadata, source=source)
+
+    params = 'overrides: list = []\nresults_dir: str = ""\ninputs_dir: str = ""'
+    cells = [cell("parameters", params, ["parameters"]), cell("body", body)]
+    kernelspec = {"name": "pushpath", "display_name": "pushpath", "language": "python"}
+    nb = {
+        "nbformat": 4,
+        "nbformat_minor": 5,
+        "metadata": {"kernelspec": kernelspec},
+        "cells": [dict(c, outputs=[], execution_count=None) for c in cells],
     }
-    params = nbformat.v4.new_code_cell(
-        'overrides: list = []\nresults_dir: str = ""\ninputs_dir: str = ""'
-    )
-    params.metadata["tags"] = ["parameters"]
-    nb.cells = [params, nbformat.v4.new_code_cell(body)]
-    nbformat.write(nb, path)
+    path.write_text(json.dumps(nb, indent=1) + "\n")
 
 
 @pytest.fixture
