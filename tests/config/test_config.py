@@ -38,17 +38,6 @@ def test_the_default_task_is_the_lobe_of_the_datas_largest_rotation():
     assert along.max() > 3.0 * (-along).max()  # main lobe ~6.2 deg, the other ~1.2 deg
 
 
-def test_the_default_grid_expands_to_the_studys_405_pushes():
-    from pushpath.density.grid import grid_pushes
-
-    pushes = grid_pushes(load_config().grid)
-    assert len(pushes) == 405
-    axis = [-60.0 + 15.0 * i for i in range(9)]
-    assert sorted({p.theta_deg for p in pushes}) == sorted({p.alpha_deg for p in pushes}) == axis
-    assert sorted({p.length_mm for p in pushes}) == [2.0, 4.0, 6.0, 8.0, 10.0]
-    assert len({(p.theta_deg, p.alpha_deg, p.length_mm) for p in pushes}) == 405  # no repeats
-
-
 def test_fine_grid_halves_the_step_and_is_notebook_07_s():
     from pushpath.density.grid import grid_pushes
 

@@ -216,6 +216,7 @@ def test_outcome_curves_give_the_median_over_seeds():
     assert last.visual_outcome_median == 4.0
 
 
+@pytest.mark.slow
 def test_the_visual_outcome_optimum_is_the_best_end_rotation(rbfn_task, cfg):
     optimum = visual_outcome_optimum(rbfn_task, cfg.metrics)
     assert optimum.nominal_return == pytest.approx(optimum.visual_outcome, abs=1e-12)

@@ -36,6 +36,7 @@ def test_cem_reaches_the_known_lqr_optimum(lqr, lqr_optimum, cfg, condition):
     assert history["best_return"].iloc[-1] == pytest.approx(optimum.nominal_return)
 
 
+@pytest.mark.slow
 def test_plain_cem_stalls_where_smoothed_cem_does_not(lqr, lqr_optimum, cfg):
     """Why cem_smoothing < 1: plain CEM collapses early on the badly conditioned return."""
     k = K["visual"]
@@ -56,6 +57,7 @@ def test_cem_is_deterministic_for_a_seed(lqr, cfg):
 
 
 @pytest.mark.parametrize("condition", ["visual", "visual_haptic"])
+@pytest.mark.slow
 def test_cem_beats_or_equals_the_best_straight_push_on_the_synthetic_surrogate(
     rbfn_task, cfg, condition
 ):

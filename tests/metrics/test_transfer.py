@@ -227,6 +227,7 @@ def test_the_initial_simplex_steps_inwards_at_the_bounds():
     np.testing.assert_array_equal(simplex, [[60.0, -60.0], [52.5, -60.0], [60.0, -52.5]])
 
 
+@pytest.mark.slow
 def test_the_search_in_physics_is_deterministic_and_starts_at_the_grid_node(scene):
     settings = load_config(["profile=smoke"]).metrics  # sweep at 30 deg, 20 pushes per start
     frame = synthetic_frame()
