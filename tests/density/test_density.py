@@ -36,12 +36,14 @@ def test_full_grid_is_the_studys_405_pushes_in_its_order():
     assert len(grid_pushes(load_config(["grid.repeats=3"]).grid)) == 3 * 405
 
 
+@pytest.mark.slow
 def test_rows_in_push_order_with_features(frame, cfg):
     assert len(frame) == len(grid_pushes(cfg.grid)) == 18
     assert list(frame.push_index) == list(range(18))
     assert frame[["roll_deg", "pitch_deg", "yaw_deg", "pk1", "pk2", "pk4"]].notna().all().all()
 
 
+@pytest.mark.slow
 def test_same_table_for_one_and_two_workers_and_across_runs(frame, cfg, tmp_path):
     two = run_grid(cfg, n_workers=2, partial_path=tmp_path / "b.jsonl", progress=False)
     assert to_csv_text(two) == to_csv_text(frame)
@@ -49,6 +51,7 @@ def test_same_table_for_one_and_two_workers_and_across_runs(frame, cfg, tmp_path
     assert to_csv_text(again) == to_csv_text(frame)
 
 
+@pytest.mark.slow
 def test_interrupted_run_resumes_without_redoing(frame, cfg, tmp_path):
     partial = tmp_path / "resume.jsonl"
     kept = frame.iloc[:5].to_dict(orient="records")
@@ -61,6 +64,7 @@ def test_interrupted_run_resumes_without_redoing(frame, cfg, tmp_path):
     assert not partial.exists()
 
 
+@pytest.mark.slow
 def test_save_then_load_round_trips(frame, cfg, tmp_path):
     meta = save_dataset(frame, tmp_path, cfg)
     loaded, loaded_meta = load_dataset(tmp_path, cfg)
@@ -69,6 +73,7 @@ def test_save_then_load_round_trips(frame, cfg, tmp_path):
     assert len(meta["pk_ref"]) == 3
 
 
+@pytest.mark.slow
 def test_truncated_edited_stale_or_missing_data_is_refused(frame, cfg, tmp_path):
     save_dataset(frame, tmp_path, cfg)
     csv = tmp_path / CSV_NAME

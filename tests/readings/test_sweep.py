@@ -133,6 +133,7 @@ def test_a_launchers_own_folder_is_not_a_job(multirun, tmp_path):
         collect(jobs, expected=16)
 
 
+@pytest.mark.slow
 def test_the_sweep_command_checks_its_grid_before_any_job():
     assert job_grid(["lobe=main", "+arm=nac_standard,reinforce_lr_5e-3"])["lobe"] == ["main"]
     with pytest.raises(ConfigError, match="a NAC arm and a REINFORCE arm"):

@@ -55,6 +55,7 @@ def tiny_variant():
     return variant, variant.overrides(family)
 
 
+@pytest.mark.slow
 def test_a_variant_job_gives_the_same_numbers_in_a_worker_process(tmp_path, tiny_variant):
     variant, overrides = tiny_variant
     here = jobs.measure_variant(tmp_path / "here", variant, overrides, None)

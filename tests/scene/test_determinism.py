@@ -7,6 +7,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 from pushpath.config import load_config
 from pushpath.scene import PushScene
@@ -47,6 +48,7 @@ def _digest(result) -> str:
     return h.hexdigest()
 
 
+@pytest.mark.slow
 def test_same_push_in_two_processes_is_bit_identical():
     overrides = ["scene/support=hybrid", "sensors.haptic_noise_counts=3.0"]
     first = _digest_in_subprocess(overrides)

@@ -26,6 +26,7 @@ def test_warning_capture_sees_pybullet_output():
 
 @pytest.mark.parametrize("support", SUPPORT_MODELS)
 @pytest.mark.parametrize("obj", OBJECTS)
+@pytest.mark.slow
 def test_model_loads_and_steps_cleanly(obj, support):
     cfg = load_config([f"scene/object={obj}", f"scene/support={support}"])
     with capture_c_stdout() as out:

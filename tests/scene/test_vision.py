@@ -29,6 +29,7 @@ def _summary(errors: np.ndarray) -> str:
 
 
 @pytest.mark.parametrize("obj", ["box", "bottle"])
+@pytest.mark.slow
 def test_apriltag_rotation_error_below_one_degree(obj):
     cfg = load_config([f"scene/object={obj}", "sensors.visual_source=apriltag"])
     with PushScene(cfg.scene, cfg.sensors) as scene:
