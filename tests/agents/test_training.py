@@ -80,6 +80,7 @@ for agent, train, episodes in runs:
 """
 
 
+@pytest.mark.slow
 def test_same_numbers_in_a_separate_process(task, learners, tmp_path):
     code = SUBPROCESS.format(**EPISODES)
     subprocess.run([sys.executable, "-c", code, str(tmp_path)], check=True, timeout=120)
@@ -101,6 +102,7 @@ def zero_mean_start(agent, task, n_learners):
 
 
 @pytest.mark.parametrize("agent", ["reinforce", "nac"])
+@pytest.mark.slow
 def test_both_agents_improve_on_the_lqr_from_the_same_start(agent, task, learners):
     policy, start = zero_mean_start(agent, task, len(learners))
     result = run(agent, task, learners, episodes=300, initial_params=start)

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 
-import nbformat
 import pytest
 
 from pushpath.pipeline import PipelineError, Step, reproduce
@@ -28,18 +27,23 @@ raise RuntimeError(f"deliberate failure after reading sigma={sigma}")
 
 
 def _notebook(path, body):
-    nb = nbformat.v4.new_notebook()
-    nb.metadata["kernelspec"] = {
-        "name": "pushpath",
-        "display_name": "pushpath",
-        "language": "python",
+    """Write an nbformat 4.5 notebook: the parameters cell, then ``body`` (plain JSON: the
+    nbformat package's import alone costs seconds)."""
+
+    def cell(cell_id, source, tags=()):
+        metadata = {"tags": list(tags)} if tags else {}
+        return dict(cell_type="code", id=cell_id, metadata=metadata, source=source)
+
+    params = 'overrides: list = []\nresults_dir: str = ""\ninputs_dir: str = ""'
+    cells = [cell("parameters", params, ["parameters"]), cell("body", body)]
+    kernelspec = {"name": "pushpath", "display_name": "pushpath", "language": "python"}
+    nb = {
+        "nbformat": 4,
+        "nbformat_minor": 5,
+        "metadata": {"kernelspec": kernelspec},
+        "cells": [dict(c, outputs=[], execution_count=None) for c in cells],
     }
-    params = nbformat.v4.new_code_cell(
-        'overrides: list = []\nresults_dir: str = ""\ninputs_dir: str = ""'
-    )
-    params.metadata["tags"] = ["parameters"]
-    nb.cells = [params, nbformat.v4.new_code_cell(body)]
-    nbformat.write(nb, path)
+    path.write_text(json.dumps(nb, indent=1) + "\n")
 
 
 @pytest.fixture
@@ -59,6 +63,7 @@ def _statuses(outcomes):
     return [o.status for o in outcomes]
 
 
+@pytest.mark.slow
 def test_second_run_skips_and_changes_rerun(project):
     first = reproduce([], only="00", **project)
     assert _statuses(first) == ["ran"]
@@ -80,6 +85,7 @@ def test_second_run_skips_and_changes_rerun(project):
     assert table.read_text() == "sigma\n0.3\n"
 
 
+@pytest.mark.slow
 def test_manifest_records_hashes_and_time(project):
     reproduce(["agent=nac"], only="00", **project)
     manifest = read_manifest(project["results_dir"], "00")
@@ -92,6 +98,7 @@ def test_manifest_records_hashes_and_time(project):
     assert raw["package_version"]
 
 
+@pytest.mark.slow
 def test_failing_step_names_cell_and_keeps_earlier_results(project):
     reproduce([], only="00", **project)
     before = (project["results_dir"] / "tables" / "sigma.csv").read_text()
@@ -105,6 +112,7 @@ def test_failing_step_names_cell_and_keeps_earlier_results(project):
     assert not (project["results_dir"] / "notebooks" / "01_fail.ipynb").exists()
 
 
+@pytest.mark.slow
 def test_only_runs_what_the_step_needs(project):
     with pytest.raises(PipelineError):
         reproduce([], only="01", **project)
@@ -163,6 +171,7 @@ def test_config_files_hash_follows_the_listed_conf_files(tmp_path):
         config_files_hash(Step("07", "n", config_sections=(), config_files=("missing",)), tmp_path)
 
 
+@pytest.mark.slow
 def test_scalar_keys_and_step_overrides_are_fingerprinted(project):
     from pushpath.config import compose_config, config_hash
 
@@ -180,6 +189,7 @@ def test_scalar_keys_and_step_overrides_are_fingerprinted(project):
     assert _statuses(reproduce(["n_seeds=3"], **run)) == ["skipped"]
 
 
+@pytest.mark.slow
 def test_outputs_a_step_no_longer_writes_are_removed(project):
     (project["notebooks_dir"] / "00_table.ipynb").unlink()
     _notebook(

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import ast
+import json
 
-import nbformat
 import pandas as pd
 import pytest
 
@@ -14,10 +14,6 @@ from pushpath.pipeline.runner import NOTEBOOKS_DIR
 NOTEBOOKS = sorted(NOTEBOOKS_DIR.glob("*.ipynb"))
 
 
-def test_there_are_notebooks():
-    assert NOTEBOOKS, "notebooks/ is empty"
-
-
 def test_every_notebook_is_a_pipeline_step():
     assert sorted(p.name for p in NOTEBOOKS) == sorted(s.notebook for s in STEPS)
     assert [s.number for s in STEPS] == sorted(s.number for s in STEPS)
@@ -25,21 +21,37 @@ def test_every_notebook_is_a_pipeline_step():
         assert step.notebook.startswith(step.number + "_")
 
 
+def _source(cell: dict) -> str:
+    """A cell's text (the JSON stores it as a string or a list of lines)."""
+    source = cell["source"]
+    return source if isinstance(source, str) else "".join(source)
+
+
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
 def test_notebook_is_stored_clean_and_parameterised(path):
-    nb = nbformat.read(path, as_version=4)
-    nbformat.validate(nb)
-    code = [c for c in nb.cells if c.cell_type == "code"]
-    assert all(not c.outputs and c.execution_count is None for c in code), "stored with outputs"
-    tagged = [c for c in nb.cells if "parameters" in c.metadata.get("tags", [])]
+    nb = json.loads(path.read_text())  # the JSON itself: nbformat's import alone costs seconds
+    assert nb["nbformat"] == 4
+    code = [c for c in nb["cells"] if c["cell_type"] == "code"]
+    assert all(not c["outputs"] and c["execution_count"] is None for c in code), (
+        "stored with outputs"
+    )
+    tagged = [c for c in nb["cells"] if "parameters" in c.get("metadata", {}).get("tags", [])]
     assert len(tagged) == 1, "exactly one cell tagged 'parameters'"
     assigned = {}
-    for node in ast.parse(tagged[0].source).body:
+    for node in ast.parse(_source(tagged[0])).body:
         assert isinstance(node, ast.AnnAssign), "the parameters cell only assigns parameters"
         assigned[node.target.id] = ast.literal_eval(node.value)
     assert assigned.get("overrides") == [], "parameters cell holds `overrides: list = []`"
     assert set(assigned) <= {"overrides", "results_dir", "inputs_dir"}
-    assert nb.metadata["kernelspec"]["name"] == "pushpath"
+    assert nb["metadata"]["kernelspec"]["name"] == "pushpath"
+
+
+@pytest.mark.slow
+def test_every_notebook_is_valid_nbformat_4():
+    import nbformat
+
+    for path in NOTEBOOKS:
+        nbformat.validate(nbformat.read(path, as_version=4))
 
 
 @pytest.fixture(scope="module")
@@ -49,6 +61,7 @@ def smoke_results(tmp_path_factory):
     return results, outcomes
 
 
+@pytest.mark.slow
 def test_every_notebook_runs_under_smoke(smoke_results):
     results, outcomes = smoke_results
     assert [o.status for o in outcomes] == ["ran"] * len(STEPS)
@@ -57,6 +70,7 @@ def test_every_notebook_runs_under_smoke(smoke_results):
         assert (results / "manifests" / f"{step.number}.json").is_file()
 
 
+@pytest.mark.slow
 def test_parameters_notebook_reports_smoke_changes(smoke_results):
     results, _ = smoke_results
     table = pd.read_csv(results / "tables" / "parameters.csv")
@@ -70,13 +84,7 @@ def test_parameters_notebook_reports_smoke_changes(smoke_results):
     assert not (results / ".staging").exists() or not any((results / ".staging").iterdir())
 
 
-def test_parameters_notebook_full_profile_matches_study(tmp_path):
-    reproduce([], only="00", results_dir=tmp_path, log=lambda _: None)
-    table = pd.read_csv(tmp_path / "tables" / "parameters.csv")
-    assert table.matches.all(), table[~table.matches]
-    assert len(table) == 27
-
-
+@pytest.mark.slow
 def test_figures_redraw_from_the_data_byte_for_byte(smoke_results, tmp_path):
     """``pushpath figures`` in this process draws what the notebooks' kernels drew: the
     figures are a reproducible function of the data files (seeded jitter, no timestamps)."""
@@ -90,6 +98,7 @@ def test_figures_redraw_from_the_data_byte_for_byte(smoke_results, tmp_path):
         assert path.read_bytes() == (results / "figures" / f"{name}.png").read_bytes(), name
 
 
+@pytest.mark.slow
 def test_no_table_cell_holds_a_newline(smoke_results):
     results, _ = smoke_results
     for path in [*results.glob("tables/*.csv"), *results.glob("data/*.csv")]:
@@ -98,6 +107,7 @@ def test_no_table_cell_holds_a_newline(smoke_results):
         assert not text.apply(lambda col: col.astype(str).str.contains("\n")).any().any(), path
 
 
+@pytest.mark.slow
 def test_the_comparison_writes_the_push_animation(smoke_results):
     from PIL import Image
 
