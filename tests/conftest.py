@@ -116,6 +116,32 @@ def isolated_run_folders(tmp_path_factory, monkeypatch):
     return root
 
 
+SMOKE_REPRODUCTION = 'make reproduce OVERRIDES="profile=smoke"'
+"""The README's smoke reproduction: every step of the pipeline at the smoke profile."""
+
+
+@pytest.fixture(scope="session")
+def smoke_pipeline() -> tuple[Path, str]:
+    """``(run folder, its log)`` of :data:`SMOKE_REPRODUCTION`, run once per session as a
+    user types it (make, from the repo root, into ``$PUSHPATH_RUNS``); the notebook tests
+    and the README examples read it."""
+    import re
+    import shlex
+    import sys
+
+    stale = subprocess.run(["make", "-q", "setup"], cwd=REPO, capture_output=True)
+    assert stale.returncode == 0, "make would rebuild .venv under the tests: run `make setup`"
+    bin_dir = Path(sys.executable).parent
+    env = dict(os.environ, PATH=f"{bin_dir}{os.pathsep}{os.environ['PATH']}")
+    done = subprocess.run(
+        shlex.split(SMOKE_REPRODUCTION), cwd=REPO, env=env, capture_output=True, text=True
+    )
+    assert done.returncode == 0, f"{SMOKE_REPRODUCTION}: exit {done.returncode}\n{done.stderr}"
+    folders = re.findall(r"writing to (\S+) \(the committed results/", done.stdout)
+    assert folders, done.stdout[-2000:]
+    return Path(folders[-1]), done.stdout
+
+
 # Built once per session and shared by the agents, baselines, metrics, steps and surrogate tests.
 
 

@@ -29,6 +29,7 @@ def test_the_page_has_its_three_examples():
     assert list(examples()) == ["A new agent", "A new simulator", "A new sweep axis"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("title", list(examples()))
 def test_example_runs(title):
     done = subprocess.run(

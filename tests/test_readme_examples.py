@@ -18,15 +18,14 @@ from pathlib import Path
 
 import pytest
 
+from .conftest import SMOKE_REPRODUCTION as BASE  # the run every pipeline example copies from
+
 REPO = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
 SMOKE = "profile=smoke"
 
-BASE = 'make reproduce OVERRIDES="profile=smoke"'
-"""The example that makes the smoke run every other pipeline example copies from."""
-
 SMOKE_FORM = {
-    BASE: None,  # run by the `smoke_run` fixture
+    BASE: None,  # run once per session by the `smoke_pipeline` fixture
     ".venv/bin/pushpath reproduce agent=nac agent.sigma=0.3": [
         "pushpath reproduce agent=nac agent.sigma=0.3 profile=smoke --reference {smoke}"
     ],
@@ -78,25 +77,12 @@ def test_every_readme_command_has_a_test():
     assert not stale, f"tests of commands the README no longer shows: {stale}"
 
 
-@pytest.fixture(scope="module")
-def smoke_run() -> Path:
-    """The README's smoke reproduction, run through make as written; its run folder."""
-    stale = subprocess.run(["make", "-q", "setup"], cwd=REPO, capture_output=True)
-    assert stale.returncode == 0, "make would rebuild .venv under this test: run `make setup`"
-    done = run(BASE)
-    folders = re.findall(
-        r"writing to (\S+) \(the committed results/ are not touched\)", done.stdout
-    )
-    assert folders, done.stdout[-2000:]
-    return Path(folders[-1])
-
-
 @pytest.mark.slow
-def test_the_smoke_reproduction_runs_every_step(smoke_run):
-    assert sorted(p.name for p in (smoke_run / "manifests").glob("0*.json")) == [
+def test_the_smoke_reproduction_runs_every_step(smoke_pipeline):
+    folder, _ = smoke_pipeline
+    assert sorted(p.name for p in (folder / "manifests").glob("0*.json")) == [
         f"0{n}.json" for n in range(8)
     ]
-    assert (smoke_run / "results.md").is_file()
 
 
 def _examples(needs_smoke_run: bool) -> list[str]:
@@ -109,11 +95,12 @@ def _examples(needs_smoke_run: bool) -> list[str]:
 
 @pytest.mark.slow
 @pytest.mark.parametrize("readme_command", _examples(True), ids=lambda c: c[14:])
-def test_readme_pipeline_command_runs(readme_command, smoke_run):
+def test_readme_pipeline_command_runs(readme_command, smoke_pipeline):
     for command in SMOKE_FORM[readme_command]:
-        run(command, smoke=smoke_run)
+        run(command, smoke=smoke_pipeline[0])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("readme_command", _examples(False), ids=lambda c: c[14:])
 def test_readme_command_runs(readme_command):
     for command in SMOKE_FORM[readme_command]:

@@ -8,7 +8,7 @@ import json
 import pandas as pd
 import pytest
 
-from pushpath.pipeline import STEPS, reproduce
+from pushpath.pipeline import STEPS
 from pushpath.pipeline.runner import NOTEBOOKS_DIR
 
 NOTEBOOKS = sorted(NOTEBOOKS_DIR.glob("*.ipynb"))
@@ -55,19 +55,21 @@ def test_every_notebook_is_valid_nbformat_4():
 
 
 @pytest.fixture(scope="module")
-def smoke_results(tmp_path_factory):
-    results = tmp_path_factory.mktemp("results")
-    outcomes = reproduce(["profile=smoke"], results_dir=results, log=lambda _: None)
-    return results, outcomes
+def smoke_results(smoke_pipeline):
+    """The smoke reproduction's run folder and the step lines of its log."""
+    results, log = smoke_pipeline
+    return results, [line for line in log.splitlines() if line.startswith("[")]
 
 
 @pytest.mark.slow
 def test_every_notebook_runs_under_smoke(smoke_results):
-    results, outcomes = smoke_results
-    assert [o.status for o in outcomes] == ["ran"] * len(STEPS)
+    results, lines = smoke_results
+    ran = [line for line in lines if ": done in " in line]
+    assert len(ran) == len(STEPS), lines  # every step computed, none skipped or copied
     for step in STEPS:
         assert (results / "notebooks" / step.notebook).is_file()
         assert (results / "manifests" / f"{step.number}.json").is_file()
+    assert (results / "results.md").is_file()  # the run's own results page
 
 
 @pytest.mark.slow

@@ -136,6 +136,7 @@ def test_transfer_averages_only_the_executions_that_kept_the_grasp():
     assert list(matrix.loc["best straight push (grid node)"]) == [1.0, 1.0]
 
 
+@pytest.mark.slow
 def test_a_users_agent_choice_does_not_turn_the_other_arm_into_its_agent():
     """``pushpath reproduce agent=nac agent.sigma=0.3`` (a README example) once made step 07's
     REINFORCE arm a NAC learner, so no REINFORCE paths were learned and the step crashed."""
