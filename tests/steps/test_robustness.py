@@ -112,3 +112,20 @@ def test_answers_and_figures_are_drawn_from_the_files(step):
         "robustness_simulators",
         "robustness_verdicts",
     }
+
+
+def test_a_second_run_of_the_same_job_cache_stops_at_once(tmp_path, monkeypatch):
+    """Two step-07 runs of the same overrides (the canonical one and a --run NAME beside it)
+    share one job cache; the second stops before it computes anything, naming the first."""
+    from pushpath.config import ConfigFamily
+    from pushpath.locks import Busy, exclusive
+    from pushpath.robustness.jobs import run_cache
+    from pushpath.steps.robustness import step
+
+    monkeypatch.setenv("PUSHPATH_CACHE", str(tmp_path))
+    family = ConfigFamily(["profile=smoke"])
+    cache = run_cache(family.overrides)
+    monkeypatch.setattr(step, "_run", lambda *args: pytest.fail("computed under a held lock"))
+    with exclusive(cache.with_name(f"{cache.name}.lock"), "the first run", "wait"):
+        with pytest.raises(Busy, match=r"is writing step 07's job cache"):
+            step.run(family, out=None, progress=False)

@@ -15,6 +15,7 @@ from tqdm.auto import tqdm
 
 from ...config import ConfigFamily
 from ...config.variants import variant_overrides
+from ...locks import exclusive
 from ...results import Results
 from ...robustness.jobs import (
     VariantResult,
@@ -190,12 +191,22 @@ def execute_all(
 
 
 def run(family: ConfigFamily, out: Results, progress: bool = True) -> RobustnessResult:
-    """Measure every variant and write every table of notebook 07."""
+    """Measure every variant and write every table of notebook 07, holding the lock on its
+    job cache (shared by every run of the same overrides and code) until it is removed."""
+    cache = run_cache(family.overrides)
+    with exclusive(
+        cache.with_name(f"{cache.name}.lock"),
+        f"step 07's job cache {cache}",
+        "wait for it to finish (its finished jobs are then gone: this run recomputes them)",
+    ):
+        return _run(family, out, progress, cache)
+
+
+def _run(family: ConfigFamily, out: Results, progress: bool, cache: Path) -> RobustnessResult:
     start = time.perf_counter()
     cfg, rb = family.cfg, family.cfg.robustness
     desired = list(cfg.reward.desired_rotation)
     workers = n_jobs(rb.n_workers)
-    cache = run_cache(family.overrides)
     inputs = (out.input("data"), out.input("surrogate"))
     measured = measure_all(family, inputs, cache, workers, progress)
     executed = execute_all(family, measured, cache, workers, progress)
