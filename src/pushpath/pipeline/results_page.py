@@ -134,10 +134,8 @@ def _claims(results: Path) -> str:
 
 def _verdict_counts(frame: pd.DataFrame, by: str) -> str:
     counts = frame.groupby([by, "verdict"]).size().unstack(fill_value=0)
-    for verdict in ("supported", "contradicted", "inconclusive"):
-        if verdict not in counts:
-            counts[verdict] = 0
-    counts = counts[["supported", "contradicted", "inconclusive"]].reset_index()
+    verdicts = ["supported", "contradicted", "inconclusive"]
+    counts = counts.reindex(columns=verdicts, fill_value=0).reset_index()
     return _markdown_table(counts.astype(str))
 
 
@@ -145,9 +143,12 @@ def _sweep(results: Path) -> str:
     path = results / "sweep" / "tables" / "sweep_verdicts.csv"
     if not path.is_file():
         raise MissingResults("sweep/tables/sweep_verdicts.csv")
+    from ..readings.report import READING_COLUMNS
+
     verdicts = pd.read_csv(path)
-    axes = [c for c in ("visual_unit", "lobe", "nac_update", "reinforce_lr", "criterion")]
-    sizes = ", ".join(f"{axis} {sorted(map(str, verdicts[axis].unique()))}" for axis in axes)
+    sizes = ", ".join(
+        f"{axis} {sorted(map(str, verdicts[axis].unique()))}" for axis in READING_COLUMNS
+    )
     return (
         f"Every reading of the open choices (`pushpath sweep`; {sizes}): verdict cells per "
         "claim (`sweep/tables/sweep_verdicts.csv`).\n\n" + _verdict_counts(verdicts, "claim")
@@ -156,7 +157,6 @@ def _sweep(results: Path) -> str:
 
 def _transfer(results: Path) -> str:
     transfer = _table(results, "comparison_transfer.csv")
-    continuous = transfer.continuous_r_stepV.iloc[0] if "continuous_r_stepV" in transfer else None
     rows = (
         transfer.groupby(["agent", "condition"], sort=False)
         .agg(
@@ -179,9 +179,12 @@ def _transfer(results: Path) -> str:
             "straight_along_end": "straight push to the same end, physics (deg)",
         }
     )
-    best = f" The best continuous straight push in physics turns it {continuous:.2f} deg." * (
-        continuous is not None
-    )
+    best = ""
+    if "continuous_r_stepV" in transfer:
+        best = (
+            " The best continuous straight push in physics turns it "
+            f"{transfer.continuous_r_stepV.iloc[0]:.2f} deg."
+        )
     return (
         "Learned paths executed in the pybullet scene (`tables/comparison_transfer.csv`)."
         f"{best}\n\n" + _markdown_table(rows)
