@@ -163,6 +163,24 @@ def _sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sensitivity(args: argparse.Namespace) -> int:
+    import time
+
+    from .locks import Busy
+    from .sensitivity.command import run_sensitivity
+    from .sensitivity.report import IncompleteRoundError
+
+    start = time.perf_counter()
+    try:
+        check_launcher(args.overrides)
+        folder = run_sensitivity(args.overrides, name=args.name)
+    except (ConfigError, RuntimeError, IncompleteRoundError, Busy) as error:
+        print(f"pushpath sensitivity: {error}", file=sys.stderr)
+        return 2
+    print(f"pushpath sensitivity: done in {time.perf_counter() - start:.0f} s; report in {folder}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="pushpath", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -221,6 +239,22 @@ def build_parser() -> argparse.ArgumentParser:
         "hydra/launcher=slurm (only launcher overrides: the canonical sweep, results/sweep/)",
     )
     sweep.set_defaults(func=_sweep)
+
+    sensitivity = sub.add_parser(
+        "sensitivity",
+        help="step-size and haptic-weight sweeps, tuned comparison (conf/sensitivity.yaml)",
+    )
+    sensitivity.add_argument(
+        "overrides",
+        nargs="*",
+        help="settings.<field>=... (what the sweeps span), config overrides for every job "
+        "(profile=smoke), or where jobs run (hydra/launcher=slurm); with none but the "
+        "launcher's, the canonical run that also writes results/sensitivity/",
+    )
+    sensitivity.add_argument(
+        "--name", help="run folder runs/sensitivity/NAME (default: from the overrides)"
+    )
+    sensitivity.set_defaults(func=_sensitivity)
 
     page = sub.add_parser(
         "results-page", help="regenerate docs/results.md (or a run's results.md) from its tables"

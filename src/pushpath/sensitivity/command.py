@@ -1,0 +1,203 @@
+"""``pushpath sensitivity``: the rounds in order, each a Hydra multirun, then the report.
+
+Arguments are Hydra overrides of three kinds: ``settings.<field>=...`` (what the sweeps
+span, ``conf/sensitivity.yaml``), ``hydra/launcher=...`` / ``hydra.launcher.*`` (where
+jobs run: joblib here by default, ``hydra/launcher=slurm`` on a cluster) and anything else,
+a pushpath config override every job gets (``profile=smoke``, ``lobe=minor``). All are
+validated before any job runs. The run folder is ``runs/sensitivity/<name>/`` (one round
+folder each, then the report); the canonical run (no settings or config overrides) also
+writes ``results/sensitivity/``. Rerun with the same arguments after an interruption:
+finished jobs are kept.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from collections.abc import Sequence
+from dataclasses import asdict
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import pandas as pd
+from hydra import compose, initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
+from omegaconf import OmegaConf
+
+from ..config import CONF_DIR, ConfigError, ConfigFamily
+from ..files import write_json_atomic
+from ..locks import exclusive
+from ..results import Results
+from . import plan as planning
+from . import report
+from .app import APP_CONFIG, PLAN_NAME, SensitivityApp, register_app
+from .plan import Job, Settings
+
+RESULTS_NAME = "sensitivity"
+"""``results/sensitivity/`` and ``runs/sensitivity/``."""
+
+
+def launcher_override(override: str) -> bool:
+    """Whether an override only chooses where jobs run."""
+    return override.startswith(("hydra/launcher=", "hydra.launcher."))
+
+
+def split_overrides(overrides: Sequence[str]) -> tuple[list[str], list[str], list[str]]:
+    """``(settings, launcher, config)`` overrides (the module docstring's three kinds)."""
+    settings = [o for o in overrides if o.lstrip("+~").startswith("settings.")]
+    launcher = [o for o in overrides if launcher_override(o)]
+    config = [o for o in overrides if o not in settings and o not in launcher]
+    return settings, launcher, config
+
+
+def load_settings(overrides: Sequence[str] = ()) -> Settings:
+    """``conf/sensitivity.yaml``'s settings with ``settings.*`` overrides, validated."""
+    register_app()
+    GlobalHydra.instance().clear()
+    try:
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+            cfg = compose(config_name=APP_CONFIG, overrides=list(overrides))
+        app: SensitivityApp = OmegaConf.to_object(cfg)
+    except Exception as error:  # Hydra's and OmegaConf's errors: one line naming the key
+        first = str(error).strip().splitlines()[0]
+        raise ConfigError(
+            f"invalid sensitivity setting: {first} (fields: conf/sensitivity.yaml's settings)"
+        ) from None
+    finally:
+        GlobalHydra.instance().clear()
+    app.settings.check()
+    return app.settings
+
+
+def write_plan(folder: Path, settings: Settings, overrides: Sequence[str], jobs: list[Job]) -> Path:
+    """A round's ``plan.json`` (atomically)."""
+    return write_json_atomic(
+        folder / PLAN_NAME,
+        {
+            "settings": asdict(settings),
+            "overrides": list(overrides),
+            "jobs": [job.as_dict() for job in jobs],
+        },
+    )
+
+
+def run_round(
+    folder: Path,
+    settings: Settings,
+    overrides: Sequence[str],
+    jobs: list[Job],
+    launcher: Sequence[str],
+) -> pd.DataFrame:
+    """Write the round's plan, run its jobs as one multirun (unfinished ones only do work),
+    and return its rows."""
+    folder.mkdir(parents=True, exist_ok=True)
+    plan = write_plan(folder, settings, overrides, jobs)
+    for stale in folder.iterdir():  # job folders past the plan's end are another plan's
+        if stale.is_dir() and stale.name.isdigit() and int(stale.name) >= len(jobs):
+            shutil.rmtree(stale)
+    chosen = (
+        launcher
+        if any(o.startswith("hydra/launcher=") for o in launcher)
+        else [
+            "hydra/launcher=joblib",
+            *launcher,
+        ]
+    )
+    indices = ",".join(str(i) for i in range(len(jobs)))
+    command = [
+        sys.executable,
+        "-m",
+        "pushpath.sensitivity.app",
+        "-m",
+        f"plan={plan}",
+        f"index={indices}",
+        *chosen,
+        f"hydra.sweep.dir={folder}",
+    ]
+    if subprocess.run(command).returncode != 0:
+        raise RuntimeError(
+            f"round {folder.name} failed (its jobs are in {folder}): {' '.join(command)}"
+        )
+    return report.collect(folder)
+
+
+def _options(family: ConfigFamily) -> dict:
+    metrics = family.cfg.metrics
+    return dict(seed=family.cfg.seed, n_resamples=metrics.bootstrap_resamples)
+
+
+def run_sensitivity(overrides: Sequence[str] = (), name: str | None = None) -> Path:
+    """Every round, then the report; returns the report folder. ConfigError for a bad
+    override (before any job), RuntimeError when a round fails."""
+    from ..runs import COMMITTED_RESULTS, RUNS_DIR, run_name
+
+    settings_overrides, launcher, config_overrides = split_overrides(overrides)
+    settings = load_settings(settings_overrides)
+    family = ConfigFamily(config_overrides)  # a bad config override fails here
+    for learner in settings.learners:  # every learner's config composes and validates
+        ConfigFamily([*config_overrides, *planning.LEARNERS[learner]])
+    slides_k_haptic = family.variant(reward="visual_haptic").reward.k[1]
+    canonical = not settings_overrides and not config_overrides
+    folder = (
+        RUNS_DIR
+        / RESULTS_NAME
+        / (name or run_name([*settings_overrides, *config_overrides], prefix="sensitivity"))
+    )
+    options = _options(family)
+    with exclusive(folder / ".lock", str(folder), "wait for it, or choose another --name"):
+        curves = run_round(
+            folder / "curves", settings, config_overrides, planning.curves_round(settings), launcher
+        )
+        curve_summary = report.summarise(curves, **options)
+        best = report.best_steps(curve_summary)
+        chosen = {(r.learner, r.condition): float(r.step) for r in best.itertuples()}
+        best_visual = {lr: s for (lr, c), s in chosen.items() if c == "visual"}
+        tuned_jobs = planning.tuned_round(chosen)
+        tune_jobs = planning.haptic_tune_round(settings, best_visual, slides_k_haptic)
+        tuned = run_round(folder / "tuned", settings, config_overrides, tuned_jobs, launcher)
+        haptic_tune = run_round(
+            folder / "haptic_tune", settings, config_overrides, tune_jobs, launcher
+        )
+        tune_summary = report.summarise(haptic_tune, **options)
+        haptic_best = report.best_steps(
+            tune_summary, by=("learner", "haptic_weight", "haptic_reference")
+        )
+        haptic_jobs = planning.haptic_round(
+            {
+                (r.learner, float(r.haptic_weight), r.haptic_reference): float(r.step)
+                for r in haptic_best.itertuples()
+            }
+        )
+        haptic = run_round(folder / "haptic", settings, config_overrides, haptic_jobs, launcher)
+        learned = pd.concat([curves, tuned, haptic_tune, haptic], ignore_index=True)
+        targets = [folder] + ([COMMITTED_RESULTS / RESULTS_NAME] if canonical else [])
+        for target in targets:
+            write_report(Results(target, target), learned, best, haptic_best, options)
+    return folder
+
+
+def write_report(
+    out: Results,
+    learned: pd.DataFrame,
+    best: pd.DataFrame,
+    haptic_best: pd.DataFrame,
+    options: dict,
+) -> None:
+    """The report's data, tables and figures (each atomically)."""
+    summary = report.summarise(learned, **options)
+    tuned = learned[learned["round"] == "tuned"]
+    haptic = learned[learned["round"] == "haptic"]
+    out.data(learned, "sensitivity_learned", compress=True)
+    out.table(summary, "sensitivity_settings")
+    out.table(best, "sensitivity_best")
+    out.table(haptic_best, "haptic_best")
+    out.table(report.claim_tests(tuned, haptic, **options), "sensitivity_claims")
+    ratios = report.haptic_ratios(tuned, haptic, **options)
+    out.table(ratios, "haptic_ratios")
+    for fig, figure_name in (
+        (report.plot_sensitivity(summary), "sensitivity"),
+        (report.plot_haptic(ratios), "haptic_weight"),
+    ):
+        out.figure(fig, figure_name)
+        plt.close(fig)
