@@ -155,6 +155,119 @@ def _sweep(results: Path) -> str:
     )
 
 
+def _sensitivity_table(results: Path, name: str) -> pd.DataFrame:
+    path = results / "sensitivity" / "tables" / name
+    if not path.is_file():
+        raise MissingResults(f"sensitivity/tables/{name} (pushpath sensitivity)")
+    return pd.read_csv(path)
+
+
+def _episodes(row) -> str:
+    """A median episodes-before-learned with its CI, or that it is censored."""
+    if row.median_censored:
+        return f"censored at {int(row.budget)}"
+    return f"{row.median_episodes:.0f} [{row.ci_low:.0f}, {row.ci_high:.0f}]"
+
+
+def _fair(results: Path) -> str:
+    from ..sensitivity.report import LEARNER_LABELS
+
+    labels = {**LEARNER_LABELS, "ppo": "PPO", "cmaes": "CMA-ES"}
+    best = _sensitivity_table(results, "sensitivity_best.csv")
+    settings = _sensitivity_table(results, "sensitivity_settings.csv")
+    curves = settings[settings["round"] == "curves"].set_index(["learner", "condition", "step"])
+
+    def share(row, step: float) -> str:
+        key = (row.learner, row.condition, step)
+        return f"{curves.loc[key, 'learned']:.0%}" if key in curves.index else "-"
+
+    sensitivity = pd.DataFrame(
+        {
+            "learner": best.learner.map(labels),
+            "condition": best.condition,
+            "best alpha": best.learning_rate.map(lambda v: f"{v:.3g}"),
+            "step": best.step.map(lambda v: f"{v:+g}"),
+            "learned": best.learned.map(lambda v: f"{v:.0%}"),
+            "median [CI]": [_episodes(r) for r in best.itertuples()],
+            "decades with >= half learned": best.width_decades.map(
+                lambda v: "none" if pd.isna(v) else f"{v:.1f}"
+            ),
+            "learned as printed, deg (step 0)": [share(r, 0.0) for r in best.itertuples()],
+            "learned as printed, rad (step -2)": [share(r, -2.0) for r in best.itertuples()],
+        }
+    )
+    tuned = _sensitivity_table(results, "tuned_comparison.csv")
+    comparison = pd.DataFrame(
+        {
+            "learner": tuned.learner.map(labels),
+            "condition": tuned.condition,
+            "alpha": tuned.learning_rate.map(lambda v: "-" if pd.isna(v) else f"{v:.3g}"),
+            "learned": tuned.learned.map(lambda v: f"{v:.0%}"),
+            "median [CI]": [_episodes(r) for r in tuned.itertuples()],
+            "note": tuned.note,
+        }
+    )
+    claims = _sensitivity_table(results, "sensitivity_claims.csv")
+    claims = claims.assign(
+        setting=[
+            r.condition
+            if isinstance(r.condition, str) and r.condition
+            else f"w = {r.haptic_weight:.3g}, pK' {r.haptic_reference}"
+            for r in claims.itertuples()
+        ]
+    )
+    tests = pd.DataFrame(
+        {
+            "claim": claims.claim,
+            "a": claims.a.map(labels),
+            "setting": claims.setting,
+            "learned a / b": [
+                f"{r.learned_a:.0%} / {r.learned_b:.0%}" for r in claims.itertuples()
+            ],
+            "median a / b": [f"{r.median_a:.0f} / {r.median_b:.0f}" for r in claims.itertuples()],
+            "Holm p": claims.p_holm.map(_p),
+            "verdict": claims.verdict,
+        }
+    )
+    return (
+        f"Each learner at its own step size (`pushpath sensitivity`): a log grid of alpha around "
+        f"the table's value on {best.n.max()} tuning seeds, returns in deg (returns in rad train "
+        "exactly as step -2), task-outcome criterion; the best step per condition is then run "
+        f"on {tuned.n.max()} fresh evaluation seeds (`sensitivity/tables/`).\n\n"
+        "Step-size sensitivity (tuning seeds):\n\n"
+        + _markdown_table(sensitivity)
+        + "\n\nThe tuned comparison (evaluation seeds):\n\n"
+        + _markdown_table(comparison)
+        + "\n\nThe claims on the tuned runs (one row per distinct comparison, Holm over all; "
+        "a test runs only where both arms learn in at least half the seeds):\n\n"
+        + _markdown_table(tests)
+        + "\n\nClaim 2 along the haptic weight w = k_H / k_V (r_stepV in deg; the slides' "
+        "1/100 is w = 0.01 read in deg, 0.573 read in rad), each learner re-tuned per weight; "
+        "below 1 the visual-haptic reward learns faster:\n\n"
+        + _markdown_table(_haptic(results, labels))
+    )
+
+
+def _haptic(results: Path, labels: dict[str, str]) -> pd.DataFrame:
+    ratios = _sensitivity_table(results, "haptic_ratios.csv")
+    return pd.DataFrame(
+        {
+            "learner": ratios.learner.map(labels),
+            "w": ratios.haptic_weight.map(lambda v: f"{v:.3g}"),
+            "pK'": ratios.haptic_reference,
+            "step": ratios.step.map(lambda v: f"{v:+g}"),
+            "learned VH / V": [
+                f"{r.learned_vh:.0%} / {r.learned_v:.0%}" for r in ratios.itertuples()
+            ],
+            "median VH / V": [f"{r.median_vh:.0f} / {r.median_v:.0f}" for r in ratios.itertuples()],
+            "ratio [CI]": [
+                f"{r.ratio:.2f} [{r.ratio_low:.2f}, {r.ratio_high:.2f}]"
+                for r in ratios.itertuples()
+            ],
+        }
+    )
+
+
 def _transfer(results: Path) -> str:
     transfer = _table(results, "comparison_transfer.csv")
     rows = (
@@ -244,6 +357,14 @@ PRIMARY_FIGURES = {
 SECTIONS: tuple[tuple[str, Callable[[Path], str], dict[str, str]], ...] = (
     ("The primary comparison", _primary, PRIMARY_FIGURES),
     ("The claims", _claims, {}),
+    (
+        "A fair comparison: each learner at its own step size",
+        _fair,
+        {
+            "../sensitivity/figures/sensitivity.png": "Step-size sensitivity",
+            "../sensitivity/figures/haptic_weight.png": "Claim 2 along the haptic weight",
+        },
+    ),
     ("In physics", _transfer, {"comparison_straight_pushes.png": "Straight pushes in physics"}),
     ("Across the open choices", _sweep, {}),
     ("How far it carries", _robustness, {"robustness_transfer_matrix.png": "Transfer matrix"}),

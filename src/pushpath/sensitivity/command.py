@@ -31,11 +31,13 @@ from ..locks import exclusive
 from ..results import Results
 from . import plan as planning
 from . import report
-from .app import APP_CONFIG, PLAN_NAME, SensitivityApp, register_app
+from .app import APP_CONFIG, PLAN_NAME, SensitivityApp, done, register_app
 from .plan import Job, Settings
 
 RESULTS_NAME = "sensitivity"
 """``results/sensitivity/`` and ``runs/sensitivity/``."""
+BASELINES_NAME = "comparison_episodes_before_learned.csv"
+"""Step 06's learner rows (``results/data/``), PPO's and CMA-ES's among them."""
 
 
 def launcher_override(override: str) -> bool:
@@ -104,6 +106,9 @@ def run_round(
             *launcher,
         ]
     )
+    todo = [i for i, job in enumerate(jobs) if not done(folder / str(i), job, list(overrides))]
+    if not todo:  # every job finished in an earlier run: no launch
+        return report.collect(folder)
     indices = ",".join(str(i) for i in range(len(jobs)))
     command = [
         sys.executable,
@@ -172,8 +177,15 @@ def run_sensitivity(overrides: Sequence[str] = (), name: str | None = None) -> P
         haptic = run_round(folder / "haptic", settings, config_overrides, haptic_jobs, launcher)
         learned = pd.concat([curves, tuned, haptic_tune, haptic], ignore_index=True)
         targets = [folder] + ([COMMITTED_RESULTS / RESULTS_NAME] if canonical else [])
+        # PPO's and CMA-ES's rows: the committed pipeline's, when the jobs ran its config
+        baselines = COMMITTED_RESULTS / "data" / BASELINES_NAME
+        baselines = pd.read_csv(baselines) if not config_overrides and baselines.is_file() else None
         for target in targets:
-            write_report(Results(target, target), learned, best, haptic_best, options)
+            write_report(Results(target, target), learned, best, haptic_best, baselines, options)
+        if canonical:  # the page's fair-comparison section reads results/sensitivity/
+            from ..pipeline.results_page import RESULTS_PAGE, write_results_page
+
+            write_results_page(COMMITTED_RESULTS, RESULTS_PAGE)
     return folder
 
 
@@ -182,10 +194,13 @@ def write_report(
     learned: pd.DataFrame,
     best: pd.DataFrame,
     haptic_best: pd.DataFrame,
+    baselines: pd.DataFrame | None,
     options: dict,
 ) -> None:
-    """The report's data, tables and figures (each atomically)."""
+    """The report's data, tables and figures (each atomically); ``baselines``: PPO's and
+    CMA-ES's learner rows for the tuned comparison's table (None: without them)."""
     summary = report.summarise(learned, **options)
+    out.table(report.tuned_comparison(summary, baselines, **options), "tuned_comparison")
     tuned = learned[learned["round"] == "tuned"]
     haptic = learned[learned["round"] == "haptic"]
     out.data(learned, "sensitivity_learned", compress=True)

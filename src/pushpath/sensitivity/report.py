@@ -213,6 +213,56 @@ def claim_tests(
     return table
 
 
+BASELINE_NOTES = {
+    "visual": "the pipeline's run (step 06); its updates ignore the return's scale",
+    "visual_haptic": "the pipeline's run (step 06), at its haptic weight w = 0.573",
+}
+"""Why PPO's and CMA-ES's rows stand beside the tuned learners: PPO normalises its rewards
+(VecNormalize) and CMA-ES ranks its candidates, so neither has a step size that the
+return's unit sets."""
+
+
+def tuned_comparison(
+    summary: pd.DataFrame,
+    baselines: pd.DataFrame | None = None,
+    seed: int = 0,
+    n_resamples: int = 9999,
+) -> pd.DataFrame:
+    """The tuned round per learner and condition (evaluation seeds), then PPO and CMA-ES
+    from ``baselines`` (the pipeline's ``comparison_episodes_before_learned`` rows, if
+    given): learner, condition, step, alpha, share learned, median episodes [CI], budget."""
+    columns = ["learner", "condition", "step", "learning_rate", "n", "learned"]
+    columns += ["median_episodes", "ci_low", "ci_high", "median_censored", "budget"]
+    tuned = summary[summary["round"] == "tuned"][columns].assign(note="tuned on the tuning seeds")
+    rows = [tuned]
+    if baselines is not None:
+        for (agent, condition), part in primary(baselines).groupby(["agent", "condition"]):
+            if agent not in ("ppo", "cmaes"):
+                continue
+            episodes = part.episodes_before_learned.to_numpy(float)
+            median, low, high = median_ci(episodes, n_resamples=n_resamples, seed=seed)
+            share = float(part.learned.mean())
+            rows.append(
+                pd.DataFrame(
+                    [
+                        {
+                            "learner": agent,
+                            "condition": condition,
+                            "n": len(part),
+                            "learned": share,
+                            "median_episodes": median,
+                            "ci_low": low,
+                            "ci_high": high,
+                            "median_censored": share <= 0.5,
+                            "budget": int(part.budget.max()),
+                            "note": BASELINE_NOTES[condition],
+                        }
+                    ]
+                )
+            )
+    return pd.concat(rows, ignore_index=True)
+
+
 def _paired_ratio(x, y, axis):
     return np.median(x, axis=axis) / np.median(y, axis=axis)
 

@@ -1,0 +1,147 @@
+"""The report: the tuned step's choice, the claims' verdicts (not testable, not reproduced,
+supported; Holm over the whole family) and the haptic ratio, on rows with known answers."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from pushpath.sensitivity.report import (
+    IncompleteRoundError,
+    best_steps,
+    claim_tests,
+    collect,
+    haptic_ratios,
+    summarise,
+)
+
+FAST = {"n_resamples": 199}
+
+
+def rows(
+    learner,
+    condition,
+    episodes,
+    *,
+    step=0.0,
+    budget=1000,
+    round="tuned",
+    weight=np.nan,
+    reference="initial",
+):
+    """One learner row per seed; an episode count at the budget is 'never learned'."""
+    episodes = np.asarray(episodes, float)
+    return pd.DataFrame(
+        {
+            "criterion": "task_outcome",
+            "round": round,
+            "learner": learner,
+            "step": step,
+            "condition": condition,
+            "haptic_weight": weight,
+            "haptic_reference": reference,
+            "alpha_factor": 57.29577951308232 ** (step / 2),
+            "learning_rate": 0.005,
+            "seed": np.arange(len(episodes)),
+            "episodes_before_learned": episodes,
+            "learned": episodes < budget,
+            "budget": budget,
+            "diverged": False,
+        }
+    )
+
+
+def test_the_best_step_is_the_smallest_median_then_the_larger_share_then_the_nearer_step():
+    frame = pd.concat(
+        [
+            rows("reinforce", "visual", [100] * 10, step=-1.0, round="curves"),
+            rows("reinforce", "visual", [100] * 10, step=1.0, round="curves"),  # tie: |step| equal
+            rows(
+                "reinforce", "visual", [50] * 4 + [2000] * 6, step=0.0, budget=2000, round="curves"
+            ),
+            rows("reinforce", "visual", [300] * 10, step=2.0, round="curves"),
+        ]
+    )
+    best = best_steps(summarise(frame, **FAST))
+    (row,) = best.itertuples()
+    assert row.step == -1.0  # median 100 beats 300 and the censored 2000; -1 first of the tie
+    assert row.width_decades == pytest.approx(np.log10(57.29577951308232**1.5))  # steps -1..2
+
+
+def test_a_claim_is_not_testable_where_an_arm_learns_in_under_half_the_seeds():
+    tuned = pd.concat(
+        [
+            rows("reinforce", c, [100 + i for i in range(20)], budget=2000)
+            for c in ("visual", "visual_haptic")
+        ]
+        + [
+            rows("nac_standard", "visual", [1000] * 20),
+            rows("nac_standard", "visual_haptic", [50] * 8 + [1000] * 12),
+        ]
+    )
+    table = claim_tests(tuned, tuned.iloc[:0], **FAST).set_index("condition")
+    assert table.loc["visual", "verdict"] == "not testable: eNAC, alpha g_n never learns"
+    assert table.loc["visual_haptic", "verdict"].startswith(
+        "not testable: eNAC, alpha g_n learns in 40%"
+    )
+    assert table.p.isna().all() and table.p_holm.isna().all()  # no test where none is run
+
+
+def test_verdicts_say_supported_or_not_reproduced_with_holm_over_every_test():
+    fast, slow = [20 + i for i in range(30)], [400 + i for i in range(30)]
+    tuned = pd.concat(
+        [
+            rows("reinforce", "visual", slow, budget=2000),
+            rows("reinforce", "visual_haptic", fast, budget=2000),
+            rows("nac_standard", "visual", fast),
+            rows("nac_standard", "visual_haptic", slow),
+        ]
+    )
+    haptic = pd.concat(
+        [rows("reinforce", "visual_haptic", fast, round="haptic", weight=w) for w in (0.0, 0.01)]
+    )
+    table = claim_tests(tuned, haptic, **FAST)
+    claim_1 = table[table.claim.str.startswith("1")].set_index("condition").verdict
+    claim_2 = table[table.claim.str.startswith("2")].set_index("haptic_weight").verdict
+    assert claim_1["visual"] == "supported"  # NAC 20-49 vs REINFORCE 400-429
+    assert claim_1["visual_haptic"] == "not reproduced"  # the other way round
+    assert claim_2[0.0] == claim_2[0.01] == "supported"  # VH 20-49 vs V 400-429, paired
+    m = table.p.notna().sum()
+    assert m == 4
+    assert (table.p_holm >= table.p).all() and table.p_holm.max() <= 1.0
+    assert table.p_holm.min() == pytest.approx(min(1.0, m * table.p.min()))
+
+
+def test_the_haptic_ratio_is_one_for_identical_runs_and_halves_with_half_the_episodes():
+    v = [100 + 10 * i for i in range(30)]
+    tuned = rows("reinforce", "visual", v, budget=2000)
+    haptic = pd.concat(
+        [
+            rows("reinforce", "visual_haptic", v, round="haptic", weight=0.0, budget=2000),
+            rows(
+                "reinforce",
+                "visual_haptic",
+                [e / 2 for e in v],
+                round="haptic",
+                weight=0.5,
+                budget=2000,
+            ),
+        ]
+    )
+    ratios = haptic_ratios(tuned, haptic, **FAST).set_index("haptic_weight")
+    assert ratios.loc[0.0, "ratio"] == 1.0 and ratios.loc[0.0, "ratio_low"] == 1.0
+    assert ratios.loc[0.5, "ratio"] == pytest.approx(0.5)
+    assert ratios.loc[0.5, "ratio_low"] <= 0.5 <= ratios.loc[0.5, "ratio_high"]
+
+
+def test_an_unfinished_round_names_its_jobs(tmp_path):
+    (tmp_path / "plan.json").write_text(
+        json.dumps({"jobs": [{}, {}], "settings": {}, "overrides": []})
+    )
+    (tmp_path / "0").mkdir()
+    (tmp_path / "0" / "job.json").write_text("{}")
+    with pytest.raises(IncompleteRoundError, match=r"job\(s\) 1 of 2 did not finish"):
+        collect(tmp_path)
