@@ -19,7 +19,7 @@ OVERRIDES ?=
 FORCE ?=
 RUN ?=
 
-.PHONY: setup reproduce sweep test test-fast check lint lock clean-venv
+.PHONY: setup reproduce sweep sensitivity test test-fast check lint lock clean-venv
 
 setup: $(STAMP)
 
@@ -47,6 +47,11 @@ reproduce: $(STAMP)
 #   make sweep OVERRIDES=hydra/launcher=slurm
 sweep: $(STAMP)
 	$(BIN)/pushpath sweep $(OVERRIDES)
+
+# issue 20's step-size and haptic-weight sweeps (docs/usage.md); no OVERRIDES: the
+# canonical run, which writes results/sensitivity/.
+sensitivity: $(STAMP)
+	$(BIN)/pushpath sensitivity $(OVERRIDES)
 
 # pytest exits 5 when it collected no test: make fails on any non-zero exit, so that fails too.
 test: $(STAMP)
