@@ -16,7 +16,7 @@ from pushpath.config import ConfigError, load_config
 from pushpath.metrics.optimum import visual_outcome_optimum
 from pushpath.sensitivity.app import JOB_NAME, LEARNED_NAME, done, read_plan, run_entry
 from pushpath.sensitivity.command import load_settings, split_overrides, write_plan
-from pushpath.sensitivity.job import with_haptic_reference
+from pushpath.sensitivity.job import run_job, with_haptic_reference
 from pushpath.sensitivity.plan import Job, Settings
 from pushpath.surrogate import RBFNPushTask
 
@@ -59,6 +59,18 @@ def test_an_entry_runs_once_and_a_rerun_keeps_it(tmp_path):
     assert not done(folder, job, ["profile=smoke", "lobe=minor"])  # other overrides: not done
     with pytest.raises(ConfigError, match="index=3"):
         run_entry(plan, 3, folder)
+
+
+def test_a_job_gives_the_same_rows_in_another_process(tmp_path):
+    job = Job("haptic_tune", "reinforce", -1.0, "tuning", ("visual_haptic",), 0.5, "optimum")
+    plan = write_plan(tmp_path, Settings(), ["profile=smoke"], [job])
+    here = run_job(job, Settings(), ["profile=smoke"])[0]
+    command = [sys.executable, "-m", "pushpath.sensitivity.app", f"plan={plan}", "index=0"]
+    command.append(f"hydra.run.dir={tmp_path / 'there'}")
+    subprocess.run(command, check=True, capture_output=True, timeout=600)
+    there = pd.read_csv(tmp_path / "there" / LEARNED_NAME)
+    assert set(here.haptic_reference) == {"optimum"} and set(here.condition) == {"visual_haptic"}
+    pd.testing.assert_frame_equal(there, here.reset_index(drop=True), check_dtype=False)
 
 
 def test_overrides_split_into_settings_launcher_and_config():
