@@ -13,8 +13,9 @@ settings:
   # alpha = table alpha x (180/pi)^(step/2): 0 is the table's value, -2 and +2 its images
   # (x 1/57.3 and x 57.3) under a change of the return's unit; 7 steps span 5.3 decades.
   steps: [-3.0, -2.0, -1.0, 0.0, 1.0, 2.0, 3.0]
-  # deg: the unit of the data and of the AprilTag. Returns in rad train exactly as steps -2
-  # away (REINFORCE, eNAC alpha g_n), so one unit and a wide grid cover both readings.
+  # deg: the unit of the data and of the AprilTag. On the visual reward, returns in rad train
+  # exactly as steps -2 away (REINFORCE, eNAC alpha g_n), so one unit and a wide grid cover
+  # both readings; on the visual-haptic one the unit also moves w (the haptic rounds' axis).
   visual_unit: deg
   tuning_seed: 1000  # tuning seeds 1000..1029, apart from the evaluation seeds 0..29
   haptic_learners: [reinforce, nac_standard]  # the slides' two update rules
@@ -34,4 +35,4 @@ hydra:
     dir: ${runs_root:}/sensitivity/single/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
   sweep:
     dir: ${runs_root:}/sensitivity/sweep/${now:%Y-%m-%d_%H-%M-%S}-${pid:}
-    subdir: ${hydra.job.num}
+    subdir: ${index}  # the job's folder is its plan entry, whichever jobs a launch runs

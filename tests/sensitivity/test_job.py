@@ -52,11 +52,12 @@ def test_an_entry_runs_once_and_a_rerun_keeps_it(tmp_path):
     learned = pd.read_csv(folder / LEARNED_NAME)
     assert set(learned.seed) == {1000, 1001} and set(learned.condition) == {"visual"}
     assert json.loads(record.read_text())["job"] == job.as_dict()
-    assert done(folder, job, ["profile=smoke"])
+    assert done(folder, job, ["profile=smoke"], Settings())
     stamp = record.stat().st_mtime_ns
     run_entry(plan, 0, folder)
     assert record.stat().st_mtime_ns == stamp  # not rerun
-    assert not done(folder, job, ["profile=smoke", "lobe=minor"])  # other overrides: not done
+    assert not done(folder, job, ["profile=smoke", "lobe=minor"], Settings())  # other config
+    assert not done(folder, job, ["profile=smoke"], Settings(tuning_seed=2000))  # other seeds
     with pytest.raises(ConfigError, match="index=3"):
         run_entry(plan, 3, folder)
 

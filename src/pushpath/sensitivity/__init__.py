@@ -2,7 +2,7 @@
 
 For the visual reward the return's unit is a step size in disguise: REINFORCE's update
 ``alpha (R - b) e`` and eNAC's ``alpha g_n`` are linear in the return, so rewards times c
-train exactly as alpha times c (``tests/sensitivity/test_equivalence.py``). Only eNAC's
+train exactly as alpha times c (``tests/agents/test_step_size_equivalence.py``). Only eNAC's
 scale-free step (invariant to the return's scale) and the slides' literal rule differ. The
 honest experiment therefore has two axes, the step size of each learner and the weight of
 the haptic term against the visual one, and here both are swept:

@@ -7,6 +7,8 @@ launcher::
     python -m pushpath.sensitivity.app -m plan=runs/sensitivity/<name>/curves/plan.json \\
         index=0,1,2 hydra/launcher=joblib hydra.sweep.dir=runs/sensitivity/<name>/curves
 
+Entry ``i`` runs in the sweep folder's ``i/`` (``hydra.sweep.subdir: ${index}``).
+
 Each job writes ``learned.csv`` (:func:`~.job.run_job`'s rows) and, last, ``job.json``
 (the job, its summary, seconds): a folder without ``job.json`` is not finished. A job whose
 folder already holds the ``job.json`` of the same job and overrides is skipped, so an
@@ -31,7 +33,7 @@ from ..density import DatasetError
 from ..files import write_csv_atomic, write_json_atomic
 from ..surrogate.model import SurrogateFileError
 from .job import run_job
-from .plan import Job, Settings
+from .plan import Job, Settings, job_overrides
 
 APP_CONFIG = "sensitivity"
 """``conf/sensitivity.yaml``: the settings, and the app's plan and index."""
@@ -72,13 +74,18 @@ def read_plan(path: Path) -> tuple[Settings, list[str], list[Job]]:
         ) from None
 
 
-def done(folder: Path, job: Job, overrides: list[str]) -> bool:
-    """Whether ``folder`` already holds this job's finished result."""
+def done(folder: Path, job: Job, overrides: list[str], settings: Settings) -> bool:
+    """Whether ``folder`` already holds this job's finished result: the same job, trained
+    with the same config overrides (the user's and the job's: settings and tables included)."""
     path = folder / JOB_NAME
     if not path.is_file() or not (folder / LEARNED_NAME).is_file():
         return False
-    record = json.loads(path.read_text())
-    return record.get("job") == job.as_dict() and record.get("user_overrides") == overrides
+    try:
+        record = json.loads(path.read_text())
+    except ValueError:
+        return False
+    full = [*overrides, *job_overrides(job, settings)]
+    return record.get("job") == job.as_dict() and record.get("overrides") == full
 
 
 def run_entry(plan: Path, index: int, folder: Path) -> Path:
@@ -88,7 +95,7 @@ def run_entry(plan: Path, index: int, folder: Path) -> Path:
     if not 0 <= index < len(jobs):
         raise ConfigError(f"index={index}: the plan has jobs 0..{len(jobs) - 1}")
     job = jobs[index]
-    if done(folder, job, overrides):
+    if done(folder, job, overrides, settings):
         return folder / JOB_NAME
     (folder / JOB_NAME).unlink(missing_ok=True)  # a rerun in the same folder is not done yet
     start = time.perf_counter()

@@ -12,6 +12,7 @@ finished jobs are kept.
 
 from __future__ import annotations
 
+import re
 import shutil
 import subprocess
 import sys
@@ -106,10 +107,12 @@ def run_round(
             *launcher,
         ]
     )
-    todo = [i for i, job in enumerate(jobs) if not done(folder / str(i), job, list(overrides))]
+    todo = [
+        i for i, job in enumerate(jobs) if not done(folder / str(i), job, list(overrides), settings)
+    ]
     if not todo:  # every job finished in an earlier run: no launch
         return report.collect(folder)
-    indices = ",".join(str(i) for i in range(len(jobs)))
+    indices = ",".join(str(i) for i in todo)  # entry i runs in folder i (subdir: ${index})
     command = [
         sys.executable,
         "-m",
@@ -144,16 +147,25 @@ def run_sensitivity(overrides: Sequence[str] = (), name: str | None = None) -> P
         ConfigFamily([*config_overrides, *planning.LEARNERS[learner]])
     slides_k_haptic = family.variant(reward="visual_haptic").reward.k[1]
     canonical = not settings_overrides and not config_overrides
+    if name is not None and (not re.fullmatch(r"[A-Za-z0-9._-]+", name) or set(name) == {"."}):
+        raise ConfigError(f"--name {name!r}: use letters, digits and . _ - (not only dots)")
     folder = (
         RUNS_DIR
         / RESULTS_NAME
         / (name or run_name([*settings_overrides, *config_overrides], prefix="sensitivity"))
     )
+    if set(str(folder)) & set(",= '\"[]{}"):
+        raise ConfigError(
+            f"{folder}: a run folder's path must not hold , = spaces, quotes or brackets "
+            "(Hydra overrides name it); set PUSHPATH_RUNS to a plain path"
+        )
     options = _options(family)
     with exclusive(folder / ".lock", str(folder), "wait for it, or choose another --name"):
         curves = run_round(
             folder / "curves", settings, config_overrides, planning.curves_round(settings), launcher
         )
+        horizon = report.common_horizon(curves)  # every selection and test is censored here
+        options = {**options, "horizon": horizon}
         curve_summary = report.summarise(curves, **options)
         best = report.best_steps(curve_summary)
         chosen = {(r.learner, r.condition): float(r.step) for r in best.itertuples()}

@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
+from functools import cache
 
 from ..config import ConfigError
 from ..vocabulary import CONDITIONS
@@ -141,8 +142,10 @@ class Settings:
             raise ConfigError(f"haptic_references: use some of {', '.join(REFERENCES)}")
         if self.visual_unit not in ("deg", "rad"):
             raise ConfigError(f"visual_unit={self.visual_unit!r}: use 'deg' or 'rad'")
-        if not self.steps or not self.retune_offsets:
-            raise ConfigError("steps and retune_offsets need at least one value")
+        if not self.steps or not self.retune_offsets or not self.haptic_learners:
+            raise ConfigError("steps, retune_offsets and haptic_learners need at least one value")
+        if not self.haptic_weight_steps and not self.haptic_zero:
+            raise ConfigError("no haptic weight: give haptic_weight_steps or haptic_zero=true")
 
     def haptic_weights(self, slides_k_haptic: float) -> list[float]:
         """The weights of the haptic sweep, ascending (0 first when ``haptic_zero``)."""
@@ -215,16 +218,23 @@ def haptic_round(best: dict[tuple[str, float, str], float]) -> list[Job]:
     ]
 
 
+@cache
+def _table_alpha(learner: str) -> float:
+    """The learner's learning rate in its table (``conf/agent``)."""
+    from ..config import load_config
+
+    return load_config(list(LEARNERS[learner])).agent.learning_rate
+
+
 def job_overrides(job: Job, settings: Settings) -> list[str]:
     """The pushpath overrides of a job (after the user's): learner, alpha, unit, seeds,
     the haptic weight. ``alpha`` is the learner's table value times :func:`alpha_factor`;
     ``k_H = w`` in the unit's scale (``w (pi/180)`` for returns in rad: ``k_H / k_V`` is w
     with r_stepV in deg either way)."""
-    from ..config import load_config
     from ..tasks.returns import VISUAL_UNITS
 
     learner = list(LEARNERS[job.learner])
-    table_alpha = load_config(learner).agent.learning_rate
+    table_alpha = _table_alpha(job.learner)
     overrides = [
         *learner,
         f"agent.learning_rate={table_alpha * alpha_factor(job.step)!r}",

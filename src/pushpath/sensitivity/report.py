@@ -1,18 +1,24 @@
 """The sweeps' results as tables, verdicts and figures.
 
 Every number is read from the learners' rows (:func:`~.job.run_job`) under the primary
-criterion (task outcome); a learner that never learned is censored at its budget.
+criterion (task outcome), every learner censored at the **common horizon**, the smallest
+budget of the sweep (eNAC's 1000 episodes; REINFORCE's table gives it 2000): a learner that
+learned later counts as not learned, as in the claims' tests, so a step size is never
+chosen for learning the tests do not see.
 
 - :func:`summarise`: per setting (round, learner, step, condition, haptic weight and
   reference), the share learned and the median episodes-before-learned with its
   percentile-bootstrap CI (a lower bound when half or fewer learned).
-- :func:`best_steps`: each learner's tuned step per condition on the tuning seeds: the
-  smallest median, then the largest share learned, then the step nearest the table's.
+- :func:`best_steps`: each learner's tuned step per condition on the tuning seeds: an
+  uncensored median first (more than half learned), the smallest median, then the largest
+  share learned, then the step nearest the middle of the group's grid (the table's value;
+  in the haptic re-tune, the visual condition's best).
 - :func:`claim_tests`: claim 1 (each NAC rule against REINFORCE, per condition) on the
   tuned evaluation runs and claim 2 (visual-haptic against visual, per learner, weight and
   reference), Holm-corrected across all of them (one family: every distinct comparison
-  once). A test runs only where both arms learned in at least half the seeds; elsewhere the
-  verdict is ``not testable: <arm> never learns`` or ``... learns in under half``.
+  once; the w = 0 runs, with no haptic term, are a control outside the family). A test runs
+  only where both arms learned in at least half the seeds; elsewhere the verdict is ``not
+  testable: <arm> never learns`` or ``... learns in under half``.
 - :func:`haptic_ratios`: the VH/V ratio of median episodes per learner, weight and
   reference, with a paired (seeds resampled jointly) bootstrap CI.
 """
@@ -31,6 +37,7 @@ import seaborn as sns
 
 from ..metrics.bootstrap import percentile_ci
 from ..metrics.stats import compare, holm, median_ci
+from ..metrics.survival import censor_at
 from ..vocabulary import CONDITIONS, PRIMARY_CRITERION
 from .app import JOB_NAME, LEARNED_NAME, PLAN_NAME
 from .plan import UNIT_RATIO
@@ -67,20 +74,33 @@ def collect(round_dir: Path) -> pd.DataFrame:
     return pd.concat(frames, ignore_index=True)
 
 
-def primary(learned: pd.DataFrame) -> pd.DataFrame:
-    """The rows of the primary criterion (task outcome)."""
-    return learned[learned.criterion == PRIMARY_CRITERION]
+def common_horizon(learned: pd.DataFrame) -> int:
+    """The smallest budget of any learner: where every comparison is censored."""
+    return int(learned.budget.min())
+
+
+def primary(learned: pd.DataFrame, horizon: int | None = None) -> pd.DataFrame:
+    """The rows of the primary criterion (task outcome), censored at ``horizon`` (default
+    :func:`common_horizon` of these rows), which becomes their ``budget``."""
+    rows = learned[learned.criterion == PRIMARY_CRITERION]
+    if rows.empty:
+        return rows
+    horizon = common_horizon(rows) if horizon is None else int(horizon)
+    return censor_at(rows, horizon).assign(budget=horizon)
 
 
 def _setting_keys(frame: pd.DataFrame) -> list[str]:
     return [c for c in SETTING if c in frame.columns]
 
 
-def summarise(learned: pd.DataFrame, seed: int = 0, n_resamples: int = 9999) -> pd.DataFrame:
-    """One row per setting: alpha, n, share learned, median episodes [CI], censored flag,
-    diverged learners, budget (primary criterion)."""
+def summarise(
+    learned: pd.DataFrame, horizon: int | None = None, seed: int = 0, n_resamples: int = 9999
+) -> pd.DataFrame:
+    """One row per setting: alpha, n, share learned, median episodes [CI], censored flag
+    (half or fewer learned: the median is a lower bound), diverged learners, ``budget`` (the
+    horizon every learner is censored at, :func:`primary`)."""
     rows = []
-    frame = primary(learned).assign(haptic_weight=lambda f: f.haptic_weight.fillna(-1.0))
+    frame = primary(learned, horizon).assign(haptic_weight=lambda f: f.haptic_weight.fillna(-1.0))
     for key, part in frame.groupby(_setting_keys(frame), sort=True, dropna=False):
         episodes = part.episodes_before_learned.to_numpy(float)
         median, low, high = median_ci(episodes, n_resamples=n_resamples, seed=seed)
@@ -106,31 +126,55 @@ def summarise(learned: pd.DataFrame, seed: int = 0, n_resamples: int = 9999) -> 
 
 
 def _choose(part: pd.DataFrame) -> pd.Series:
-    """The best row of one learner's settings: smallest median, largest share, |step| least."""
-    ranked = part.assign(distance=part.step.abs()).sort_values(
-        ["median_episodes", "learned", "distance"], ascending=[True, False, True]
+    """The best row of one group's settings: an uncensored median first, the smallest
+    median, the largest share learned, then the step nearest the middle of the group's grid."""
+    ranked = part.assign(distance=(part.step - part.step.median()).abs()).sort_values(
+        ["median_censored", "median_episodes", "learned", "distance"],
+        ascending=[True, True, False, True],
     )
-    return ranked.iloc[0]
+    return ranked.iloc[0].drop("distance")
+
+
+def _good_range(part: pd.DataFrame, best_step: float) -> tuple[float, bool]:
+    """The decades of alpha (log10 of the outermost grid points' ratio) of the run of
+    consecutive steps around ``best_step`` where at least half the seeds learned, and
+    whether that run reaches the grid's edge (then the range is a lower bound). NaN when
+    the best step itself has fewer than half learned."""
+    grid = part.sort_values("step").reset_index(drop=True)
+    good = (grid.learned >= 0.5).to_numpy()
+    at = int(np.flatnonzero(grid.step.to_numpy() == best_step)[0])
+    if not good[at]:
+        return float("nan"), False
+    low, high = at, at
+    while low > 0 and good[low - 1]:
+        low -= 1
+    while high < len(grid) - 1 and good[high + 1]:
+        high += 1
+    width = math.log10(grid.alpha_factor[high] / grid.alpha_factor[low])
+    return width, bool(low == 0 or high == len(grid) - 1)
 
 
 def best_steps(summary: pd.DataFrame, by: Sequence[str] = ("learner", "condition")) -> pd.DataFrame:
     """Each group's (default: learner and condition) best setting (:func:`_choose`), with
-    ``width_decades``: log10 of the ratio of the largest to the smallest alpha at which at
-    least half the seeds learned (0 for one grid point, NaN for none)."""
+    ``width_decades`` and ``width_at_edge`` (:func:`_good_range`)."""
     rows = []
     for _, part in summary.groupby(list(by), sort=False, dropna=False):
         best = _choose(part)
-        good = part[part.learned >= 0.5].alpha_factor
-        width = math.log10(good.max() / good.min()) if len(good) else float("nan")
-        rows.append({**best.drop("distance").to_dict(), "width_decades": width})
+        width, at_edge = _good_range(part, best.step)
+        rows.append({**best.to_dict(), "width_decades": width, "width_at_edge": at_edge})
     return pd.DataFrame(rows)
 
 
-def _testable(a: pd.DataFrame, b: pd.DataFrame, names: tuple[str, str]) -> str:
-    """'' when both arms learned in at least half the seeds, else why the claim is not
+CONTROL = "control: no haptic term"
+"""The verdict column of the w = 0 rows: the visual return trained as the visual-haptic
+condition, a check of the comparison itself, outside the claims' family."""
+
+
+def _testable(numbers: dict, names: tuple[str, str]) -> str:
+    """'' when both arms learned in at least half the seeds (at the common horizon, as
+    :func:`~pushpath.metrics.stats.compare` counts them), else why the claim is not
     testable."""
-    for rows, name in zip((a, b), names, strict=True):
-        share = rows.learned.mean()
+    for share, name in zip((numbers["learned_a"], numbers["learned_b"]), names, strict=True):
         if share == 0:
             return f"{NOT_TESTABLE}: {name} never learns"
         if share < 0.5:
@@ -141,6 +185,8 @@ def _testable(a: pd.DataFrame, b: pd.DataFrame, names: tuple[str, str]) -> str:
 def _outcome(row: dict, alpha: float) -> str:
     if row["reason"]:
         return row["reason"]
+    if row["control"]:
+        return CONTROL
     if row["p_holm"] < alpha and row["statistic"] != 0:
         return SUPPORTED if row["statistic"] > 0 else NOT_REPRODUCED
     return INCONCLUSIVE
@@ -149,20 +195,25 @@ def _outcome(row: dict, alpha: float) -> str:
 def claim_tests(
     tuned: pd.DataFrame,
     haptic: pd.DataFrame,
+    horizon: int | None = None,
     seed: int = 0,
     n_resamples: int = 9999,
     alpha: float = 0.05,
 ) -> pd.DataFrame:
-    """Both claims' tests, one row per distinct comparison, Holm across all of them.
+    """Both claims' tests, one row per distinct comparison, Holm across all of them but the
+    w = 0 controls (``control``; their verdict :data:`CONTROL`, their ``p_holm`` NaN).
 
     ``tuned``: the tuned round's rows (every learner, both conditions, evaluation seeds);
     ``haptic``: the haptic round's (visual-haptic at each weight and reference). Claim 1:
     each NAC rule against REINFORCE per condition (log-rank, unpaired); claim 2: each
     haptic setting against the same learner's tuned visual runs (sign test, paired by
     seed). ``verdict``: supported, not reproduced (significant the other way), inconclusive,
-    or not testable (an arm learns in under half the seeds; no test, p NaN).
+    or not testable (an arm learns in under half the seeds; no test, p NaN). ``horizon``:
+    where every learner is censored (default: the smallest budget of either frame).
     """
-    tuned, haptic = primary(tuned), primary(haptic)
+    if horizon is None:
+        horizon = common_horizon(pd.concat([tuned, haptic]))
+    tuned, haptic = primary(tuned, horizon), primary(haptic, horizon)
     comparisons = []
     reinforce = tuned[tuned.learner == "reinforce"]
     for learner in sorted(set(tuned.learner) - {"reinforce"}):
@@ -192,9 +243,10 @@ def claim_tests(
             LEARNER_LABELS[name_b] + (" V" if paired else ""),
         )
         numbers = compare(a, b, seed=seed, n_resamples=n_resamples, paired=paired)
-        reason = _testable(a, b, arms)
+        reason = _testable(numbers, arms)
         if reason:
             numbers["p"] = float("nan")
+        control = paired and setting["haptic_weight"] == 0.0
         rows.append(
             {
                 "claim": claim,
@@ -205,39 +257,40 @@ def claim_tests(
                 "step_b": float(b.step.iloc[0]),
                 **numbers,
                 "reason": reason,
+                "control": control,
             }
         )
     table = pd.DataFrame(rows)
-    table["p_holm"] = holm(table.p.to_numpy(float))
+    table["p_holm"] = holm(table.p.where(~table.control).to_numpy(float))  # controls: no claim
     table["verdict"] = [_outcome(r, alpha) for r in table.to_dict("records")]
     return table
 
 
-BASELINE_NOTES = {
-    "visual": "the pipeline's run (step 06); its updates ignore the return's scale",
-    "visual_haptic": "the pipeline's run (step 06), at its haptic weight w = 0.573",
-}
-"""Why PPO's and CMA-ES's rows stand beside the tuned learners: PPO normalises its rewards
-(VecNormalize) and CMA-ES ranks its candidates, so neither has a step size that the
-return's unit sets."""
+BASELINE_NOTE = "the pipeline's run (step 06); its updates ignore the return's scale"
+"""Why PPO's and CMA-ES's visual rows stand beside the tuned learners: PPO normalises its
+rewards (VecNormalize) and CMA-ES ranks its candidates, so neither has a step size that the
+return's unit sets. Their visual-haptic runs are at the pipeline's haptic weight (returns in
+rad: w = 0.573), not this sweep's, so they are left out."""
 
 
 def tuned_comparison(
     summary: pd.DataFrame,
     baselines: pd.DataFrame | None = None,
+    horizon: int | None = None,
     seed: int = 0,
     n_resamples: int = 9999,
 ) -> pd.DataFrame:
-    """The tuned round per learner and condition (evaluation seeds), then PPO and CMA-ES
-    from ``baselines`` (the pipeline's ``comparison_episodes_before_learned`` rows, if
-    given): learner, condition, step, alpha, share learned, median episodes [CI], budget."""
+    """The tuned round per learner and condition (evaluation seeds), then PPO's and CMA-ES's
+    visual runs from ``baselines`` (the pipeline's ``comparison_episodes_before_learned``
+    rows, if given; :data:`BASELINE_NOTE`), censored at ``horizon``: learner, condition,
+    step, alpha, share learned, median episodes [CI], budget, note."""
     columns = ["learner", "condition", "step", "learning_rate", "n", "learned"]
     columns += ["median_episodes", "ci_low", "ci_high", "median_censored", "budget"]
     tuned = summary[summary["round"] == "tuned"][columns].assign(note="tuned on the tuning seeds")
     rows = [tuned]
     if baselines is not None:
-        for (agent, condition), part in primary(baselines).groupby(["agent", "condition"]):
-            if agent not in ("ppo", "cmaes"):
+        for (agent, condition), part in primary(baselines, horizon).groupby(["agent", "condition"]):
+            if agent not in ("ppo", "cmaes") or condition != "visual":
                 continue
             episodes = part.episodes_before_learned.to_numpy(float)
             median, low, high = median_ci(episodes, n_resamples=n_resamples, seed=seed)
@@ -255,7 +308,7 @@ def tuned_comparison(
                             "ci_high": high,
                             "median_censored": share <= 0.5,
                             "budget": int(part.budget.max()),
-                            "note": BASELINE_NOTES[condition],
+                            "note": BASELINE_NOTE,
                         }
                     ]
                 )
@@ -268,11 +321,19 @@ def _paired_ratio(x, y, axis):
 
 
 def haptic_ratios(
-    tuned: pd.DataFrame, haptic: pd.DataFrame, seed: int = 0, n_resamples: int = 9999
+    tuned: pd.DataFrame,
+    haptic: pd.DataFrame,
+    horizon: int | None = None,
+    seed: int = 0,
+    n_resamples: int = 9999,
 ) -> pd.DataFrame:
     """Per haptic learner, weight and reference: the VH/V ratio of median episodes (both
-    censored at the common horizon, paired by seed) with its paired bootstrap CI."""
-    tuned, haptic = primary(tuned), primary(haptic)
+    censored at the common horizon, paired by seed) with its paired bootstrap CI;
+    ``censored`` when half or fewer of either side learned (a ratio of lower bounds: 1.00
+    then says nothing about which learns faster)."""
+    if horizon is None:
+        horizon = common_horizon(pd.concat([tuned, haptic]))
+    tuned, haptic = primary(tuned, horizon), primary(haptic, horizon)
     rows = []
     for (learner, weight, reference), vh in haptic.groupby(
         ["learner", "haptic_weight", "haptic_reference"], sort=True
@@ -282,9 +343,8 @@ def haptic_ratios(
             continue
         common = sorted(set(vh.seed) & set(v.seed))
         vh, v = vh.set_index("seed").loc[common], v.set_index("seed").loc[common]
-        horizon = float(min(vh.budget.min(), v.budget.min()))
-        a = np.minimum(vh.episodes_before_learned.to_numpy(float), horizon)
-        b = np.minimum(v.episodes_before_learned.to_numpy(float), horizon)
+        a = vh.episodes_before_learned.to_numpy(float)
+        b = v.episodes_before_learned.to_numpy(float)
         ratio, low, high = percentile_ci(
             (a, b), _paired_ratio, True, n_resamples=n_resamples, seed=seed
         )
@@ -301,6 +361,7 @@ def haptic_ratios(
                 "ratio": ratio,
                 "ratio_low": low,
                 "ratio_high": high,
+                "censored": bool(vh.learned.mean() <= 0.5 or v.learned.mean() <= 0.5),
                 "horizon": horizon,
             }
         )
@@ -310,7 +371,9 @@ def haptic_ratios(
 def plot_sensitivity(summary: pd.DataFrame) -> plt.Figure:
     """Share learned (top) and median episodes-before-learned with its CI (bottom) against
     alpha / table alpha, one line per learner, one column per condition; the two readings
-    of the tables as printed are marked (returns in deg at 1, in rad at 1/57.3)."""
+    of the tables as printed are marked (returns in deg at 1; in rad at 1/57.3, for the
+    visual reward: on the visual-haptic one the unit also moves the haptic weight, which is
+    0.01 here, its deg reading)."""
     curves = summary[summary["round"] == "curves"]
     fig, axes = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True, layout="constrained")
     palette = dict(
@@ -329,20 +392,25 @@ def plot_sensitivity(summary: pd.DataFrame) -> plt.Figure:
                 capsize=2,
                 **style,
             )
+        # returns in rad are step -2 only for the visual reward (the haptic weight moves too)
+        printed = {1.0: "as printed (deg)"}
+        if condition == "visual":
+            printed[1.0 / UNIT_RATIO] = "as printed (rad)"
         for ax in axes[:, column]:
             ax.set_xscale("log")
-            for x in (1.0, 1.0 / UNIT_RATIO):
+            for x in printed:
                 ax.axvline(x, color="0.6", lw=0.8, ls="--")
             ax.grid(alpha=0.3)
-        axes[0, column].set_title(f"{condition.replace('_', '-')} reward (tuning seeds)")
+        weight = " (w = 0.01)" if condition == "visual_haptic" else ""
+        axes[0, column].set_title(f"{condition.replace('_', '-')} reward{weight}, tuning seeds")
         axes[0, column].set_ylim(-0.03, 1.03)
         axes[1, column].set_xlabel("alpha / the table's alpha (returns in deg)")
-        for x, text in ((1.0, "as printed (deg)"), (1.0 / UNIT_RATIO, "as printed (rad)")):
+        for x, text in printed.items():
             axes[0, column].annotate(
                 text, (x, 1.0), xytext=(3, -10), textcoords="offset points", fontsize=7, color="0.4"
             )
     axes[0, 0].set_ylabel("share of seeds learned")
-    axes[1, 0].set_ylabel("median episodes before learned\n(never learned = budget)")
+    axes[1, 0].set_ylabel("median episodes before learned\n(not learned by the horizon = horizon)")
     axes[0, 1].legend(fontsize=8, loc="lower right")
     fig.suptitle(
         "Step-size sensitivity (task-outcome criterion): each learner has its own best step size",
@@ -353,12 +421,26 @@ def plot_sensitivity(summary: pd.DataFrame) -> plt.Figure:
 
 def plot_haptic(ratios: pd.DataFrame) -> plt.Figure:
     """The VH/V ratio of median episodes against the haptic weight w (symlog: w = 0 at the
-    left), one line per learner and reading of pK', with CIs; below 1 visual-haptic is faster."""
+    left, shared by both readings of pK'), one line per learner and reading, with CIs; a
+    hollow marker where half or fewer of either side learned (a ratio of lower bounds);
+    below 1 visual-haptic is faster."""
     fig, ax = plt.subplots(figsize=(7, 4.2), layout="constrained")
     palette = dict(zip(LEARNER_LABELS, sns.color_palette("colorblind", 4), strict=True))
     references = {"initial": "initial grasp", "optimum": "pK at the optimum"}
     for (learner, reference), rows in ratios.groupby(["learner", "haptic_reference"], sort=True):
-        rows = rows.sort_values("haptic_weight")
+        control = ratios[(ratios.learner == learner) & (ratios.haptic_weight == 0.0)]
+        rows = (
+            pd.concat([control, rows]).drop_duplicates("haptic_weight").sort_values("haptic_weight")
+        )
+        censored = rows[rows.censored]
+        ax.plot(
+            censored.haptic_weight,
+            censored.ratio,
+            "o",
+            mfc="white",
+            color=palette[learner],
+            zorder=3,
+        )
         ax.errorbar(
             rows.haptic_weight,
             rows.ratio,
