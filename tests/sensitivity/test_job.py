@@ -14,6 +14,7 @@ import torch
 
 from pushpath.config import ConfigError, load_config
 from pushpath.metrics.optimum import visual_outcome_optimum
+from pushpath.pipeline.results_page import results_page
 from pushpath.sensitivity.app import JOB_NAME, LEARNED_NAME, done, read_plan, run_entry
 from pushpath.sensitivity.command import load_settings, split_overrides, write_plan
 from pushpath.sensitivity.job import run_job, with_haptic_reference
@@ -119,6 +120,12 @@ def test_the_command_runs_every_round_and_a_rerun_does_no_job_again(tmp_path):
     claims = pd.read_csv(folder / "tables" / "sensitivity_claims.csv")
     assert set(claims.claim.str[:1]) == {"1", "2"} and claims.verdict.notna().all()
     assert (folder / "figures" / "sensitivity.png").stat().st_size > 10_000
+    record = tmp_path / "record"
+    record.mkdir()
+    (record / "sensitivity").symlink_to(folder)
+    page = results_page(record).split("## A fair comparison")[1].split("\n## ")[0]
+    assert "The tuned comparison (evaluation seeds)" in page and "Not in this run" not in page
+    assert "on 2 tuning seeds" in page and "REINFORCE, the table's alpha = 0.005" in page
     stamps = {p: p.stat().st_mtime_ns for paths in rounds.values() for p in paths}
     again = subprocess.run(command, env=env, capture_output=True, text=True, timeout=900)
     assert again.returncode == 0, again.stderr[-3000:]

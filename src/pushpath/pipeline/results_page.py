@@ -230,6 +230,7 @@ def _fair(results: Path) -> str:
         }
     )
     return (
+        _as_printed(best, curves, labels) + "\n\n"
         f"Each learner at its own step size (`pushpath sensitivity`): a log grid of alpha around "
         f"the table's value on {best.n.max()} tuning seeds, returns in deg (returns in rad train "
         "exactly as step -2), task-outcome criterion; the best step per condition is then run "
@@ -245,6 +246,29 @@ def _fair(results: Path) -> str:
         "1/100 is w = 0.01 read in deg, 0.573 read in rad), each learner re-tuned per weight; "
         "below 1 the visual-haptic reward learns faster:\n\n"
         + _markdown_table(_haptic(results, labels))
+    )
+
+
+def _as_printed(best: pd.DataFrame, curves: pd.DataFrame, labels: dict[str, str]) -> str:
+    """The tables as printed, in words: per learner, the visual reward's share learned with
+    the table's alpha on returns in deg (step 0) and in rad (step -2), and its best alpha."""
+    lines = []
+    horizon = int(best.budget.max())
+    for row in best[best.condition == "visual"].itertuples():
+        shares = []
+        for step, unit in ((0.0, "deg"), (-2.0, "rad")):
+            key = (row.learner, "visual", step)
+            if key in curves.index:
+                shares.append(f"on returns in {unit} {curves.loc[key, 'learned']:.0%}")
+        alpha = curves.loc[(row.learner, "visual", 0.0), "learning_rate"]
+        lines.append(
+            f"- {labels[row.learner]}, the table's alpha = {alpha:g}: learned within {horizon} "
+            f"episodes {' and '.join(shares)} of the tuning seeds; its best alpha, "
+            f"{row.learning_rate:.3g} (step {row.step:+g}), {row.learned:.0%}."
+        )
+    return (
+        "The visual reward with the tables as printed (the return's unit is the open choice):\n\n"
+        + "\n".join(lines)
     )
 
 
