@@ -93,6 +93,23 @@ def _setting_keys(frame: pd.DataFrame) -> list[str]:
     return [c for c in SETTING if c in frame.columns]
 
 
+def group_numbers(part: pd.DataFrame, seed: int = 0, n_resamples: int = 9999) -> dict:
+    """One group of learners' n, share learned, median episodes with its bootstrap CI,
+    whether the median is censored (half or fewer learned: a lower bound), and budget."""
+    episodes = part.episodes_before_learned.to_numpy(float)
+    median, low, high = median_ci(episodes, n_resamples=n_resamples, seed=seed)
+    share = float(part.learned.mean())
+    return {
+        "n": len(part),
+        "learned": share,
+        "median_episodes": median,
+        "ci_low": low,
+        "ci_high": high,
+        "median_censored": share <= 0.5,
+        "budget": int(part.budget.max()),
+    }
+
+
 def summarise(
     learned: pd.DataFrame, horizon: int | None = None, seed: int = 0, n_resamples: int = 9999
 ) -> pd.DataFrame:
@@ -102,22 +119,13 @@ def summarise(
     rows = []
     frame = primary(learned, horizon).assign(haptic_weight=lambda f: f.haptic_weight.fillna(-1.0))
     for key, part in frame.groupby(_setting_keys(frame), sort=True, dropna=False):
-        episodes = part.episodes_before_learned.to_numpy(float)
-        median, low, high = median_ci(episodes, n_resamples=n_resamples, seed=seed)
-        share = float(part.learned.mean())
         rows.append(
             {
                 **dict(zip(_setting_keys(frame), key, strict=True)),
                 "alpha_factor": float(part.alpha_factor.iloc[0]),
                 "learning_rate": float(part.learning_rate.iloc[0]),
-                "n": len(part),
-                "learned": share,
-                "median_episodes": median,
-                "ci_low": low,
-                "ci_high": high,
-                "median_censored": share <= 0.5,
+                **group_numbers(part, seed, n_resamples),
                 "n_diverged": int(part.diverged.sum()),
-                "budget": int(part.budget.max()),
             }
         )
     table = pd.DataFrame(rows)
@@ -292,27 +300,9 @@ def tuned_comparison(
         for (agent, condition), part in primary(baselines, horizon).groupby(["agent", "condition"]):
             if agent not in ("ppo", "cmaes") or condition != "visual":
                 continue
-            episodes = part.episodes_before_learned.to_numpy(float)
-            median, low, high = median_ci(episodes, n_resamples=n_resamples, seed=seed)
-            share = float(part.learned.mean())
-            rows.append(
-                pd.DataFrame(
-                    [
-                        {
-                            "learner": agent,
-                            "condition": condition,
-                            "n": len(part),
-                            "learned": share,
-                            "median_episodes": median,
-                            "ci_low": low,
-                            "ci_high": high,
-                            "median_censored": share <= 0.5,
-                            "budget": int(part.budget.max()),
-                            "note": BASELINE_NOTE,
-                        }
-                    ]
-                )
-            )
+            numbers = group_numbers(part, seed, n_resamples)
+            row = {"learner": agent, "condition": condition, **numbers, "note": BASELINE_NOTE}
+            rows.append(pd.DataFrame([row]))
     return pd.concat(rows, ignore_index=True)
 
 
