@@ -177,7 +177,9 @@ def _fair(results: Path) -> str:
     settings = _sensitivity_table(results, "sensitivity_settings.csv")
     curves = settings[settings["round"] == "curves"].set_index(["learner", "condition", "step"])
 
-    def share(row, step: float) -> str:
+    def share(row, unit: str) -> str:
+        """Share learned with the table's alpha and returns in ``unit`` ('-': not on the grid)."""
+        step = _printed_step(row.learner, row.condition, unit)
         key = (row.learner, row.condition, step)
         return f"{curves.loc[key, 'learned']:.0%}" if key in curves.index else "-"
 
@@ -189,11 +191,14 @@ def _fair(results: Path) -> str:
             "step": best.step.map(lambda v: f"{v:+g}"),
             "learned": best.learned.map(lambda v: f"{v:.0%}"),
             "median [CI]": [_episodes(r) for r in best.itertuples()],
-            "decades with >= half learned": best.width_decades.map(
-                lambda v: "none" if pd.isna(v) else f"{v:.1f}"
-            ),
-            "learned as printed, deg (step 0)": [share(r, 0.0) for r in best.itertuples()],
-            "learned as printed, rad (step -2)": [share(r, -2.0) for r in best.itertuples()],
+            "decades with >= half learned": [
+                "none"
+                if pd.isna(r.width_decades)
+                else f"{'>= ' if r.width_at_edge else ''}{r.width_decades:.1f}"
+                for r in best.itertuples()
+            ],
+            "learned as printed, returns in deg": [share(r, "deg") for r in best.itertuples()],
+            "learned as printed, returns in rad": [share(r, "rad") for r in best.itertuples()],
         }
     )
     tuned = _sensitivity_table(results, "tuned_comparison.csv")
@@ -231,10 +236,14 @@ def _fair(results: Path) -> str:
     )
     return (
         _as_printed(best, curves, labels) + "\n\n"
-        f"Each learner at its own step size (`pushpath sensitivity`): a log grid of alpha around "
-        f"the table's value on {best.n.max()} tuning seeds, returns in deg (returns in rad train "
-        "exactly as step -2), task-outcome criterion; the best step per condition is then run "
-        f"on {tuned.n.max()} fresh evaluation seeds (`sensitivity/tables/`).\n\n"
+        f"Each learner at its own step size (`pushpath sensitivity`): a log grid of alpha "
+        f"around the table's value on {best.n.max()} tuning seeds, returns in deg (on the "
+        "visual reward, returns in rad train exactly as step -2 for REINFORCE and eNAC alpha "
+        "g_n), every learner censored at the common horizon (eNAC's budget), task-outcome "
+        "criterion; the best step per condition is then run on "
+        f"{tuned.n.max()} fresh evaluation seeds (`sensitivity/tables/`). The visual-haptic "
+        "reward here is the slides' k_H = 1/100 with returns in deg (w = 0.01); its rad "
+        "reading (w = 0.573) is a point of the haptic-weight table below.\n\n"
         "Step-size sensitivity (tuning seeds):\n\n"
         + _markdown_table(sensitivity)
         + "\n\nThe tuned comparison (evaluation seeds):\n\n"
@@ -249,15 +258,31 @@ def _fair(results: Path) -> str:
     )
 
 
+def _printed_step(learner: str, condition: str, unit: str) -> float | None:
+    """The grid step that trains as the table's alpha with returns in ``unit`` (the grid's
+    returns are in deg): 0 for deg; for rad, -2 where the update is linear in the return
+    (visual reward only: on the visual-haptic one rad also moves the haptic weight), 0 for
+    the scale-free step (it ignores the unit), None where no step is (the literal rule)."""
+    from ..sensitivity.plan import LINEAR_IN_RETURN
+
+    if unit == "deg":
+        return 0.0
+    if learner == "nac_scale_free":
+        return 0.0
+    if learner in LINEAR_IN_RETURN and condition == "visual":
+        return -2.0
+    return None
+
+
 def _as_printed(best: pd.DataFrame, curves: pd.DataFrame, labels: dict[str, str]) -> str:
     """The tables as printed, in words: per learner, the visual reward's share learned with
-    the table's alpha on returns in deg (step 0) and in rad (step -2), and its best alpha."""
+    the table's alpha on returns in deg and in rad (:func:`_printed_step`), and its best."""
     lines = []
     horizon = int(best.budget.max())
     for row in best[best.condition == "visual"].itertuples():
         shares = []
-        for step, unit in ((0.0, "deg"), (-2.0, "rad")):
-            key = (row.learner, "visual", step)
+        for unit in ("deg", "rad"):
+            key = (row.learner, "visual", _printed_step(row.learner, "visual", unit))
             if key in curves.index:
                 shares.append(f"on returns in {unit} {curves.loc[key, 'learned']:.0%}")
         alpha = curves.loc[(row.learner, "visual", 0.0), "learning_rate"]
@@ -286,6 +311,7 @@ def _haptic(results: Path, labels: dict[str, str]) -> pd.DataFrame:
             "median VH / V": [f"{r.median_vh:.0f} / {r.median_v:.0f}" for r in ratios.itertuples()],
             "ratio [CI]": [
                 f"{r.ratio:.2f} [{r.ratio_low:.2f}, {r.ratio_high:.2f}]"
+                + (" (censored: half or fewer learned)" if r.censored else "")
                 for r in ratios.itertuples()
             ],
         }

@@ -192,8 +192,11 @@ def run_sensitivity(overrides: Sequence[str] = (), name: str | None = None) -> P
         # PPO's and CMA-ES's rows: the committed pipeline's, when the jobs ran its config
         baselines = COMMITTED_RESULTS / "data" / BASELINES_NAME
         baselines = pd.read_csv(baselines) if not config_overrides and baselines.is_file() else None
+        jobs = report.jobs_table(folder, planning.ROUNDS)
         for target in targets:
-            write_report(Results(target, target), learned, best, haptic_best, baselines, options)
+            out = Results(target, target)
+            write_report(out, learned, best, haptic_best, baselines, options)
+            out.table(jobs, "sensitivity_jobs")
         if canonical:  # the page's fair-comparison section reads results/sensitivity/
             from ..pipeline.results_page import RESULTS_PAGE, write_results_page
 

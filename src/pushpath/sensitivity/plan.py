@@ -43,6 +43,11 @@ LEARNERS = {
 """Learner name -> the overrides that select it: REINFORCE and eNAC with each update rule
 (``alpha g_n``, ``alpha g_n / ||g_n||``, the slides' ``(1 - alpha/n) theta + (alpha/n) g_n``)."""
 
+LINEAR_IN_RETURN = ("reinforce", "nac_standard")
+"""Learners whose update is linear in the return: for them (on the visual reward) returns in
+rad train exactly as returns in deg at step -2. The scale-free step ignores the unit (rad
+and deg are both step 0); the literal rule has no image on the grid."""
+
 REFERENCES = ("initial", "optimum")
 """Readings of the haptic reference pK' in ``R_H = -||pK - pK'||``: the initial grasp's (the
 pipeline's), or pK at the task optimum (the desired haptic feature, as V_r' is the desired

@@ -79,6 +79,32 @@ def common_horizon(learned: pd.DataFrame) -> int:
     return int(learned.budget.min())
 
 
+def jobs_table(folder: Path, rounds: Sequence[str]) -> pd.DataFrame:
+    """One row per finished job of a run folder's ``rounds``: its round and entry, the job's
+    fields, every config override it ran with, pK' (PDC), the CEM optimum of r_stepV(x_H)
+    (deg), diverged learners and seconds (the record of how each number was made)."""
+    rows = []
+    for name in rounds:
+        for path in sorted(
+            Path(folder, name).glob(f"*/{JOB_NAME}"), key=lambda p: int(p.parent.name)
+        ):
+            record = json.loads(path.read_text())
+            job = record["job"]
+            rows.append(
+                {
+                    **job,
+                    "index": record["index"],
+                    "conditions": " ".join(job["conditions"]),
+                    "overrides": " ".join(record["overrides"]),
+                    "pk_reference_pdc": " ".join(f"{v:.6g}" for v in record["pk_reference_pdc"]),
+                    "visual_optimum_deg": record["visual_optimum_deg"],
+                    "n_diverged": record["n_diverged"],
+                    "seconds": record["seconds"],
+                }
+            )
+    return pd.DataFrame(rows)
+
+
 def primary(learned: pd.DataFrame, horizon: int | None = None) -> pd.DataFrame:
     """The rows of the primary criterion (task outcome), censored at ``horizon`` (default
     :func:`common_horizon` of these rows), which becomes their ``budget``."""
@@ -410,29 +436,25 @@ def plot_sensitivity(summary: pd.DataFrame) -> plt.Figure:
 
 
 def plot_haptic(ratios: pd.DataFrame) -> plt.Figure:
-    """The VH/V ratio of median episodes against the haptic weight w (symlog: w = 0 at the
-    left, shared by both readings of pK'), one line per learner and reading, with CIs; a
-    hollow marker where half or fewer of either side learned (a ratio of lower bounds);
-    below 1 visual-haptic is faster."""
+    """The VH/V ratio of median episodes against the haptic weight w (log axis, w = 0 drawn
+    one grid step left of the smallest weight and labelled 0; it is shared by both readings
+    of pK'), one line per learner and reading, with CIs; a hollow marker where half or fewer
+    of either side learned (a ratio of lower bounds); below 1 visual-haptic is faster."""
     fig, ax = plt.subplots(figsize=(7, 4.2), layout="constrained")
     palette = dict(zip(LEARNER_LABELS, sns.color_palette("colorblind", 4), strict=True))
     references = {"initial": "initial grasp", "optimum": "pK at the optimum"}
+    weights = sorted(w for w in ratios.haptic_weight.unique() if w > 0)
+    zero = weights[0] / UNIT_RATIO**0.5 if weights else 1.0
+    ratios = ratios.assign(position=ratios.haptic_weight.where(ratios.haptic_weight > 0, zero))
     for (learner, reference), rows in ratios.groupby(["learner", "haptic_reference"], sort=True):
         control = ratios[(ratios.learner == learner) & (ratios.haptic_weight == 0.0)]
-        rows = (
-            pd.concat([control, rows]).drop_duplicates("haptic_weight").sort_values("haptic_weight")
-        )
+        rows = pd.concat([control, rows]).drop_duplicates("haptic_weight").sort_values("position")
         censored = rows[rows.censored]
         ax.plot(
-            censored.haptic_weight,
-            censored.ratio,
-            "o",
-            mfc="white",
-            color=palette[learner],
-            zorder=3,
+            censored.position, censored.ratio, "o", mfc="white", color=palette[learner], zorder=3
         )
         ax.errorbar(
-            rows.haptic_weight,
+            rows.position,
             rows.ratio,
             yerr=[rows.ratio - rows.ratio_low, rows.ratio_high - rows.ratio],
             marker="o" if reference == "initial" else "s",
@@ -442,11 +464,16 @@ def plot_haptic(ratios: pd.DataFrame) -> plt.Figure:
             label=f"{LEARNER_LABELS[learner]}, pK' = {references[reference]}",
         )
     ax.axhline(1.0, color="0.5", lw=0.8)
-    ax.set_xscale("symlog", linthresh=0.005)
+    ax.set_xscale("log")
+    ticks = ([zero] if (ratios.haptic_weight == 0).any() else []) + weights
+    ax.set_xticks(ticks, ["0" if t == zero else f"{t:.3g}" for t in ticks])
+    ax.minorticks_off()
     ax.set_xlabel("haptic weight w = k_H / k_V (r_stepV in deg); slides: 0.01 (deg) or 0.573 (rad)")
     ax.set_ylabel("median episodes, visual-haptic / visual")
     ax.set_title(
-        "Claim 2 along the haptic weight: below 1, visual-haptic learns faster", fontsize=10
+        "Claim 2 along the haptic weight: below 1, visual-haptic learns faster "
+        "(hollow: half or fewer learned)",
+        fontsize=9,
     )
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
