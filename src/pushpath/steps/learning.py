@@ -42,7 +42,11 @@ from ..surrogate import RBFNPushTask, load_simulator
 from ..surrogate.report import reward_landscape
 from ..vocabulary import CONDITIONS
 
-LABELS = {"return": "return (deg)", "visual_outcome": "visual outcome r_stepV(x_H) (deg)"}
+LABELS = {"return": "return", "visual_outcome": "visual outcome r_stepV(x_H) (deg)"}
+"""Axis labels of the learning curves; the return's names its unit from the run's config
+(:data:`RETURN_AXIS` in the titles file)."""
+RETURN_AXIS = "return_axis"
+"""The titles file's entry for the return's axis label (its unit is the config's)."""
 LANDSCAPE_STEP_DEG = 5.0
 """Spacing of the reward landscape under the paths, deg (over the measured range)."""
 FINAL_KEYS = ("first_mean", "last_mean", "last_low", "last_high", "fraction_improved")
@@ -159,6 +163,20 @@ EXTRA_RUNS: dict[str, Report] = {
 """Per agent: its title and labelled extra runs; an agent not listed gets none."""
 
 
+def task_sentence(cfg) -> str:
+    """What the task asks and in which unit the return counts, from the config (never typed
+    in a notebook): the desired rotation, its lobe, ``reward.visual_unit``, and that the unit
+    acts as a step size."""
+    roll, pitch, yaw = cfg.reward.desired_rotation
+    return (
+        f"desired rotation V_r' = ({roll:g}, {pitch:g}, {yaw:g}) (roll, pitch, yaw; the "
+        f"{cfg.reward.lobe} lobe); r_stepV enters the return in {cfg.reward.visual_unit} "
+        "(reward.visual_unit): the update is linear in the return, so the unit scales the "
+        "step as alpha does (pushpath sensitivity tunes alpha per learner: docs/results.md, "
+        "'A fair comparison')"
+    )
+
+
 def report_of(agent: str) -> Report:
     """The agent's :class:`Report` (registered agents without one: its label, no sweeps)."""
     return EXTRA_RUNS.get(agent) or Report(agent_spec(agent).label or agent, "")
@@ -238,6 +256,7 @@ def _run(family: ConfigFamily, out: Results, agent: str) -> LearningStep:
         + f": mean and 95% t-band over {cfg.n_seeds} seeds, {window}-episode moving average",
         f"{agent}_paths": f"{report.name}, study table: final mean push paths",
     }
+    titles[RETURN_AXIS] = f"return (r_stepV in {cfg.reward.visual_unit})"
     if report.param_norm_figure:
         titles[f"{agent}_param_norm"] = (
             f"{report.name}, study table: parameter norm (mean and 95% band over seeds)"
@@ -266,7 +285,8 @@ def _run(family: ConfigFamily, out: Results, agent: str) -> LearningStep:
         f"{len(learners)} learners ({cfg.n_seeds} seeds x {len(rewards)} conditions), "
         f"{cfg.agent.max_episodes} episodes; {agent}: learning_rate={cfg.agent.learning_rate}, "
         f"sigma={cfg.agent.sigma}; profile {cfg.profile.name}; curves smoothed over {window}; "
-        f"trained in {seconds:.1f} s, {len(diverged)} of {len(learners)} learners diverged"
+        f"trained in {seconds:.1f} s, {len(diverged)} of {len(learners)} learners diverged\n"
+        + task_sentence(cfg)
     )
     return LearningStep(
         header=header,
@@ -379,10 +399,11 @@ def _data(out: Results, name: str) -> pd.DataFrame:
 def figures(out: Results, agent: str) -> dict[str, plt.Figure]:
     """Every figure of the agent's step, drawn from the files :func:`run` wrote."""
     titles = dict(_data(out, f"{agent}_titles").itertuples(index=False))
+    labels = {**LABELS, "return": titles.get(RETURN_AXIS, LABELS["return"])}
     curves = _data(out, f"{agent}_curves")
     figs = {
         f"{agent}_learning_curves": plot_curves(
-            curves[curves.metric != "param_norm"], LABELS, title=titles[f"{agent}_learning_curves"]
+            curves[curves.metric != "param_norm"], labels, title=titles[f"{agent}_learning_curves"]
         )
     }
     if f"{agent}_param_norm" in titles:
@@ -398,7 +419,7 @@ def figures(out: Results, agent: str) -> dict[str, plt.Figure]:
     for sweep in report_of(agent).sweeps:
         figs[f"{agent}_{sweep.table}"] = plot_curves(
             _data(out, f"{agent}_{sweep.prefix}_curves"),
-            LABELS,
+            labels,
             hue=sweep.field,
             row="condition",
             title=titles[f"{agent}_{sweep.table}"],
