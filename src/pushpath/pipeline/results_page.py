@@ -19,13 +19,11 @@ import pandas as pd
 from ..files import write_text_atomic
 from ..runs import COMMITTED_RESULTS, REPO_ROOT
 from ..vocabulary import PRIMARY_CRITERION
+from .fair_section import fair_section
+from .markdown import MissingResults, markdown_table, p_text
 
 RESULTS_PAGE = REPO_ROOT / "docs" / "results.md"
 """Where the canonical run's page lives (committed)."""
-
-
-class MissingResults(Exception):
-    """A section's input file is not in this run's results."""
 
 
 def _table(results: Path, name: str) -> pd.DataFrame:
@@ -40,18 +38,6 @@ def _metrics(results: Path, name: str) -> dict:
     if not path.is_file():
         raise MissingResults(f"metrics/{name}")
     return json.loads(path.read_text())
-
-
-def _markdown_table(frame: pd.DataFrame) -> str:
-    """A GitHub table of ``frame`` (already formatted as strings)."""
-    head = "| " + " | ".join(frame.columns) + " |"
-    rule = "|" + "---|" * len(frame.columns)
-    rows = ["| " + " | ".join(str(value) for value in row) + " |" for row in frame.to_numpy()]
-    return "\n".join([head, rule, *rows])
-
-
-def _p(value: float) -> str:
-    return "-" if pd.isna(value) else f"{value:.2g}"
 
 
 def _median(row, side: str) -> str:
@@ -95,7 +81,7 @@ def _primary(results: Path) -> str:
         'The primary reading (`docs/design.md`, "Open choices"), criterion: the task outcome, '
         "normalised between the initial policy mean (0) and the CEM optimum (1), which turns the "
         f"box {optimum:.2f} deg (`tables/comparison_summary.csv`, "
-        "`tables/comparison_aggregates.csv`).\n\n" + _markdown_table(pd.DataFrame(rows))
+        "`tables/comparison_aggregates.csv`).\n\n" + markdown_table(pd.DataFrame(rows))
     )
 
 
@@ -119,12 +105,12 @@ def _claims(results: Path) -> str:
                 "a: median [CI]": [_median(row, "a") for _, row in group.iterrows()],
                 "b: median [CI]": [_median(row, "b") for _, row in group.iterrows()],
                 "test": group.test,
-                "Holm p": group.p_holm.map(_p),
+                "Holm p": group.p_holm.map(p_text),
                 "verdict": group.verdict,
             }
         )
         primary = " (primary)" if criterion == PRIMARY_CRITERION else ""
-        blocks.append(f"Criterion `{criterion}`{primary}:\n\n" + _markdown_table(rows))
+        blocks.append(f"Criterion `{criterion}`{primary}:\n\n" + markdown_table(rows))
     return (
         "Each claim compares a (the claim's faster side) with b: agents by the log-rank test, "
         "an agent's two rewards (same seeds) by an exact sign test, Holm's correction over the "
@@ -136,7 +122,7 @@ def _verdict_counts(frame: pd.DataFrame, by: str) -> str:
     counts = frame.groupby([by, "verdict"]).size().unstack(fill_value=0)
     verdicts = ["supported", "contradicted", "inconclusive"]
     counts = counts.reindex(columns=verdicts, fill_value=0).reset_index()
-    return _markdown_table(counts.astype(str))
+    return markdown_table(counts.astype(str))
 
 
 def _sweep(results: Path) -> str:
@@ -152,169 +138,6 @@ def _sweep(results: Path) -> str:
     return (
         f"Every reading of the open choices (`pushpath sweep`; {sizes}): verdict cells per "
         "claim (`sweep/tables/sweep_verdicts.csv`).\n\n" + _verdict_counts(verdicts, "claim")
-    )
-
-
-def _sensitivity_table(results: Path, name: str) -> pd.DataFrame:
-    path = results / "sensitivity" / "tables" / name
-    if not path.is_file():
-        raise MissingResults(f"sensitivity/tables/{name} (pushpath sensitivity)")
-    return pd.read_csv(path)
-
-
-def _episodes(row) -> str:
-    """A median episodes-before-learned with its CI, or that it is censored."""
-    if row.median_censored:
-        return f"censored at {int(row.budget)}"
-    return f"{row.median_episodes:.0f} [{row.ci_low:.0f}, {row.ci_high:.0f}]"
-
-
-def _fair(results: Path) -> str:
-    from ..sensitivity.report import LEARNER_LABELS
-
-    labels = {**LEARNER_LABELS, "ppo": "PPO", "cmaes": "CMA-ES"}
-    best = _sensitivity_table(results, "sensitivity_best.csv")
-    settings = _sensitivity_table(results, "sensitivity_settings.csv")
-    curves = settings[settings["round"] == "curves"].set_index(["learner", "condition", "step"])
-
-    def share(row, unit: str) -> str:
-        """Share learned with the table's alpha and returns in ``unit`` ('-': not on the grid)."""
-        step = _printed_step(row.learner, row.condition, unit)
-        key = (row.learner, row.condition, step)
-        return f"{curves.loc[key, 'learned']:.0%}" if key in curves.index else "-"
-
-    sensitivity = pd.DataFrame(
-        {
-            "learner": best.learner.map(labels),
-            "condition": best.condition,
-            "best alpha": best.learning_rate.map(lambda v: f"{v:.3g}"),
-            "step": best.step.map(lambda v: f"{v:+g}"),
-            "learned": best.learned.map(lambda v: f"{v:.0%}"),
-            "median [CI]": [_episodes(r) for r in best.itertuples()],
-            "decades with >= half learned": [
-                "none"
-                if pd.isna(r.width_decades)
-                else f"{'>= ' if r.width_at_edge else ''}{r.width_decades:.1f}"
-                for r in best.itertuples()
-            ],
-            "learned as printed, returns in deg": [share(r, "deg") for r in best.itertuples()],
-            "learned as printed, returns in rad": [share(r, "rad") for r in best.itertuples()],
-        }
-    )
-    tuned = _sensitivity_table(results, "tuned_comparison.csv")
-    comparison = pd.DataFrame(
-        {
-            "learner": tuned.learner.map(labels),
-            "condition": tuned.condition,
-            "alpha": tuned.learning_rate.map(lambda v: "-" if pd.isna(v) else f"{v:.3g}"),
-            "learned": tuned.learned.map(lambda v: f"{v:.0%}"),
-            "median [CI]": [_episodes(r) for r in tuned.itertuples()],
-            "note": tuned.note,
-        }
-    )
-    claims = _sensitivity_table(results, "sensitivity_claims.csv")
-    claims = claims.assign(
-        setting=[
-            r.condition
-            if isinstance(r.condition, str) and r.condition
-            else f"w = {r.haptic_weight:.3g}, pK' {r.haptic_reference}"
-            for r in claims.itertuples()
-        ]
-    )
-    tests = pd.DataFrame(
-        {
-            "claim": claims.claim,
-            "a": claims.a.map(labels),
-            "setting": claims.setting,
-            "learned a / b": [
-                f"{r.learned_a:.0%} / {r.learned_b:.0%}" for r in claims.itertuples()
-            ],
-            "median a / b": [f"{r.median_a:.0f} / {r.median_b:.0f}" for r in claims.itertuples()],
-            "Holm p": claims.p_holm.map(_p),
-            "verdict": claims.verdict,
-        }
-    )
-    return (
-        _as_printed(best, curves, labels) + "\n\n"
-        f"Each learner at its own step size (`pushpath sensitivity`): a log grid of alpha "
-        f"around the table's value on {best.n.max()} tuning seeds, returns in deg (on the "
-        "visual reward, returns in rad train exactly as step -2 for REINFORCE and eNAC alpha "
-        "g_n), every learner censored at the common horizon (eNAC's budget), task-outcome "
-        "criterion; the best step per condition is then run on "
-        f"{tuned.n.max()} fresh evaluation seeds (`sensitivity/tables/`). The visual-haptic "
-        "reward here is the slides' k_H = 1/100 with returns in deg (w = 0.01); its rad "
-        "reading (w = 0.573) is a point of the haptic-weight table below.\n\n"
-        "Step-size sensitivity (tuning seeds):\n\n"
-        + _markdown_table(sensitivity)
-        + "\n\nThe tuned comparison (evaluation seeds):\n\n"
-        + _markdown_table(comparison)
-        + "\n\nThe claims on the tuned runs (one row per distinct comparison, Holm over all; "
-        "a test runs only where both arms learn in at least half the seeds):\n\n"
-        + _markdown_table(tests)
-        + "\n\nClaim 2 along the haptic weight w = k_H / k_V (r_stepV in deg; the slides' "
-        "1/100 is w = 0.01 read in deg, 0.573 read in rad), each learner re-tuned per weight; "
-        "below 1 the visual-haptic reward learns faster:\n\n"
-        + _markdown_table(_haptic(results, labels))
-    )
-
-
-def _printed_step(learner: str, condition: str, unit: str) -> float | None:
-    """The grid step that trains as the table's alpha with returns in ``unit`` (the grid's
-    returns are in deg): 0 for deg; for rad, -2 where the update is linear in the return
-    (visual reward only: on the visual-haptic one rad also moves the haptic weight), 0 for
-    the scale-free step (it ignores the unit), None where no step is (the literal rule)."""
-    from ..sensitivity.plan import LINEAR_IN_RETURN
-
-    if unit == "deg":
-        return 0.0
-    if learner == "nac_scale_free":
-        return 0.0
-    if learner in LINEAR_IN_RETURN and condition == "visual":
-        return -2.0
-    return None
-
-
-def _as_printed(best: pd.DataFrame, curves: pd.DataFrame, labels: dict[str, str]) -> str:
-    """The tables as printed, in words: per learner, the visual reward's share learned with
-    the table's alpha on returns in deg and in rad (:func:`_printed_step`), and its best."""
-    lines = []
-    horizon = int(best.budget.max())
-    for row in best[best.condition == "visual"].itertuples():
-        shares = []
-        for unit in ("deg", "rad"):
-            key = (row.learner, "visual", _printed_step(row.learner, "visual", unit))
-            if key in curves.index:
-                shares.append(f"on returns in {unit} {curves.loc[key, 'learned']:.0%}")
-        alpha = curves.loc[(row.learner, "visual", 0.0), "learning_rate"]
-        lines.append(
-            f"- {labels[row.learner]}, the table's alpha = {alpha:g}: learned within {horizon} "
-            f"episodes {' and '.join(shares)} of the tuning seeds; its best alpha, "
-            f"{row.learning_rate:.3g} (step {row.step:+g}), {row.learned:.0%}."
-        )
-    return (
-        "The visual reward with the tables as printed (the return's unit is the open choice):\n\n"
-        + "\n".join(lines)
-    )
-
-
-def _haptic(results: Path, labels: dict[str, str]) -> pd.DataFrame:
-    ratios = _sensitivity_table(results, "haptic_ratios.csv")
-    return pd.DataFrame(
-        {
-            "learner": ratios.learner.map(labels),
-            "w": ratios.haptic_weight.map(lambda v: f"{v:.3g}"),
-            "pK'": ratios.haptic_reference,
-            "step": ratios.step.map(lambda v: f"{v:+g}"),
-            "learned VH / V": [
-                f"{r.learned_vh:.0%} / {r.learned_v:.0%}" for r in ratios.itertuples()
-            ],
-            "median VH / V": [f"{r.median_vh:.0f} / {r.median_v:.0f}" for r in ratios.itertuples()],
-            "ratio [CI]": [
-                f"{r.ratio:.2f} [{r.ratio_low:.2f}, {r.ratio_high:.2f}]"
-                + (" (censored: half or fewer learned)" if r.censored else "")
-                for r in ratios.itertuples()
-            ],
-        }
     )
 
 
@@ -350,7 +173,7 @@ def _transfer(results: Path) -> str:
         )
     return (
         "Learned paths executed in the pybullet scene (`tables/comparison_transfer.csv`)."
-        f"{best}\n\n" + _markdown_table(rows)
+        f"{best}\n\n" + markdown_table(rows)
     )
 
 
@@ -377,7 +200,7 @@ def _robustness(results: Path) -> str:
         "`tables/robustness_verdicts.csv`): verdict cells per claim over the variants.\n\n"
         + _verdict_counts(verdicts, "claim")
         + "\n\nThe simulators on fresh off-grid physics pushes "
-        "(`tables/robustness_simulators.csv`):\n\n" + _markdown_table(sims)
+        "(`tables/robustness_simulators.csv`):\n\n" + markdown_table(sims)
     )
 
 
@@ -409,7 +232,7 @@ SECTIONS: tuple[tuple[str, Callable[[Path], str], dict[str, str]], ...] = (
     ("The claims", _claims, {}),
     (
         "A fair comparison: each learner at its own step size",
-        _fair,
+        fair_section,
         {
             "../sensitivity/figures/sensitivity.png": "Step-size sensitivity",
             "../sensitivity/figures/haptic_weight.png": "Claim 2 along the haptic weight",

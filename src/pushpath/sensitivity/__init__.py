@@ -18,5 +18,5 @@ the haptic term against the visual one, and here both are swept:
 
 One job (:mod:`.app`) trains one learner at one setting; a round is a Hydra multirun over
 the jobs of a plan file, on any launcher; :mod:`.command` runs the rounds in order and
-:mod:`.report` reads them into tables and figures (``pushpath sensitivity``).
+:mod:`.report` reads them into tables and :mod:`.plots` draws them (``pushpath sensitivity``).
 """

@@ -29,9 +29,10 @@ from omegaconf import OmegaConf
 from ..config import CONF_DIR, ConfigError, ConfigFamily
 from ..files import write_json_atomic
 from ..locks import exclusive
+from ..readings.report import launcher_override
 from ..results import Results
 from . import plan as planning
-from . import report
+from . import plots, report
 from .app import APP_CONFIG, PLAN_NAME, SensitivityApp, done, register_app
 from .plan import Job, Settings
 
@@ -39,11 +40,6 @@ RESULTS_NAME = "sensitivity"
 """``results/sensitivity/`` and ``runs/sensitivity/``."""
 BASELINES_NAME = "comparison_episodes_before_learned.csv"
 """Step 06's learner rows (``results/data/``), PPO's and CMA-ES's among them."""
-
-
-def launcher_override(override: str) -> bool:
-    """Whether an override only chooses where jobs run."""
-    return override.startswith(("hydra/launcher=", "hydra.launcher."))
 
 
 def split_overrides(overrides: Sequence[str]) -> tuple[list[str], list[str], list[str]]:
@@ -226,8 +222,8 @@ def write_report(
     ratios = report.haptic_ratios(tuned, haptic, **options)
     out.table(ratios, "haptic_ratios")
     for fig, figure_name in (
-        (report.plot_sensitivity(summary), "sensitivity"),
-        (report.plot_haptic(ratios), "haptic_weight"),
+        (plots.plot_sensitivity(summary), "sensitivity"),
+        (plots.plot_haptic(ratios), "haptic_weight"),
     ):
         out.figure(fig, figure_name)
         plt.close(fig)

@@ -48,6 +48,19 @@ LINEAR_IN_RETURN = ("reinforce", "nac_standard")
 rad train exactly as returns in deg at step -2. The scale-free step ignores the unit (rad
 and deg are both step 0); the literal rule has no image on the grid."""
 
+
+def printed_step(learner: str, condition: str, unit: str) -> float | None:
+    """The grid step (returns in deg) that trains as the learner's table with returns in
+    ``unit``: 0 for deg; for rad, -2 where the update is linear in the return (visual reward
+    only: on the visual-haptic one rad also moves the haptic weight), 0 for the scale-free
+    step (it ignores the unit), None where no step is (the literal rule)."""
+    if unit == "deg" or learner == "nac_scale_free":
+        return 0.0
+    if learner in LINEAR_IN_RETURN and condition == "visual":
+        return -2.0
+    return None
+
+
 REFERENCES = ("initial", "optimum")
 """Readings of the haptic reference pK' in ``R_H = -||pK - pK'||``: the initial grasp's (the
 pipeline's), or pK at the task optimum (the desired haptic feature, as V_r' is the desired
