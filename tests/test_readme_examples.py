@@ -29,8 +29,8 @@ SMOKE_FORM = {
     ".venv/bin/pushpath reproduce agent=nac agent.sigma=0.3": [
         "pushpath reproduce agent=nac agent.sigma=0.3 profile=smoke --reference {smoke}"
     ],
-    ".venv/bin/pushpath reproduce --only 04 reward.visual_unit=deg": [
-        "pushpath reproduce --only 04 reward.visual_unit=deg profile=smoke --reference {smoke}"
+    ".venv/bin/pushpath reproduce --only 04 reward.visual_unit=rad": [
+        "pushpath reproduce --only 04 reward.visual_unit=rad profile=smoke --reference {smoke}"
     ],
     ".venv/bin/pushpath figures": ["pushpath figures"],
     ".venv/bin/pushpath config agent=nac": ["pushpath config agent=nac"],

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import subprocess
 import sys
 import warnings
@@ -34,7 +33,7 @@ def test_surrogate_env_with_no_arguments_is_the_default_task_and_passes_the_chec
     env = gym.make(SURROGATE_ENV_ID)
     default = StudyReturn.from_config(load_config([]))
     made = env.unwrapped.study_return
-    assert torch.equal(made.k, default.k) and made.k.tolist() == [math.pi / 180, 0.0]  # visual, rad
+    assert torch.equal(made.k, default.k) and made.k.tolist() == [1.0, 0.0]  # visual, deg
     assert (made.gamma, made.end_factor) == (default.gamma, default.end_factor)
     assert env.unwrapped.task.horizon == 12
     with warnings.catch_warnings():
@@ -44,6 +43,6 @@ def test_surrogate_env_with_no_arguments_is_the_default_task_and_passes_the_chec
 
 def test_surrogate_env_takes_overrides_and_names_the_step_that_fits_a_missing_surrogate(tmp_path):
     env = gym.make(SURROGATE_ENV_ID, overrides=["reward=visual_haptic"])
-    assert env.unwrapped.study_return.k.tolist() == [math.pi / 180, 0.01]
+    assert env.unwrapped.study_return.k.tolist() == [1.0, 0.01]
     with pytest.raises(FileNotFoundError, match=r"pushpath reproduce --only 03"):
         gym.make(SURROGATE_ENV_ID, overrides=[f"task.surrogate_dir={tmp_path}"])

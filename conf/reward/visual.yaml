@@ -7,8 +7,11 @@ name: visual
 k: [1.0, 0.0]
 end_factor: 10.0  # r_end = 10 r_stepV(x_H)
 # desired_rotation: set by the lobe group (conf/lobe), after this one in conf/config.yaml
-# r_stepV enters the return in rad: the slides' visual-regression axis runs from -0.04 to
-# 0.12 for P_l = 4, 6, 10 mm, rotations of order 0.1 -- radians (0.12 rad = 6.9 deg, what
-# this scene reaches at 10 mm), not degrees. 'deg' is the other reading (the sweep runs both).
-# Tables and logs report r_stepV in deg either way; only the return's scale changes.
-visual_unit: rad
+# r_stepV enters the return in deg, the unit of the data and of the AprilTag. The slides do
+# not say which unit, and for the visual reward it is a step size in disguise: REINFORCE's and
+# eNAC's alpha g_n updates are linear in the return, so returns in rad train exactly as returns
+# in deg with the step size / 57.3 (tests/agents/test_step_size_equivalence.py). For the visual-haptic reward
+# the unit also sets the haptic term's weight against the visual one (w = k_H / k_V: 0.01 in
+# deg, 0.573 in rad). 'rad' is the other reading; `pushpath sensitivity` tunes each learner's
+# step and sweeps the haptic weight instead. Tables and logs report r_stepV in deg either way.
+visual_unit: deg

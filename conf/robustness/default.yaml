@@ -13,12 +13,14 @@ pusher_stiffnesses_n_per_m: [300.0, 1000.0, 4000.0]
 support_models: [fixed_spring, hybrid]
 objects: [box, bottle, coffee_pack, foam, remote]
 object_support: hybrid  # the study's enhanced support model
-reading_arms: [nac_standard, reinforce_lr_5e-3]  # the primary reading's arms (issue 11)
+# the tuned comparison's arms (issue 20): NAC at its table's step, REINFORCE at its tuned step
+# (at the table's 0.005 with returns in deg REINFORCE does not learn, so nothing would carry)
+reading_arms: [nac_standard, reinforce_tuned]
 # decided here: 10 learners per arm and condition (the canonical comparison has 30), so that
 # step 07's 8 readings fit its time goal (4 min); fewer learners give wider intervals, so a
 # claim can be inconclusive here that 30 learners would decide
 n_seeds: 10
-# REINFORCE visual-only is the arm and condition that learns the task in the primary reading
+# REINFORCE visual-only: the arm and condition whose paths step 06 also takes to physics
 transfer_agent: reinforce
 transfer_condition: visual
 surrogates: [rbfn, gp, thin_plate]  # the study's RBFN first, then the two standard regressors

@@ -101,7 +101,7 @@ def test_the_first_generation_replays_from_the_learner_s_own_streams(
     # matrix product by its row count, so the two agree to float64 round-off, not bit for bit.
     np.testing.assert_allclose(rows["visual_outcome"], step_rewards[:, -1, 0], rtol=1e-12)
     np.testing.assert_allclose(rows["haptic_outcome"], step_rewards[:, -1, 1], rtol=1e-12)
-    assert study.k[0] == pytest.approx(np.pi / 180)  # the default unit, rad, is applied
+    assert study.k[0] == 1.0  # the default unit, deg: r_stepV enters unscaled
 
 
 def test_evaluations_follow_the_schedule_with_the_mean_in_force(run, rbfn_task):
@@ -240,9 +240,9 @@ def test_cmaes_gets_near_the_known_lqr_optimum_and_beats_random_search(lqr, lqr_
 
 def test_the_visual_return_s_unit_does_not_change_the_search(rbfn_task, rewards, smoke, run):
     """CMA-ES uses only the ranks of the returns: rad and deg (a factor pi/180) search alike."""
-    in_deg = dataclasses.replace(rewards["visual"], visual_unit="deg")
-    deg = train(rbfn_task, {"visual": in_deg}, smoke).log
-    rad = run.log[run.log["condition"] == "visual"].reset_index(drop=True)
+    in_rad = dataclasses.replace(rewards["visual"], visual_unit="rad")
+    rad = train(rbfn_task, {"visual": in_rad}, smoke).log
+    deg = run.log[run.log["condition"] == "visual"].reset_index(drop=True)
     columns = ["episode", "update", "visual_outcome", "param_norm", "mean_action_0"]
     pd.testing.assert_frame_equal(deg[columns], rad[columns])
     np.testing.assert_allclose(rad["return"], deg["return"] * np.pi / 180, rtol=1e-12)

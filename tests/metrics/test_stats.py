@@ -9,9 +9,11 @@ from scipy import stats
 
 from pushpath.metrics import (
     ALL_CLAIMS,
+    CLAIMS,
     Verdict,
     claim_family,
     claim_rows,
+    compare,
     comparison_table,
     holm,
     mann_whitney,
@@ -135,13 +137,13 @@ def test_each_criterion_is_its_own_family():
     table = claim_family(results, n_resamples=99)
     assert list(table.criterion) == ["task_outcome", "return"]
     assert list(table.p_holm) == pytest.approx(table.p)  # a family of one test each
-    assert list(table.verdict) == ["supported", "contradicted"]
+    assert list(table.verdict) == ["supported", "not reproduced"]
 
 
-def test_opposite_and_inconclusive_verdicts():
+def test_opposite_and_untestable_verdicts():
     opposite = results_frame({("nac", "visual"): SLOW, ("reinforce", "visual"): FAST}, 1000)
     row = comparison_table(opposite, n_resamples=999).iloc[0]
-    assert row["verdict"].startswith("contradicted (log-rank p=")
+    assert row["verdict"].startswith("not reproduced (log-rank p=")
     never = results_frame(
         {("nac", "visual"): [1000] * 5, ("reinforce", "visual"): [2000] * 5}, budget=1000
     )
@@ -150,7 +152,38 @@ def test_opposite_and_inconclusive_verdicts():
     row = comparison_table(never, n_resamples=999).iloc[0]
     assert row["horizon"] == 1000  # REINFORCE's longer budget does not make it 'slower'
     assert np.isnan(row["p"]) and np.isnan(row["p_holm"])
-    assert row["verdict"] == "inconclusive (no run learned in either group within 1000 episodes)"
+    assert row["verdict"] == (
+        "not testable: nac [condition=visual] never learns (within 1000 episodes; learned 0% vs 0%)"
+    )
+
+
+def test_a_claim_is_tested_only_where_both_groups_learn_in_half_their_runs():
+    # NAC learns in every run, REINFORCE in 7 of 15: no test, outside the Holm family
+    rare = results_frame(
+        {
+            ("nac", "visual"): FAST,
+            ("reinforce", "visual"): SLOW[:7] + [1000] * 8,
+            ("nac", "visual_haptic"): FAST,
+            ("reinforce", "visual_haptic"): SLOW,
+        },
+        1000,
+    )
+    table = claim_family(rare, [CLAIMS[0]], n_resamples=99).set_index("stratum")
+    visual, haptic = table.loc["condition=visual"], table.loc["condition=visual_haptic"]
+    assert (visual.verdict, visual.reason) == (
+        "not testable",
+        "reinforce [condition=visual] learns in 47% of runs (under half)",
+    )
+    assert np.isnan(visual.p) and np.isnan(visual.p_holm)
+    assert haptic.p_holm == haptic.p  # a family of one test
+    # one more learned run (8 of 15, over half) and it is tested, in a family of two
+    more = results_frame(
+        {("nac", "visual"): FAST, ("reinforce", "visual"): SLOW[:8] + [1000] * 7}, 1000
+    )
+    row = claim_family(
+        pd.concat([more, rare[rare.condition == "visual_haptic"]]), [CLAIMS[0]], n_resamples=99
+    ).iloc[0]
+    assert row.verdict == "supported" and row.p_holm == pytest.approx(min(1.0, 2 * row.p))
 
 
 def test_a_run_learned_after_the_common_horizon_counts_as_censored():
@@ -163,6 +196,12 @@ def test_a_run_learned_after_the_common_horizon_counts_as_censored():
         ]
     )
     row = claim_family(results, n_resamples=99).iloc[0]
+    assert (row.verdict, row.reason) == (
+        "not testable",
+        "nac [condition=visual] learns in 30% of runs (under half)",
+    )
+    nac, reinforce = (results[results.agent == a] for a in ("nac", "reinforce"))
+    row = pd.Series(compare(nac, reinforce, n_resamples=99))  # the test it would have run
     assert (row.horizon, row.learned_a, row.learned_b) == (1000, 0.3, 0.0)
     assert (row.median_a, row.median_b) == (1000, 1000)
     assert row.median_censored_a and row.median_censored_b
@@ -170,8 +209,7 @@ def test_a_run_learned_after_the_common_horizon_counts_as_censored():
     # O - E = 3 - 1.5, V = 3 (1/2)(1/2)(20 - 3)/(20 - 1)
     z = 1.5 / np.sqrt(3 * 0.25 * 17 / 19)
     assert row.statistic == pytest.approx(z)
-    assert row.p == pytest.approx(2 * stats.norm.sf(z))  # 0.067: not significant
-    assert (row.verdict, row.reason) == ("inconclusive", "both medians censored")
+    assert row.p == pytest.approx(2 * stats.norm.sf(z))  # 0.067
 
 
 NUMBERS = {
@@ -186,9 +224,9 @@ NUMBERS = {
     "median_a": 218.5,
     "median_b": 1000.0,
     "learned_a": 1.0,
-    "learned_b": 0.25,
+    "learned_b": 0.75,
     "median_censored_a": False,
-    "median_censored_b": True,
+    "median_censored_b": False,
     "horizon": 1000,
 }
 
@@ -209,30 +247,26 @@ def test_a_verdict_is_a_typed_object_rendered_only_for_display():
     assert supported.label() == "supported"
     assert supported.text() == (
         "supported (log-rank p=0.004, Holm p=0.0123, nac median 218 vs reinforce median 1000, "
-        "effect +0.50, learned 100% vs 25%)"
+        "effect +0.50, learned 100% vs 75%)"
     )
     opposite = verdict({**NUMBERS, "statistic": -2.5})
-    assert (opposite.outcome, opposite.label()) == ("contradicted", "contradicted")
+    assert (opposite.outcome, opposite.label()) == ("not reproduced", "not reproduced")
     # Holm decides, not the raw p
     flat = verdict({**NUMBERS, "p": 0.01, "p_holm": 0.06})
     assert flat.label() == "inconclusive: no significant difference"
     assert flat.text().startswith("inconclusive: no significant difference (log-rank p=0.01,")
-    censored = verdict({**NUMBERS, "p_holm": 0.5, "median_censored_a": True})
-    assert censored.label() == "inconclusive: both medians censored"
-    assert censored.text().startswith(
-        "inconclusive: both medians censored (medians censored at 1000;"
+    rare = verdict({**NUMBERS, "learned_b": 0.25, "p": np.nan, "p_holm": np.nan})
+    assert rare.label() == "not testable: reinforce learns in 25% of runs (under half)"
+    never = verdict({**NUMBERS, "learned_a": 0.0, "stratum": "condition=visual"})
+    assert never.label() == "not testable: nac [condition=visual] never learns"
+    assert never.text() == (
+        "not testable: nac [condition=visual] never learns (within 1000 episodes; "
+        "learned 0% vs 75%)"
     )
-    shares = verdict({**NUMBERS, "median_censored_a": True})
-    assert (shares.outcome, shares.reason) == ("supported", "both medians censored")
-    never = verdict({**NUMBERS, "learned_a": 0.0, "learned_b": 0.0, "p": np.nan, "p_holm": np.nan})
-    assert never.label() == "inconclusive: no run learned"
-    assert never.text() == "inconclusive (no run learned in either group within 1000 episodes)"
 
 
 def test_claim_rows_carry_verdicts_and_the_table_their_text():
-    results = results_frame(
-        {("nac", "visual"): FAST, ("reinforce", "visual"): [1000] * 15}, budget=1000
-    )
+    results = results_frame({("nac", "visual"): FAST, ("reinforce", "visual"): SLOW}, budget=1000)
     rows = claim_rows(results, n_resamples=99)
     table = comparison_table(results, n_resamples=99)
     assert [row["verdict"].text() for row in rows] == list(table["verdict"])

@@ -122,7 +122,7 @@ def test_the_committed_record_passes_both_tiers(tmp_path):
 def test_another_trajectory_of_one_learner_is_counted_not_failed(tmp_path):
     committed_copy(tmp_path, LEARNED)
     table = pd.read_csv(tmp_path / LEARNED)
-    row = table.index[(table.agent == "reinforce") & table.learned][0]
+    row = table.index[(table.agent == "nac") & table.learned][0]
     table.loc[row, ["episodes_before_learned", "learned"]] = [table.loc[row, "budget"], False]
     table.loc[row, "final_outcome"] *= 0.9
     table.to_csv(tmp_path / LEARNED, index=False)
@@ -135,7 +135,7 @@ def test_a_changed_learning_rate_fails_the_statistical_tier(tmp_path):
     """A learner that no longer learns (as a wrong rate would make it) in every seed."""
     committed_copy(tmp_path, LEARNED)
     table = pd.read_csv(tmp_path / LEARNED)
-    arm = (table.agent == "reinforce") & (table.condition == "visual")
+    arm = (table.agent == "nac") & (table.condition == "visual")
     assert table.loc[arm & (table.criterion == "task_outcome"), "learned"].mean() > 0.5
     table.loc[arm, "learned"] = False
     table.loc[arm, "episodes_before_learned"] = table.loc[arm, "budget"]
@@ -144,7 +144,7 @@ def test_a_changed_learning_rate_fails_the_statistical_tier(tmp_path):
     report = report_for(tmp_path, LEARNED)
     assert not report.ok and not report.exact
     failed = {d.where for d in report.statistical}
-    task = "{'agent': 'reinforce', 'criterion': 'task_outcome', 'condition': 'visual'}"
+    task = "{'agent': 'nac', 'criterion': 'task_outcome', 'condition': 'visual'}"
     tested = ("share learned", "episodes_before_learned", "final_outcome")
     assert {f"{task} {name}" for name in tested} <= failed
 
@@ -199,17 +199,19 @@ SENSITIVITY = "tables/comparison_sensitivity.csv"
 def test_a_reading_may_move_to_inconclusive_but_not_reverse(tmp_path):
     committed_copy(tmp_path, SENSITIVITY)
     table = pd.read_csv(tmp_path / SENSITIVITY)
-    decided = table.index[table.verdict == "contradicted"]
+    opposite = {"supported": "not reproduced", "not reproduced": "supported"}
+    decided = table.index[table.verdict.isin(list(opposite))]
+    before = table.loc[decided[0], "verdict"]
     table.loc[decided[0], "verdict"] = "inconclusive: no significant difference"
     table.to_csv(tmp_path / SENSITIVITY, index=False)
     report = report_for(tmp_path, SENSITIVITY)
     assert report.ok and len(report.moved) == 1
     assert "moved" in report.summary().split("\n")[1]
 
-    table.loc[decided[0], "verdict"] = "supported"
+    table.loc[decided[0], "verdict"] = opposite[before]
     table.to_csv(tmp_path / SENSITIVITY, index=False)
     (drift,) = report_for(tmp_path, SENSITIVITY).statistical
-    assert drift.fresh == "supported" and "reverse" in drift.tolerance
+    assert drift.fresh == opposite[before] and "reverse" in drift.tolerance
 
 
 CURVES = "data/comparison_not_yet_learned.csv"

@@ -171,6 +171,22 @@ def test_config_files_hash_follows_the_listed_conf_files(tmp_path):
         config_files_hash(Step("07", "n", config_sections=(), config_files=("missing",)), tmp_path)
 
 
+def test_record_inputs_hash_follows_the_tables_of_the_listed_folders(tmp_path):
+    from pushpath.pipeline.runner import record_inputs_hash
+
+    tables = tmp_path / "sensitivity" / "tables"
+    tables.mkdir(parents=True)
+    (tables / "best.csv").write_text("a\n1\n")
+    step = Step("06", "n", config_sections=(), record_inputs=("sensitivity/tables",))
+    before = record_inputs_hash(step, tmp_path)
+    (tables / "notes.txt").write_text("not a table\n")
+    assert record_inputs_hash(step, tmp_path) == before
+    (tables / "best.csv").write_text("a\n2\n")
+    assert record_inputs_hash(step, tmp_path) != before
+    with pytest.raises(PipelineError, match=r"git checkout -- results/sweep"):
+        record_inputs_hash(Step("06", "n", config_sections=(), record_inputs=("sweep",)), tmp_path)
+
+
 @pytest.mark.slow
 def test_scalar_keys_and_step_overrides_are_fingerprinted(project):
     from pushpath.config import compose_config, config_hash

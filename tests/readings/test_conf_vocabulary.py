@@ -41,10 +41,10 @@ def test_a_group_axis_reads_the_field_its_package_sets(tmp_path):
 
 
 def test_every_axis_of_the_sweep_is_read_from_a_composed_config():
-    cfg = load_config(["reward.visual_unit=deg", "lobe=minor"])
+    cfg = load_config(["lobe=minor"])
     values = axis_values(cfg)
-    assert list(values) == list(sweep_axes())
-    assert (values["visual_unit"], values["lobe"]) == ("deg", "minor")
+    assert list(values) == list(sweep_axes()) == ["lobe"]
+    assert values["lobe"] == "minor"
 
 
 def test_parallel_jobs_come_back_under_their_names():

@@ -9,9 +9,11 @@ import pandas as pd
 import pytest
 
 from pushpath.config import ConfigError, load_config
+from pushpath.metrics import holm
 from pushpath.readings import ARMS, PRIMARY, grid_overrides, sweep_grid
 from pushpath.readings.cell import LEARNED_COLUMNS, arm_of
 from pushpath.readings.report import (
+    READING_COLUMNS,
     IncompleteSweepError,
     cells_of,
     cells_table,
@@ -19,12 +21,12 @@ from pushpath.readings.report import (
     job_grid,
     launcher_override,
     plot_verdicts,
-    readings,
     run_in_process,
+    verdict_table,
 )
 
-CORNER = {"+arm": ["nac_standard", "nac_scale_free"], "reward.visual_unit": ["rad", "deg"]}
-BASE = ["profile=smoke", "lobe=main"]
+CORNER = {"+arm": ["nac_standard", "reinforce_tuned"], "lobe": ["main", "minor"]}
+BASE = ["profile=smoke"]
 
 
 @pytest.fixture(scope="module")
@@ -40,11 +42,11 @@ def multirun(tmp_path_factory):
 def test_a_corner_of_the_multirun_equals_the_in_process_run(multirun):
     there = collect(multirun).drop(columns=["job", "seconds"])
     here = run_in_process(CORNER, BASE)
-    key = ["arm", "visual_unit", "criterion", "condition", "seed"]
+    key = ["arm", "lobe", "criterion", "condition", "seed"]
     there, here = (f.sort_values(key, ignore_index=True) for f in (there, here))
     assert list(here.columns) == LEARNED_COLUMNS and len(here) == 2 * 2 * 2 * 2 * 2
     pd.testing.assert_frame_equal(there[LEARNED_COLUMNS], here, check_dtype=False)
-    assert set(here.arm) == set(CORNER["+arm"]) and set(here.visual_unit) == {"rad", "deg"}
+    assert set(here.arm) == set(CORNER["+arm"]) and set(here.lobe) == {"main", "minor"}
 
 
 def test_an_unfinished_job_is_named(tmp_path):
@@ -64,33 +66,50 @@ def test_every_arm_composes_to_its_agent_setting():
         arm_of(load_config(["agent=nac", "agent.update=literal"]))
 
 
-def test_readings_join_one_nac_and_one_reinforce_arm():
-    rows = [
+def learners(arm, lobe, criterion, episodes, condition):
+    """One learner row per seed of an arm; an episode count of 1000 is 'never learned'."""
+    return pd.DataFrame(
         {
             "arm": arm,
             "agent": ARMS[arm][0],
-            "visual_unit": "rad",
-            "lobe": "main",
-            "criterion": "return",
-            "seed": 0,
+            "lobe": lobe,
+            "criterion": criterion,
+            "condition": condition,
+            "seed": range(len(episodes)),
+            "episodes_before_learned": episodes,
+            "learned": [e < 1000 for e in episodes],
+            "budget": 1000,
         }
+    )
+
+
+def test_each_distinct_comparison_is_tested_once_and_holm_spans_the_sweep():
+    fast, slow = [50 + 5 * i for i in range(12)], [300 + 5 * i for i in range(12)]
+    frames = [
+        learners(arm, lobe, criterion, fast if ARMS[arm][0] == "nac" else slow, condition)
         for arm in ARMS
+        for lobe in ("main", "minor")
+        for criterion in ("task_outcome", "return")
+        for condition in ("visual", "visual_haptic")
     ]
-    found = list(readings(pd.DataFrame(rows)))
-    assert len(found) == 4
-    reading, part = found[0]
-    assert set(reading) == {"visual_unit", "lobe", "nac_update", "reinforce_lr", "criterion"}
-    assert sorted(part.agent) == ["nac", "reinforce"]
+    table = verdict_table(pd.concat(frames, ignore_index=True), n_resamples=99)
+    nac = [a for a in ARMS if ARMS[a][0] == "nac"]
+    per_reading = len(nac) * (len(ARMS) - len(nac)) * 2 + len(ARMS)  # claim 1 x 2 strata; claim 2
+    assert len(table) == 2 * 2 * per_reading
+    keys = [*READING_COLUMNS, "claim", "stratum"]
+    assert not table[keys].astype(str).duplicated().any()  # no comparison counted twice
+    haptic = table[table.claim.str.startswith("visual-haptic")]
+    assert len(haptic) == 2 * 2 * len(ARMS)
+    # a claim-2 row names its one arm: the other agent's column is blank
+    assert (haptic.nac_update.isna() != haptic.reinforce_lr.isna()).all()
+    assert list(table.p_holm) == pytest.approx(list(holm(table.p)))  # one family: the sweep
+    assert set(table.verdict) == {"supported", "inconclusive"}  # identical conditions tie
 
 
 def test_the_grid_is_conf_readings_and_covers_every_arm():
     grid = sweep_grid()
-    assert grid == {
-        "+arm": list(ARMS),
-        "reward.visual_unit": ["rad", "deg"],
-        "lobe": ["main", "minor"],
-    }
-    assert len(list(cells_of(grid))) == 16
+    assert grid == {"+arm": list(ARMS), "lobe": ["main", "minor"]}
+    assert len(list(cells_of(grid))) == 2 * len(ARMS)
 
 
 def test_only_launcher_overrides_keep_the_sweep_canonical():
@@ -101,14 +120,14 @@ def test_only_launcher_overrides_keep_the_sweep_canonical():
 
 def test_the_verdict_figure_puts_the_primary_reading_first():
     rows = []
-    for unit in ("deg", "rad"):
-        for verdict in ("supported", "contradicted"):
+    for lobe in ("minor", "main"):
+        for verdict in ("supported", "not reproduced", "not testable"):
             rows.append(
                 {
                     **PRIMARY,
-                    "visual_unit": unit,
+                    "lobe": lobe,
                     "claim": "NAC faster than REINFORCE",
-                    "stratum": f"condition={'visual' if verdict == 'supported' else 'x'}",
+                    "stratum": f"condition={verdict}",
                     "verdict": verdict,
                     "median_a": 200.0,
                     "median_b": 1000.0,
@@ -118,7 +137,7 @@ def test_the_verdict_figure_puts_the_primary_reading_first():
             )
     fig = plot_verdicts(pd.DataFrame(rows))
     labels = [t.get_text() for t in fig.axes[0].get_yticklabels()]
-    assert labels[0].startswith("* rad, main lobe") and not labels[1].startswith("*")
+    assert labels[0].startswith("* main lobe") and not labels[1].startswith("*")
 
 
 @pytest.mark.slow

@@ -67,7 +67,7 @@ def test_a_variant_job_gives_the_same_numbers_in_a_worker_process(tmp_path, tiny
     assert here.optimum_deg == there.optimum_deg
     assert np.array_equal(here.paths.directions_deg, there.paths.directions_deg)
     # the reading: both arms, both conditions, both criteria, one learner each
-    assert set(here.learned.arm) == {"nac_standard", "reinforce_lr_5e-3"}
+    assert set(here.learned.arm) == set(ConfigFamily(overrides).cfg.robustness.reading_arms)
     assert len(here.learned) == 2 * 2 * 2
     # a stiffer mount: the grid is pushed with it (the variant's own data set)
     assert len(here.frame) == 9 and here.frame.valid.all()

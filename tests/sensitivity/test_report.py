@@ -11,6 +11,7 @@ import pytest
 
 from pushpath.sensitivity.report import (
     IncompleteRoundError,
+    baseline_rows,
     best_steps,
     claim_tests,
     collect,
@@ -185,3 +186,18 @@ def test_an_unfinished_round_names_its_jobs(tmp_path):
     (tmp_path / "0" / "job.json").write_text("{}")
     with pytest.raises(IncompleteRoundError, match=r"job\(s\) 1 of 2 did not finish"):
         collect(tmp_path)
+
+
+def test_the_baselines_beside_the_tuned_learners_are_ppo_and_cmaes_visual_at_the_horizon():
+    pipeline = pd.concat(
+        [
+            rows("x", "visual", [100, 200, 1500], budget=2000).assign(agent=agent)
+            for agent in ("ppo", "cmaes", "reinforce")
+        ]
+        + [rows("x", "visual_haptic", [100] * 3).assign(agent="ppo")]
+    )
+    table = baseline_rows(pipeline, horizon=1000, **FAST)
+    assert sorted(table.learner) == ["cmaes", "ppo"] and set(table.condition) == {"visual"}
+    # censored at the common horizon: the run at 1500 of 2000 has not learned by 1000
+    assert (table.learned == 2 / 3).all() and (table.budget == 1000).all()
+    assert (table.median_episodes == 200).all()

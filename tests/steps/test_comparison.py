@@ -23,6 +23,7 @@ from pushpath.steps.comparison import (
     summary_table,
     train_all,
     verdict_lines,
+    with_ceilings,
 )
 
 from .conftest import SMOKE
@@ -85,7 +86,7 @@ def test_sensitivity_covers_both_criteria(trained, family):
     assert table[table.criterion == PRIMARY].window.isna().all()
     assert set(table[table.criterion == "return"].window) == {5}
     assert set(table.threshold) == {0.8, 0.9}
-    assert table.verdict.str.match("supported|contradicted|inconclusive").all()
+    assert table.verdict.str.match("supported|not reproduced|inconclusive|not testable").all()
 
 
 def learned_rows(episodes: dict) -> pd.DataFrame:
@@ -124,6 +125,31 @@ def test_summary_table_is_the_headline_table():
     assert nac.final_outcome == 0.4 and nac.auc_outcome == 0.2
 
 
+def test_a_return_criterion_below_its_ceiling_is_marked_unattainable():
+    learned = pd.concat(
+        [
+            learned_rows({("nac", "visual"): [2, 4], ("reinforce", "visual"): [10, 6]}),
+            learned_rows({("nac", "visual"): [3, 5], ("reinforce", "visual"): [10, 10]}).assign(
+                criterion="return"
+            ),
+        ]
+    )
+    references = pd.DataFrame(
+        {
+            "agent": ["nac", "nac", "reinforce", "reinforce"],
+            "condition": "visual",
+            "seed": [0, 1, 0, 1],
+            "attainable": [0.96, 0.94, 0.80, 0.76],
+        }
+    )
+    table = with_ceilings(summary_table(learned), references, 0.9)
+    table = table.set_index(["criterion", "agent"])
+    assert table.loc[("return", "nac"), "ceiling"] == pytest.approx(0.95)
+    assert table.loc[("return", "reinforce"), "ceiling"] == pytest.approx(0.78)
+    assert table.unattainable.sum() == 1 and table.loc[("return", "reinforce"), "unattainable"]
+    assert table.loc[PRIMARY].ceiling.isna().all()
+
+
 def test_labels_and_their_order():
     assert label("nac", "visual_haptic") == "NAC visual-haptic"
     assert label("ppo", "visual") == "PPO visual" and label("cmaes", "visual") == "CMA-ES visual"
@@ -151,11 +177,22 @@ def test_verdict_lines_and_metrics(trained):
     transferred = pd.DataFrame(
         {"agent": ["nac", "nac", "reinforce"], "achieved_minus_continuous": [0.5, 1.5, -0.25]}
     )
-    assert verdict_lines(tests, transferred) == [
+    summary = pd.DataFrame(
+        {
+            "criterion": [PRIMARY, "return", "return"],
+            "label": ["NAC visual", "NAC visual", "REINFORCE visual"],
+            "learned": [1.0, 0.9, 0.13],
+            "ceiling": [float("nan"), 0.95, 0.78],
+            "unattainable": [False, False, True],
+        }
+    )
+    assert verdict_lines(tests, transferred, summary, 0.9) == [
         f"criterion {PRIMARY}:",
         "  c [agent=nac]: supported (x)",
         "criterion return:",
         "  c [agent=nac]: y",
+        "  unattainable for REINFORCE visual: its ceiling 0.78 is below the threshold 0.9, "
+        "so its 13% learned are noise crossings",
         "learned paths vs the best continuous straight push in pybullet (deg): "
         "nac +1.00, reinforce -0.25",
     ]

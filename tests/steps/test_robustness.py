@@ -18,7 +18,7 @@ from .conftest import TINY_GRID
 pytestmark = pytest.mark.slow  # pybullet pushes of the tiny grid and its variants
 
 TINY = [*TINY_GRID, "robustness.n_seeds=2", "robustness.objects=[box,remote]"]
-VERDICTS = {"supported", "contradicted", "inconclusive"}
+VERDICTS = {"supported", "not reproduced", "inconclusive", "not testable"}
 
 
 @pytest.fixture(scope="module")

@@ -67,8 +67,8 @@ def test_from_config_reads_the_reward_and_the_agents_discount():
 
 
 def test_rad_scales_only_the_visual_terms_by_pi_over_180():
-    rad = StudyReturn.from_config(load_config(["reward=visual_haptic"]))  # the default unit
-    deg = StudyReturn.from_config(load_config(["reward=visual_haptic", "reward.visual_unit=deg"]))
+    rad = StudyReturn.from_config(load_config(["reward=visual_haptic", "reward.visual_unit=rad"]))
+    deg = StudyReturn.from_config(load_config(["reward=visual_haptic"]))  # the default unit
     assert rad.k[1] == deg.k[1] == 0.01  # haptic in PDC counts in both readings
     assert rad.k[0] == math.pi / 180 and rad.end_factor == 10.0 * math.pi / 180
     rewards = torch.tensor([[2.0, -30.0], [4.0, -10.0], [6.0, -5.0]], dtype=DTYPE)  # (H, 2), deg

@@ -34,7 +34,7 @@ class RobustnessConfig:
         "support model of the objects' grids and readings", choices=SUPPORT_MODELS
     )
     reading_arms: list[str] = param(
-        "the primary reading's arms (conf/arm names): one NAC and one REINFORCE", min_len=2
+        "the arms every reading trains (conf/arm names): one NAC and one REINFORCE", min_len=2
     )
     n_seeds: int = param("learners per arm and condition in every robustness reading", ge=1)
     transfer_agent: str = param(

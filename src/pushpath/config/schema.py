@@ -132,7 +132,8 @@ class RewardConfig:
         length=3,
     )
     visual_unit: str = param(
-        "unit of r_stepV inside the return: 'rad' (the slides' axis) or 'deg'",
+        "unit of r_stepV inside the return: 'deg' (the data's) or 'rad'; for the visual reward a "
+        "step size in disguise (returns in rad train as deg with alpha / 57.3)",
         choices=("rad", "deg"),
     )
 

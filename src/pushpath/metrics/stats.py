@@ -30,10 +30,12 @@ Censored runs (never learned within the budget):
 4. **Holm correction** (:func:`holm`) across the family: every claim test of one criterion
    reading (all claims x strata of one ``criterion`` value of the learned table).
 
-Verdict per claim and stratum (:func:`verdict`): ``supported`` when the Holm-adjusted p of
-the primary test is below alpha in the claimed direction, ``contradicted`` when it is below
-alpha the other way, ``inconclusive`` otherwise, with the reason (``no run learned``,
-``both medians censored``, ``no significant difference``).
+Verdict per claim and stratum (:func:`verdict`), the words of issue 20: ``not testable`` when
+either group learned in under half its runs (no test is run: its p is NaN and it is not in
+the Holm family; the reason names the group, ``'reinforce [condition=visual] never
+learns'``); else ``supported`` when the Holm-adjusted p of the primary test is below alpha in
+the claimed direction, ``not reproduced`` when it is below alpha the other way,
+``inconclusive`` otherwise.
 """
 
 from __future__ import annotations
@@ -252,7 +254,7 @@ def claim_rows(
     confidence: float = CONFIDENCE,
 ) -> list[dict]:
     """One dict per (criterion,) claim and stratum (each value of ``stratum_by`` with both
-    groups present), Holm-corrected per criterion.
+    groups present), Holm-corrected per criterion over the testable ones.
 
     ``results``: one row per learner (agent, condition, seed, episodes_before_learned,
     learned, budget; optionally ``criterion``: each value is its own family), e.g. of
@@ -271,24 +273,44 @@ def claim_rows(
             row = {} if criterion is None else {"criterion": criterion}
             row.update(claim=claim.name, stratum=stratum, a=claim.faster, b=claim.slower)
             row.update(compare(a, b, seed, n_resamples, claim.paired, confidence))
+            if untestable(row, _names(row)):
+                row["p"] = float("nan")  # no test: outside the Holm family
             family.append(row)
-        for row, adjusted in zip(family, holm([row["p"] for row in family]), strict=True):
-            row["p_holm"] = float(adjusted)
-            row["verdict"] = verdict(row, alpha)
-            row["reason"] = row["verdict"].reason
-        rows += family
+        rows += one_family(family, alpha)
     return rows
+
+
+def one_family(rows: list[dict], alpha: float = ALPHA) -> list[dict]:
+    """Comparison rows (:func:`claim_rows`', possibly of several calls) as one family:
+    Holm over all their p (NaN: not tested), then each row's ``p_holm``, ``verdict`` and
+    ``reason`` anew. Returns ``rows``, updated in place."""
+    for row, adjusted in zip(rows, holm([row["p"] for row in rows]), strict=True):
+        row["p_holm"] = float(adjusted)
+        row["verdict"] = verdict(row, alpha)
+        row["reason"] = row["verdict"].reason
+    return rows
+
+
+def _names(row) -> tuple[str, str]:
+    """A comparison's two groups by name, with its stratum when it has one."""
+    where = f" [{row['stratum']}]" if row.get("stratum") else ""
+    return f"{row['a']}{where}", f"{row['b']}{where}"
 
 
 def claim_family(
     results: pd.DataFrame, claims: Sequence[Claim] = ALL_CLAIMS, **options
 ) -> pd.DataFrame:
     """:func:`claim_rows` (``options``: its seed, n_resamples, alpha, confidence) as a table,
-    the verdict as its outcome ('supported', 'contradicted', 'inconclusive') beside its
+    the verdict as its outcome (one of :data:`VERDICTS`) beside its
     reason. Columns: [criterion,] claim, stratum, a, b, paired, test, n_a, n_b, horizon,
     learned_a/b, median_a/b with ci_low/ci_high and median_censored, median_difference with
     its CI, statistic, p, p_holm, verdict, reason, effect, then the secondary columns."""
-    rows = claim_rows(results, claims, **options)
+    return outcome_table(claim_rows(results, claims, **options))
+
+
+def outcome_table(rows: list[dict]) -> pd.DataFrame:
+    """Comparison rows (:func:`claim_rows`', :func:`one_family`'s) as :func:`claim_family`'s
+    table: the verdict as its outcome, beside its reason."""
     return _table(rows, lambda v: v.outcome)
 
 
@@ -317,18 +339,34 @@ def _table(rows: list[dict], render) -> pd.DataFrame:
     return table[[c for c in COLUMNS if c in table.columns]].astype(counts)
 
 
-SUPPORTED, CONTRADICTED, INCONCLUSIVE = "supported", "contradicted", "inconclusive"
+SUPPORTED, NOT_REPRODUCED, INCONCLUSIVE = "supported", "not reproduced", "inconclusive"
+NOT_TESTABLE = "not testable"
+VERDICTS = (SUPPORTED, NOT_REPRODUCED, INCONCLUSIVE, NOT_TESTABLE)
+"""Every verdict a claim test can have, in the order tables count them."""
+MIN_SHARE_LEARNED = 0.5
+"""A claim is tested only where both groups learned in at least this share of their runs."""
+
+
+def untestable(numbers, names: tuple[str, str]) -> str:
+    """'' when both groups of a comparison (``numbers``: :func:`compare`'s ``learned_a``,
+    ``learned_b``) learned in at least :data:`MIN_SHARE_LEARNED` of their runs, else why the
+    claim cannot be tested there, naming the group (``names``: a's and b's)."""
+    for share, name in zip((numbers["learned_a"], numbers["learned_b"]), names, strict=True):
+        if share == 0:
+            return f"{name} never learns"
+        if share < MIN_SHARE_LEARNED:
+            return f"{name} learns in {share:.0%} of runs (under half)"
+    return ""
 
 
 @dataclass(frozen=True)
 class Verdict:
     """The verdict on the claim 'a is faster than b', with the numbers it rests on.
 
-    ``outcome``: ``'supported'``, ``'contradicted'`` or ``'inconclusive'``; ``reason`` says
-    why it is inconclusive (``'no run learned'``, ``'both medians censored'``, ``'no
-    significant difference'``), or, for a significant result, ``'both medians censored'``
-    when it rests on the shares learned only (else empty). ``test`` is the primary test, ``p``
-    its two-sided p, ``p_holm`` Holm-adjusted across the family, ``effect`` the rank-biserial
+    ``outcome``: one of :data:`VERDICTS`; ``reason``: for ``'not testable'``, which group
+    learns too rarely (:func:`untestable`), for ``'inconclusive'`` ``'no significant
+    difference'``, else empty. ``test`` is the primary test, ``p`` its two-sided p (NaN when
+    not testable), ``p_holm`` Holm-adjusted across the family, ``effect`` the rank-biserial
     r or the sign effect (+: a faster). Text only for display: :meth:`label`, :meth:`text`.
     """
 
@@ -348,51 +386,39 @@ class Verdict:
     horizon: int
 
     def label(self) -> str:
-        """The outcome in words, without the numbers: ``'supported'``, ``'contradicted'`` or
-        e.g. ``'inconclusive: no significant difference'``."""
-        if self.outcome == INCONCLUSIVE:
-            return f"{self.outcome}: {self.reason}"
-        return self.outcome
+        """The outcome in words, without the numbers: ``'supported'``, ``'not reproduced'``,
+        ``'inconclusive: no significant difference'`` or e.g. ``'not testable: reinforce
+        [condition=visual] never learns'``."""
+        return f"{self.outcome}: {self.reason}" if self.reason else self.outcome
 
     def text(self) -> str:
         """The verdict with its numbers, as the tables show it."""
-        if self.reason == "no run learned":
-            return f"{self.outcome} (no run learned in either group within {self.horizon} episodes)"
-        censored = (
-            f"medians censored at {self.horizon}; "
-            if self.reason == "both medians censored"
-            else ""
-        )
+        shares = f"learned {self.learned_a:.0%} vs {self.learned_b:.0%}"
+        if self.outcome == NOT_TESTABLE:
+            return f"{self.label()} (within {self.horizon} episodes; {shares})"
         return (
-            f"{self.label()} ({censored}{self.test} p={self.p:.3g}, Holm p={self.p_holm:.3g}, "
+            f"{self.label()} ({self.test} p={self.p:.3g}, Holm p={self.p_holm:.3g}, "
             f"{self.a} median {self.median_a:.0f} vs {self.b} median {self.median_b:.0f}, "
-            f"effect {self.effect:+.2f}, learned {self.learned_a:.0%} vs {self.learned_b:.0%})"
+            f"effect {self.effect:+.2f}, {shares})"
         )
 
 
 def verdict(row, alpha: float = ALPHA) -> Verdict:
     """The verdict on 'a is faster than b' from one comparison's numbers (a mapping with the
-    keys of :func:`compare` and p_holm).
+    keys of :func:`compare`, p_holm, a, b, and optionally stratum, which the reason names).
 
-    - ``inconclusive, no run learned``: no learner of either group learned (no test);
+    - ``not testable``: a group learned in under half its runs (no test);
     - ``supported``: Holm p < alpha and the primary statistic says a is faster;
-    - ``contradicted``: Holm p < alpha and it says b is faster;
-    - ``inconclusive``: Holm p >= alpha; reason ``both medians censored`` when half or fewer
-      learned in each group (the medians say nothing), else ``no significant difference``.
-
-    A significant result with both medians censored stays supported / contradicted (the
-    log-rank and sign tests use the censoring: the shares learned differ), its reason
-    ``both medians censored`` says so.
+    - ``not reproduced``: Holm p < alpha and it says b is faster;
+    - ``inconclusive``: Holm p >= alpha (reason ``no significant difference``).
     """
-    both_censored = bool(row["median_censored_a"] and row["median_censored_b"])
-    if row["learned_a"] == 0 and row["learned_b"] == 0:
-        outcome, reason = INCONCLUSIVE, "no run learned"
+    reason = untestable(row, _names(row))
+    if reason:
+        outcome = NOT_TESTABLE
     elif row["p_holm"] < alpha and row["statistic"] != 0:
-        outcome = SUPPORTED if row["statistic"] > 0 else CONTRADICTED
-        reason = "both medians censored" if both_censored else ""
+        outcome, reason = (SUPPORTED if row["statistic"] > 0 else NOT_REPRODUCED), ""
     else:
-        outcome = INCONCLUSIVE
-        reason = "both medians censored" if both_censored else "no significant difference"
+        outcome, reason = INCONCLUSIVE, "no significant difference"
     return Verdict(
         claim=row.get("claim", ""),
         outcome=outcome,

@@ -10,6 +10,7 @@ from fnmatch import fnmatch
 import numpy as np
 import pandas as pd
 
+from ..metrics.stats import NOT_REPRODUCED, SUPPORTED
 from .values import TOLERANCES, Drift, _close
 
 FAMILY_ALPHA = 0.01
@@ -23,8 +24,9 @@ faithful rerun fails anywhere at or below 1%."""
 class Verdicts:
     """Each claim's ``column`` (keyed by ``keys``) must be the committed one. A table of
     ``readings`` (the same claims under other thresholds) fails only on a reversal
-    (supported against contradicted); a reading that moves to or from ``inconclusive``
-    is reported, not failed: near a significance boundary a rerun's noise moves it."""
+    (supported against not reproduced); a reading that moves to or from ``inconclusive``
+    or ``not testable`` is reported, not failed: near a significance boundary a rerun's
+    noise moves it."""
 
     file: str
     keys: tuple[str, ...]
@@ -131,7 +133,7 @@ def _keyed(table: pd.DataFrame, keys: tuple[str, ...]) -> dict[tuple, pd.Series]
 
 
 def _verdict_class(verdict: object) -> str:
-    """``inconclusive: both medians censored`` -> ``inconclusive``."""
+    """``not testable: reinforce never learns`` -> ``not testable``."""
     return str(verdict).split(":")[0].strip()
 
 
@@ -152,7 +154,7 @@ def _verdict_conclusions(rule: Verdicts, file: str, committed, fresh):
             )
             continue
         classes = {_verdict_class(before), _verdict_class(after)}
-        reversed_ = classes == {"supported", "contradicted"}
+        reversed_ = classes == {SUPPORTED, NOT_REPRODUCED}
         yield Conclusion(
             file,
             where,

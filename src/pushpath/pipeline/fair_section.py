@@ -9,7 +9,7 @@ from pathlib import Path
 import pandas as pd
 
 from ..sensitivity.plan import printed_step
-from ..sensitivity.report import LEARNER_LABELS
+from ..sensitivity.report import LEARNER_LABELS, baseline_rows
 from .markdown import MissingResults, markdown_table, p_text
 
 
@@ -59,6 +59,15 @@ def fair_section(results: Path) -> str:
         }
     )
     tuned = _sensitivity_table(results, "tuned_comparison.csv")
+    pipeline = results / "data" / "comparison_episodes_before_learned.csv"
+    if pipeline.is_file():  # PPO and CMA-ES beside the tuned learners, at the same horizon
+        from ..config import load_config
+
+        cfg, horizon = load_config(), int(tuned.budget.min())
+        rows = baseline_rows(
+            pd.read_csv(pipeline), horizon, cfg.seed, cfg.metrics.bootstrap_resamples
+        )
+        tuned = pd.concat([tuned, rows], ignore_index=True)
     comparison = pd.DataFrame(
         {
             "learner": tuned.learner.map(labels),

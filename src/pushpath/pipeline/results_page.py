@@ -3,7 +3,8 @@
 Every number on the page is read from the run's tables and metrics files; a section whose
 files the run did not write (``--only``, a run folder) says so instead of guessing.
 :func:`write_results_page` is called at the end of every ``pushpath reproduce``: the
-canonical run writes ``docs/results.md``, a run folder its own ``results.md``.
+canonical run writes ``docs/results.md`` (and the README's numbers), a run folder its own
+``results.md``.
 ``pushpath results-page`` regenerates the canonical one by hand.
 """
 
@@ -17,6 +18,7 @@ from pathlib import Path
 import pandas as pd
 
 from ..files import write_text_atomic
+from ..metrics.stats import VERDICTS
 from ..runs import COMMITTED_RESULTS, REPO_ROOT
 from ..vocabulary import PRIMARY_CRITERION
 from .fair_section import fair_section
@@ -78,7 +80,8 @@ def _primary(results: Path) -> str:
         )
     optimum = _metrics(results, "comparison.json")["optimum_visual_outcome_deg"]
     return (
-        'The primary reading (`docs/design.md`, "Open choices"), criterion: the task outcome, '
+        "The tables as printed (the pipeline's defaults: the agents' tables, returns in deg; "
+        '`docs/design.md`, "Open choices"), criterion: the task outcome, '
         "normalised between the initial policy mean (0) and the CEM optimum (1), which turns the "
         f"box {optimum:.2f} deg (`tables/comparison_summary.csv`, "
         "`tables/comparison_aggregates.csv`).\n\n" + markdown_table(pd.DataFrame(rows))
@@ -119,9 +122,9 @@ def _claims(results: Path) -> str:
 
 
 def _verdict_counts(frame: pd.DataFrame, by: str) -> str:
-    counts = frame.groupby([by, "verdict"]).size().unstack(fill_value=0)
-    verdicts = ["supported", "contradicted", "inconclusive"]
-    counts = counts.reindex(columns=verdicts, fill_value=0).reset_index()
+    classes = frame.verdict.str.split(":").str[0]  # 'not testable: X never learns'
+    counts = frame.assign(verdict=classes).groupby([by, "verdict"]).size().unstack(fill_value=0)
+    counts = counts.reindex(columns=list(VERDICTS), fill_value=0).reset_index()
     return markdown_table(counts.astype(str))
 
 
@@ -196,8 +199,10 @@ def _robustness(results: Path) -> str:
         }
     )
     return (
-        "The primary reading rerun on scene variants (stiffness, support model, object; "
-        "`tables/robustness_verdicts.csv`): verdict cells per claim over the variants.\n\n"
+        "The tuned comparison's reading (`robustness.reading_arms`: NAC at its table's step, "
+        "REINFORCE at its tuned step) rerun on scene variants (stiffness, support model, "
+        "object; `tables/robustness_verdicts.csv`): verdict cells per claim over the "
+        "variants.\n\n"
         + _verdict_counts(verdicts, "claim")
         + "\n\nThe simulators on fresh off-grid physics pushes "
         "(`tables/robustness_simulators.csv`):\n\n" + markdown_table(sims)
@@ -268,7 +273,13 @@ def results_page(results: Path = COMMITTED_RESULTS, figures_link: str = "figures
 
 
 def write_results_page(results: Path, out: Path) -> Path:
-    """Write :func:`results_page` of ``results`` to ``out`` (write, then rename)."""
+    """Write :func:`results_page` of ``results`` to ``out`` (write, then rename); the
+    canonical page (``out`` is :data:`RESULTS_PAGE`) rewrites the README's numbers with it
+    (:mod:`.readme_numbers`)."""
     figures_link = Path(os.path.relpath(results / "figures", out.parent)).as_posix()
     write_text_atomic(out, results_page(results, figures_link))
+    if out.resolve() == RESULTS_PAGE.resolve():
+        from .readme_numbers import write_readme_numbers
+
+        write_readme_numbers(results)
     return out

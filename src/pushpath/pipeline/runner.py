@@ -113,7 +113,24 @@ def fingerprint(step: Step, cfg, notebooks_dir: Path, results_dir: Path) -> dict
     }
     if step.config_files:
         prints["config_files"] = config_files_hash(step)
+    if step.record_inputs:
+        prints["record_inputs"] = record_inputs_hash(step)
     return prints
+
+
+def record_inputs_hash(step: Step, root: Path | None = None) -> dict[str, str]:
+    """sha256 of the CSV files in each of the step's ``record_inputs`` (folders of the
+    committed record ``root``, default ``results/``, that other commands write)."""
+    root = COMMITTED_RESULTS if root is None else root
+    hashes = {}
+    for name in step.record_inputs:
+        if not (root / name).is_dir():
+            raise PipelineError(
+                f"step {step.number} shows {root / name}, which is missing: restore the "
+                f"committed record (git checkout -- results/{name})"
+            )
+        hashes[name] = tree_sha256(root / name, "*.csv")
+    return hashes
 
 
 def config_files_hash(step: Step, root: Path | None = None) -> dict[str, str]:

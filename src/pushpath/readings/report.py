@@ -3,8 +3,8 @@
 :func:`collect` reads a finished multirun folder (every job's ``cell.json`` must exist);
 :func:`run_in_process` computes the same cells in this process (the multirun's
 reference, and a way to run a corner of the grid from a notebook). A *reading* is one
-visual unit, lobe, NAC update, REINFORCE learning rate and criterion: the rows of its NAC
-cell and its REINFORCE cell (:func:`readings`).
+lobe, NAC update, REINFORCE learning rate and criterion; each distinct comparison of the
+sweep is tested once (:func:`comparisons`), Holm across the whole sweep.
 """
 
 from __future__ import annotations
@@ -20,9 +20,21 @@ import seaborn as sns
 from matplotlib import colors
 
 from ..config import ConfigFamily, config_hash
-from ..metrics.stats import CLAIMS, Claim, claim_family
+from ..metrics.stats import (
+    ALPHA,
+    CLAIMS,
+    INCONCLUSIVE,
+    NOT_REPRODUCED,
+    NOT_TESTABLE,
+    SUPPORTED,
+    Claim,
+    claim_rows,
+    one_family,
+    outcome_table,
+)
 from ..results import Results
 from ..surrogate import configured_simulator, data_folder, surrogate_folder
+from ..vocabulary import PRIMARY_CRITERION
 from . import ARM_KEY, ARMS, READING_ARMS, primary_reading, sweep_axes, sweep_grid
 from .app import CELL_NAME, LEARNED_NAME
 from .cell import run_cell
@@ -107,65 +119,96 @@ def run_in_process(grid: dict[str, Sequence], base: Sequence[str] = ()) -> pd.Da
     return pd.concat(frames, ignore_index=True)
 
 
-def readings(learned: pd.DataFrame) -> Iterator[tuple[dict, pd.DataFrame]]:
-    """Each reading (:data:`READING_COLUMNS` -> value) and its learners' rows: the NAC
-    arm's and the REINFORCE arm's cells of one unit and lobe, under one criterion."""
-    settings = {
-        column: {arm: v for arm, (a, _, v) in ARMS.items() if a == agent}
-        for column, agent in READING_ARMS.items()
-    }
+def comparisons(learned: pd.DataFrame) -> Iterator[tuple[dict, Claim, pd.DataFrame]]:
+    """Each distinct comparison of the sweep's learners, once: per value of every sweep axis
+    and criterion, claim 1 (NAC faster) for every NAC arm against every REINFORCE arm, and
+    claim 2 (visual-haptic faster) for every arm. Yields the comparison's reading
+    (:data:`READING_COLUMNS` it fixes; claim 2 names one arm, so the other arm's column is
+    absent), the claim and its learners' rows."""
+    nac_claim, haptic_claim = CLAIMS
+    column_of = {agent: column for column, agent in READING_ARMS.items()}
     by = [*sweep_axes(), "criterion"]
     for key, part in learned.groupby(by, sort=True):
-        for pair in itertools.product(*settings.values()):
-            rows = part[part.arm.isin(pair)]
-            if set(rows.arm) != set(pair):
-                continue
-            reading = dict(zip(by, key, strict=True))
-            reading.update({c: settings[c][arm] for c, arm in zip(settings, pair, strict=True)})
-            yield {c: reading[c] for c in READING_COLUMNS}, rows
+        where = dict(zip(by, key, strict=True))
+        present = [arm for arm in ARMS if arm in set(part.arm)]
+        by_agent = {a: [arm for arm in present if ARMS[arm][0] == a] for a in column_of}
+        for pair in itertools.product(*(by_agent[a] for a in READING_ARMS.values())):
+            reading = {column_of[ARMS[arm][0]]: ARMS[arm][2] for arm in pair}
+            yield {**where, **reading}, nac_claim, part[part.arm.isin(pair)]
+        for arm in present:
+            agent, _, value = ARMS[arm]
+            yield {**where, column_of[agent]: value}, haptic_claim, part[part.arm == arm]
 
 
-VERDICT_CODES = {"supported": 1, "inconclusive": 0, "contradicted": -1}
+VERDICT_CODES = {NOT_REPRODUCED: -1, INCONCLUSIVE: 0, SUPPORTED: 1, NOT_TESTABLE: 2}
+"""Each verdict's code in :func:`plot_verdicts` (its colour: :data:`VERDICT_COLOURS`)."""
 
 
-def verdict_table(
-    learned: pd.DataFrame, claims: Sequence[Claim] = CLAIMS, seed: int = 0, **options
-) -> pd.DataFrame:
-    """Each study claim's verdict per reading and stratum: the reading's columns
-    (:data:`READING_COLUMNS`), then :func:`~pushpath.metrics.stats.claim_family`'s (Holm
-    across the reading's tests; ``options``: its n_resamples, alpha, confidence)."""
-    frames = []
-    for reading, rows in readings(learned):
-        table = claim_family(rows.drop(columns=["criterion"]), claims, seed=seed, **options)
-        frames.append(table.assign(**reading))
-    if not frames:
+def verdict_table(learned: pd.DataFrame, seed: int = 0, alpha: float = ALPHA, **options):
+    """The verdict of every distinct comparison of the sweep (:func:`comparisons`), Holm
+    across all of them (the whole sweep is one family: :func:`~pushpath.metrics.stats.
+    one_family`): the reading's columns (:data:`READING_COLUMNS`, blank where a claim-2 row
+    names one arm), then :func:`~pushpath.metrics.stats.claim_family`'s columns
+    (``options``: its n_resamples, confidence)."""
+    rows, readings_ = [], []
+    for reading, claim, part in comparisons(learned):
+        found = claim_rows(part.drop(columns=["criterion"]), [claim], seed, alpha=alpha, **options)
+        rows += found
+        readings_ += [reading] * len(found)
+    if not rows:
         raise ValueError(
-            "no reading: a reading needs a NAC arm and a REINFORCE arm of one unit and lobe "
-            f"(cells present: {sorted(set(learned.arm))})"
+            "no comparison: the sweep needs a NAC arm and a REINFORCE arm, each under both "
+            f"rewards (cells present: {sorted(set(learned.arm))})"
         )
-    table = pd.concat(frames, ignore_index=True)
-    first = [*READING_COLUMNS, "claim", "stratum"]
-    return table[[*first, *(c for c in table.columns if c not in first)]]
+    table = outcome_table(one_family(rows, alpha))
+    reading = pd.DataFrame(readings_).reindex(columns=READING_COLUMNS)
+    return pd.concat([reading, table], axis=1)
 
 
 def reading_label(row) -> str:
-    """A reading in one line: ``'rad, main lobe, eNAC standard, REINFORCE 0.005, task'``."""
-    return (
-        f"{row.visual_unit}, {row.lobe} lobe, eNAC {row.nac_update}, "
-        f"REINFORCE {row.reinforce_lr:g}, {row.criterion.replace('_', ' ')}"
-    )
+    """A comparison's reading in one line: ``'main lobe, eNAC standard, REINFORCE 0.005,
+    task outcome'`` (an arm its row does not name is left out)."""
+    parts = [f"{getattr(row, axis)} {axis}" for axis in sweep_axes()]
+    if not pd.isna(row.nac_update):
+        parts.append(f"eNAC {row.nac_update}")
+    if not pd.isna(row.reinforce_lr):
+        parts.append(f"REINFORCE {float(row.reinforce_lr):.3g}")
+    return ", ".join([*parts, row.criterion.replace("_", " ")])
+
+
+VERDICT_COLOURS = {
+    NOT_REPRODUCED: "#d6604d",
+    INCONCLUSIVE: "#d9d9d9",
+    SUPPORTED: "#4393c3",
+    NOT_TESTABLE: "#ffffff",
+}
+"""Each verdict's colour, in :data:`VERDICT_CODES` order."""
+
+
+def _cell_text(row) -> str:
+    """Medians a / b (``>h`` when censored at the horizon h), then the shares learned."""
+
+    def median(side: str) -> str:
+        if getattr(row, f"median_censored_{side}", False):
+            return f">{int(row.horizon)}"
+        return f"{getattr(row, f'median_{side}'):.0f}"
+
+    return f"{median('a')} / {median('b')}\n{row.learned_a:.0%} / {row.learned_b:.0%}"
 
 
 def plot_verdicts(
     verdicts: pd.DataFrame, labels: Sequence[str] | None = None, primary: str | None = None
 ) -> plt.Figure:
-    """One row per reading, one column per claim and stratum: blue supported, red
-    contradicted, grey inconclusive, each cell annotated with the two medians (a / b) and
-    the shares learned. The primary reading is marked and first.
+    """One row per reading, one column per claim and stratum, coloured by verdict (the key
+    below the plot), each cell annotated with the median episodes before learned of a / b
+    (a: the claim's faster side; ``>h``: censored at the horizon h) and the shares learned.
+    The primary reading is marked and first.
 
     ``labels``: each verdict row's reading, in the order shown (default
     :func:`reading_label` of the sweep's columns, sorted); ``primary``: the label of the
     primary reading (default the sweep's)."""
+    from matplotlib.patches import Patch
+
     primary = reading_label(pd.Series(primary_reading())) if primary is None else primary
     given = labels is not None  # given labels keep their order; the sweep's are sorted
     labels = labels if given else [reading_label(r) for r in verdicts.itertuples()]
@@ -173,38 +216,41 @@ def plot_verdicts(
         reading=list(labels),
         column=[f"{r.claim}\n[{r.stratum}]" for r in verdicts.itertuples()],
         code=verdicts.verdict.map(VERDICT_CODES),
-        text=[
-            f"{r.median_a:.0f} / {r.median_b:.0f}\n{r.learned_a:.0%} / {r.learned_b:.0%}"
-            for r in verdicts.itertuples()
-        ],
+        text=[_cell_text(r) for r in verdicts.itertuples()],
     )
     order = sorted(dict.fromkeys(frame.reading), key=lambda s: (s != primary, "" if given else s))
     codes = frame.pivot_table(index="reading", columns="column", values="code", aggfunc="first")
     texts = frame.pivot_table(index="reading", columns="column", values="text", aggfunc="first")
     codes, texts = codes.reindex(order), texts.reindex(order)
-    height = 0.42 * len(order) + 2.0
-    fig, ax = plt.subplots(figsize=(3.0 + 2.2 * codes.shape[1], height), layout="constrained")
-    cmap = colors.ListedColormap(["#d6604d", "#d9d9d9", "#4393c3"])
+    height = 0.5 * len(order) + 2.6
+    fig, ax = plt.subplots(figsize=(4.0 + 2.4 * codes.shape[1], height), layout="constrained")
     sns.heatmap(
         codes,
         annot=texts,
         fmt="",
-        cmap=cmap,
+        cmap=colors.ListedColormap(list(VERDICT_COLOURS.values())),
         vmin=-1.5,
-        vmax=1.5,
+        vmax=2.5,
         cbar=False,
         linewidths=0.5,
-        annot_kws={"fontsize": 6.5},
+        linecolor="#999999",
+        annot_kws={"fontsize": 8},
         ax=ax,
     )
+    ax.patch.set(facecolor="white", hatch="///", edgecolor="#d0d0d0")  # no such comparison
     ax.set_xlabel("")
     ax.set_ylabel("")
-    ax.tick_params(axis="both", labelsize=7)
+    ax.tick_params(axis="both", labelsize=8)
     ax_labels = [t.get_text() for t in ax.get_yticklabels()]
     ax.set_yticklabels([f"* {t}" if t == primary else t for t in ax_labels])
+    handles = [Patch(facecolor=c, edgecolor="#999999", label=v) for v, c in VERDICT_COLOURS.items()]
+    handles.append(
+        Patch(facecolor="white", hatch="///", edgecolor="#d0d0d0", label="no such comparison")
+    )
+    fig.legend(handles=handles, loc="outside lower center", ncols=5, fontsize=8, frameon=False)
     ax.set_title(
-        "Verdict per reading: blue supported, red contradicted, grey inconclusive "
-        "(cells: median episodes a / b, share learned a / b; * the primary reading)",
+        "Verdict per reading (* the primary reading)\ncells: median episodes before learned "
+        "a / b (a: the claim's faster side; >h: censored at the horizon h),\nshare learned a / b",
         fontsize=8,
     )
     return fig
@@ -217,7 +263,8 @@ def write_report(learned: pd.DataFrame, out: Results, seed: int = 0, **options) 
     verdicts = verdict_table(learned, seed=seed, **options)
     out.data(learned, "sweep_learned", compress=True)
     out.table(verdicts, "sweep_verdicts")
-    fig = plot_verdicts(verdicts)
+    # the figure: the primary criterion (the return's verdicts are in the table)
+    fig = plot_verdicts(verdicts[verdicts.criterion == PRIMARY_CRITERION])
     out.figure(fig, "sweep_verdicts")
     plt.close(fig)
     return verdicts

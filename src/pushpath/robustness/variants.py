@@ -22,7 +22,7 @@ class Variant:
     grid_step_deg: float | None = None
     """theta and alpha step of its grid; None: the config's grid."""
     reading: bool = False
-    """Fit a simulator and train the primary reading's arms on it."""
+    """Fit a simulator and train the reading's arms (``robustness.reading_arms``) on it."""
     fit: bool = False
     """Fit a simulator without a reading (the finer grid: scored off the grid)."""
     canonical: bool = False
@@ -96,7 +96,7 @@ def checked_variants(family: ConfigFamily) -> list[Variant]:
     agents = sorted(ARMS[arm][0] for arm in rb.reading_arms)
     if agents != sorted(READING_ARMS.values()):
         raise ConfigError(
-            f"robustness.reading_arms={list(rb.reading_arms)}: the primary reading compares one "
+            f"robustness.reading_arms={list(rb.reading_arms)}: the reading compares one "
             "NAC arm with one REINFORCE arm"
         )
     grid = cfg.grid

@@ -38,8 +38,6 @@ from .plan import Job, Settings
 
 RESULTS_NAME = "sensitivity"
 """``results/sensitivity/`` and ``runs/sensitivity/``."""
-BASELINES_NAME = "comparison_episodes_before_learned.csv"
-"""Step 06's learner rows (``results/data/``), PPO's and CMA-ES's among them."""
 
 
 def split_overrides(overrides: Sequence[str]) -> tuple[list[str], list[str], list[str]]:
@@ -185,13 +183,10 @@ def run_sensitivity(overrides: Sequence[str] = (), name: str | None = None) -> P
         haptic = run_round(folder / "haptic", settings, config_overrides, haptic_jobs, launcher)
         learned = pd.concat([curves, tuned, haptic_tune, haptic], ignore_index=True)
         targets = [folder] + ([COMMITTED_RESULTS / RESULTS_NAME] if canonical else [])
-        # PPO's and CMA-ES's rows: the committed pipeline's, when the jobs ran its config
-        baselines = COMMITTED_RESULTS / "data" / BASELINES_NAME
-        baselines = pd.read_csv(baselines) if not config_overrides and baselines.is_file() else None
         jobs = report.jobs_table(folder, planning.ROUNDS)
         for target in targets:
             out = Results(target, target)
-            write_report(out, learned, best, haptic_best, baselines, options)
+            write_report(out, learned, best, haptic_best, options)
             out.table(jobs, "sensitivity_jobs")
         if canonical:  # the page's fair-comparison section reads results/sensitivity/
             from ..pipeline.results_page import RESULTS_PAGE, write_results_page
@@ -205,13 +200,11 @@ def write_report(
     learned: pd.DataFrame,
     best: pd.DataFrame,
     haptic_best: pd.DataFrame,
-    baselines: pd.DataFrame | None,
     options: dict,
 ) -> None:
-    """The report's data, tables and figures (each atomically); ``baselines``: PPO's and
-    CMA-ES's learner rows for the tuned comparison's table (None: without them)."""
+    """The report's data, tables and figures (each atomically)."""
     summary = report.summarise(learned, **options)
-    out.table(report.tuned_comparison(summary, baselines, **options), "tuned_comparison")
+    out.table(report.tuned_comparison(summary), "tuned_comparison")
     tuned = learned[learned["round"] == "tuned"]
     haptic = learned[learned["round"] == "haptic"]
     out.data(learned, "sensitivity_learned", compress=True)

@@ -35,15 +35,22 @@ import pandas as pd
 
 from ..metrics.bootstrap import percentile_ci
 from ..metrics.paired import pair_by_seed
-from ..metrics.stats import compare, holm, median_ci
+from ..metrics.stats import (
+    INCONCLUSIVE,
+    NOT_REPRODUCED,
+    NOT_TESTABLE,
+    SUPPORTED,
+    compare,
+    holm,
+    median_ci,
+    untestable,
+)
 from ..metrics.survival import censor_at
 from ..vocabulary import CONDITIONS, PRIMARY_CRITERION
 from .app import JOB_NAME, LEARNED_NAME, PLAN_NAME
 
 SETTING = ["round", "learner", "step", "condition", "haptic_weight", "haptic_reference"]
 """What names one setting's learners."""
-SUPPORTED, NOT_REPRODUCED, INCONCLUSIVE = "supported", "not reproduced", "inconclusive"
-NOT_TESTABLE = "not testable"
 LEARNER_LABELS = {
     "reinforce": "REINFORCE",
     "nac_standard": "eNAC, alpha g_n",
@@ -204,14 +211,10 @@ condition, a check of the comparison itself, outside the claims' family."""
 
 def _testable(numbers: dict, names: tuple[str, str]) -> str:
     """'' when both arms learned in at least half the seeds (at the common horizon, as
-    :func:`~pushpath.metrics.stats.compare` counts them), else why the claim is not
-    testable."""
-    for share, name in zip((numbers["learned_a"], numbers["learned_b"]), names, strict=True):
-        if share == 0:
-            return f"{NOT_TESTABLE}: {name} never learns"
-        if share < 0.5:
-            return f"{NOT_TESTABLE}: {name} learns in {share:.0%} of seeds (under half)"
-    return ""
+    :func:`~pushpath.metrics.stats.compare` counts them), else the verdict that says why the
+    claim is not testable."""
+    reason = untestable(numbers, names)
+    return f"{NOT_TESTABLE}: {reason}" if reason else ""
 
 
 def _outcome(row: dict, alpha: float) -> str:
@@ -308,33 +311,32 @@ def claim_tests(
 BASELINE_NOTE = "the pipeline's run (step 06); its updates ignore the return's scale"
 """Why PPO's and CMA-ES's visual rows stand beside the tuned learners: PPO normalises its
 rewards (VecNormalize) and CMA-ES ranks its candidates, so neither has a step size that the
-return's unit sets. Their visual-haptic runs are at the pipeline's haptic weight (returns in
-rad: w = 0.573), not this sweep's, so they are left out."""
+return's unit sets. Their visual-haptic runs are at the pipeline's haptic weight only (the
+slides' k with returns in deg: w = 0.01), with no weight re-tuned, so they are left out."""
 
 
-def tuned_comparison(
-    summary: pd.DataFrame,
-    baselines: pd.DataFrame | None = None,
-    horizon: int | None = None,
-    seed: int = 0,
-    n_resamples: int = 9999,
-) -> pd.DataFrame:
-    """The tuned round per learner and condition (evaluation seeds), then PPO's and CMA-ES's
-    visual runs from ``baselines`` (the pipeline's ``comparison_episodes_before_learned``
-    rows, if given; :data:`BASELINE_NOTE`), censored at ``horizon``: learner, condition,
+def tuned_comparison(summary: pd.DataFrame) -> pd.DataFrame:
+    """The tuned round per learner and condition (evaluation seeds): learner, condition,
     step, alpha, share learned, median episodes [CI], budget, note."""
     columns = ["learner", "condition", "step", "learning_rate", "n", "learned"]
     columns += ["median_episodes", "ci_low", "ci_high", "median_censored", "budget"]
-    tuned = summary[summary["round"] == "tuned"][columns].assign(note="tuned on the tuning seeds")
-    rows = [tuned]
-    if baselines is not None:
-        for (agent, condition), part in primary(baselines, horizon).groupby(["agent", "condition"]):
-            if agent not in ("ppo", "cmaes") or condition != "visual":
-                continue
+    tuned = summary[summary["round"] == "tuned"][columns]
+    return tuned.assign(note="tuned on the tuning seeds").reset_index(drop=True)
+
+
+def baseline_rows(
+    learned: pd.DataFrame, horizon: int, seed: int = 0, n_resamples: int = 9999
+) -> pd.DataFrame:
+    """PPO's and CMA-ES's visual runs (the pipeline's ``comparison_episodes_before_learned``
+    rows) as :func:`tuned_comparison`'s rows, censored at ``horizon`` (:data:`BASELINE_NOTE`).
+    They are joined where the record is shown, not stored in it: the record does not depend
+    on the pipeline's run."""
+    rows = []
+    for (agent, condition), part in primary(learned, horizon).groupby(["agent", "condition"]):
+        if agent in ("ppo", "cmaes") and condition == "visual":
             numbers = group_numbers(part, seed, n_resamples)
-            row = {"learner": agent, "condition": condition, **numbers, "note": BASELINE_NOTE}
-            rows.append(pd.DataFrame([row]))
-    return pd.concat(rows, ignore_index=True)
+            rows.append({"learner": agent, "condition": condition, **numbers})
+    return pd.DataFrame(rows).assign(note=BASELINE_NOTE)
 
 
 def _paired_ratio(x, y, axis):

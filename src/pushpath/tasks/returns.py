@@ -17,9 +17,11 @@ intermediate, end).
 
 Units. The tasks hand out ``r_stepV`` in degrees (the AprilTag's and the RBFN's unit) and
 ``r_stepH`` in PDC counts. A reward config's ``visual_unit`` says in which unit ``r_stepV``
-enters the return: ``'rad'`` (the slides' axis, the default) multiplies ``k_V`` and
-``end_factor`` by pi/180 (:func:`return_weights`); ``'deg'`` leaves them. Build a return
-from a reward config only through :meth:`StudyReturn.of_reward` (or
+enters the return: ``'deg'`` (the default, the data's unit) leaves ``k_V`` and
+``end_factor``; ``'rad'`` multiplies them by pi/180 (:func:`return_weights`). REINFORCE's and
+eNAC's ``alpha g_n`` updates are linear in the return, so for the visual reward the unit is
+a step size in disguise: returns in rad train exactly as returns in deg with alpha / 57.3.
+Build a return from a reward config only through :meth:`StudyReturn.of_reward` (or
 :func:`return_weights`), so the unit is never forgotten.
 """
 

@@ -1,7 +1,9 @@
 """Notebook 06: the comparison as an experiment, on the learned simulator.
 
-:func:`run` reads the primary reading of issue 11 (the config's defaults: the return in
-rad, the scene's main lobe, the agents' tables) and:
+:func:`run` first reads the fair comparison, ``pushpath sensitivity``'s committed record
+(:mod:`.fair`: each learner at its own step size; the haptic weight), then runs the tables
+as printed, the primary reading of issue 11 (the config's defaults: the return in deg, the
+scene's main lobe, the agents' tables), and:
 
 1. trains each study agent under both reward conditions (:func:`~pushpath.readings.cell.
    run_cell`: one batch per agent, evaluation snapshots, both criteria per learner);
@@ -11,7 +13,8 @@ rad, the scene's main lobe, the agents' tables) and:
 3. measures "episodes before learned" under the primary criterion (the task outcome of
    the noise-free policy mean) and the study's (the normalised return), and tests the
    claims (:mod:`pushpath.metrics.stats`: log-rank for agents, the paired sign test for
-   reward conditions, Holm per criterion), with Kaplan-Meier curves and the aggregates of
+   reward conditions, Holm per criterion; not testable where a group learns in under half
+   its runs), with each criterion's ceiling, Kaplan-Meier curves and the aggregates of
    Agarwal et al. (IQM, probability of improvement);
 4. checks the verdicts against other thresholds and windows;
 5. executes the first ``metrics.n_transfer`` learned paths per condition in the physics
@@ -20,7 +23,8 @@ rad, the scene's main lobe, the agents' tables) and:
 The other readings of the open choices are the sweep (:mod:`pushpath.readings`,
 ``pushpath sweep``). :func:`figures` redraws every figure from the files :func:`run` wrote.
 
-The step's parts, one module each: :mod:`.labels` (names and display order), :mod:`.training`
+The step's parts, one module each: :mod:`.fair` (the sensitivity record, the tables as
+printed beside it), :mod:`.labels` (names and display order), :mod:`.training`
 (the learners, trained and measured), :mod:`.tables` (summary, sensitivity, metrics),
 :mod:`.physics` (the learned paths in the pybullet scene, the animation), :mod:`.text` (the
 verdicts in words), :mod:`.step` (:func:`run`, the compute-and-write the pipeline calls) and
@@ -38,6 +42,7 @@ from .tables import (
     comparison_metrics,
     sensitivity_table,
     summary_table,
+    with_ceilings,
 )
 from .text import verdict_lines
 from .training import Trained, agent_families, train_all
@@ -62,6 +67,7 @@ __all__ = [
     "run",
     "sensitivity_table",
     "summary_table",
+    "with_ceilings",
     "train_all",
     "transfer",
     "verdict_lines",

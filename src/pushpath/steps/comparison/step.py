@@ -21,6 +21,7 @@ from ...metrics.transfer import transfer_metrics
 from ...results import Results
 from ...surrogate import load_simulator
 from ...vocabulary import PRIMARY_CRITERION, STUDY_AGENTS
+from .fair import FairComparison, as_printed_lines, read_fair_comparison
 from .labels import in_label_order, labelled
 from .physics import animate, transfer
 from .tables import (
@@ -29,9 +30,10 @@ from .tables import (
     comparison_metrics,
     sensitivity_table,
     summary_table,
+    with_ceilings,
 )
 from .text import verdict_lines
-from .training import train_all
+from .training import agent_families, train_all
 
 
 @dataclass
@@ -39,6 +41,10 @@ class ComparisonStep:
     """What notebook 06 displays (every file is written by :func:`run`)."""
 
     header: str
+    fair: FairComparison
+    """The fair comparison (``pushpath sensitivity``'s committed record): shown first."""
+    as_printed: list[str]
+    """This run (the tables' step sizes) per agent and condition, beside its tuned step."""
     optima: pd.DataFrame
     references: pd.DataFrame
     """Means per agent and condition of :data:`REFERENCE_COLUMNS` (the return criterion)."""
@@ -58,6 +64,7 @@ def run(
 ) -> ComparisonStep:
     """The whole comparison (module docstring); writes every file of notebook 06."""
     cfg, metrics = family.cfg, family.cfg.metrics
+    fair = read_fair_comparison()  # a missing record fails before any training
     surrogate = load_simulator(cfg, out.input("surrogate"), out.input("data"))
     frame, _ = load_dataset(out.input("data"), cfg)
     trained = train_all(family, surrogate, agents, n_jobs)
@@ -71,7 +78,8 @@ def run(
     out.table(references.reset_index(), "comparison_reference_returns")
     learned = trained.learned
     out.data(learned, "comparison_episodes_before_learned")
-    summary = summary_table(learned)
+    out.data(trained.references, "comparison_references")  # R_init, R_opt per learner
+    summary = with_ceilings(summary_table(learned), trained.references, metrics.learned_threshold)
     out.table(summary, "comparison_summary")
     curves = not_yet_learned_curves(
         learned, horizon=metrics.outcome_horizon, confidence=metrics.confidence
@@ -115,7 +123,14 @@ def run(
     animate(cfg, trained, transferred, frame, out)
     values = comparison_metrics(summary, optima, transfer_metrics(transferred, search), trained)
     out.metrics(values, "comparison")
+    printed = {}
+    for agent, agent_family in agent_families(family, agents).items():
+        settings = agent_family.cfg.agent
+        update = getattr(settings, "update", None)
+        printed[agent] = (f"{agent}_{update}" if update else agent, settings.learning_rate)
     return ComparisonStep(
+        fair=fair,
+        as_printed=as_printed_lines(summary, fair.best, printed, cfg.reward.visual_unit),
         header=(
             f"{cfg.n_seeds} seeds per condition (PPO {cfg.ppo.n_seeds}); primary criterion: "
             f"the noise-free policy mean's r_stepV(x_H), evaluated every {metrics.eval_every} "
@@ -140,6 +155,6 @@ def run(
         transfer=transferred.groupby("label")[
             [c for c in TRANSFER_MEANS if c in transferred]
         ].mean(),
-        verdicts=verdict_lines(texts, transferred),
+        verdicts=verdict_lines(texts, transferred, summary, metrics.learned_threshold),
         metrics=values,
     )

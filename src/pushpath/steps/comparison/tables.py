@@ -49,6 +49,23 @@ def summary_table(learned: pd.DataFrame) -> pd.DataFrame:
     )
 
 
+def with_ceilings(
+    summary: pd.DataFrame, references: pd.DataFrame, threshold: float
+) -> pd.DataFrame:
+    """The summary with each return-criterion row's ceiling: the mean over its learners of
+    ``attainable``, the normalised expected return of the optimum under the agent's own
+    exploration noise (NaN for a learner without a fixed sigma, and for the task outcome,
+    the noise-free mean's). ``unattainable``: the ceiling is below ``threshold``, so the
+    criterion cannot be met on average and a share learned there counts noise crossings."""
+    ceiling = pd.Series(float("nan"), index=summary.index)
+    if "attainable" in references:
+        means = references.groupby(["agent", "condition"]).attainable.mean()
+        keys = zip(summary.agent, summary.condition, strict=True)
+        found = [means.get(key, float("nan")) for key in keys]
+        ceiling = ceiling.where(summary.criterion != RETURN_CRITERION, found)
+    return summary.assign(ceiling=ceiling, unattainable=ceiling < threshold)
+
+
 def sensitivity_table(
     trained: Trained, thresholds: Sequence[float], windows: Sequence[int], cfg: PushPathConfig
 ) -> pd.DataFrame:

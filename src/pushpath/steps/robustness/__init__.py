@@ -2,8 +2,8 @@
 objects, the simulator's fit (issue 12).
 
 :func:`run` measures every scene variant of ``robustness`` (:mod:`pushpath.robustness`) in
-worker processes: its density grid, and where asked its RBFN simulator and the primary
-comparison reading (``robustness.reading_arms``, ``robustness.n_seeds`` learners per arm
+worker processes: its density grid, and where asked its RBFN simulator and the tuned
+comparison's reading (``robustness.reading_arms``, ``robustness.n_seeds`` learners per arm
 and condition, the task-outcome criterion). Then it executes each object's learned paths
 on every object (the transfer matrix) and scores the simulators on fresh off-grid physics
 pushes. :func:`figures` draws every figure from the files ``run`` wrote.
