@@ -34,7 +34,13 @@ def _median(row) -> str:
 
 
 def _verdict(row) -> str:
-    return row.verdict if pd.isna(row.p_holm) else f"{row.verdict}, Holm p {row.p_holm:.2g}"
+    return row.verdict if pd.isna(row.p_holm) else f"{row.verdict} (Holm p {row.p_holm:.2g})"
+
+
+def _short(row, label: str) -> str:
+    """:func:`_verdict` without the learner's name, which the table's row gives:
+    ``'not testable: VH never learns'``."""
+    return _verdict(row).replace(f": {label} ", ": ")
 
 
 def numbers_block(results: Path = COMMITTED_RESULTS) -> str:
@@ -59,43 +65,46 @@ def numbers_block(results: Path = COMMITTED_RESULTS) -> str:
         ]
         alpha = by.learning_rate.iloc[0]
         lines.append(f"| {LEARNER_LABELS[learner]} | {alpha:.3g} | {cells[0]} | {cells[1]} |")
-    first = claims[claims.claim.str.startswith("1")]
     lines += [
         "",
-        "- Claim 1 (NAC faster than REINFORCE) at tuned steps: "
-        + "; ".join(
-            f"{LEARNER_LABELS[a]}: "
-            + ", ".join(f"{r.condition} {_verdict(r)}" for r in rows.itertuples())
-            for a, rows in first.groupby("a", sort=False)
-        )
-        + ".",
+        "Claim 1, NAC faster than REINFORCE at tuned steps (Holm over all the tests):",
+        "",
     ]
-    second = claims[claims.claim.str.startswith("2") & ~claims.control]
-    slides = second[second.haptic_weight.round(3).isin([0.01, 0.573])]
-    lines.append(
-        "- Claim 2 at the slides' weight (w = 0.01 read in deg, 0.573 in rad): "
-        + "; ".join(
-            f"{LEARNER_LABELS[r.a]} w = {r.haptic_weight:.3g}, pK' {r.haptic_reference}: "
-            f"{_verdict(r)}"
-            for r in slides.itertuples()
-        )
-        + "."
-    )
-    best = ratios[~ratios.censored].sort_values("ratio").groupby("learner", sort=False).head(1)
-    lines.append(
-        "- Claim 2, the smallest VH/V ratio of median episodes per learner: "
-        + "; ".join(
-            f"{LEARNER_LABELS[r.learner]} {r.ratio:.2f} [{r.ratio_low:.2f}, {r.ratio_high:.2f}] "
-            f"at w = {r.haptic_weight:.3g}, pK' {r.haptic_reference}"
-            for r in best.itertuples()
-        )
-        + "."
-    )
+    lines += ["| NAC rule | visual | visual-haptic |", "|---|---|---|"]
+    first = claims[claims.claim.str.startswith("1")]
+    for a, rows in first.groupby("a", sort=False):
+        by = rows.set_index("condition")
+        cells = [_short(by.loc[c], LEARNER_LABELS[a]) for c in ("visual", "visual_haptic")]
+        lines.append(f"| {LEARNER_LABELS[a]} | {cells[0]} | {cells[1]} |")
+    second = claims[claims.claim.str.startswith("2") & ~claims.control.astype(bool)]
+    weights = sorted(second.haptic_weight.unique())
+    ratio = ratios.set_index(["learner", "haptic_weight", "haptic_reference"])
+    lines += [
+        "",
+        "Claim 2, visual-haptic faster than visual-only, along the haptic weight w = k_H / k_V "
+        "(the slides' 1/100 is w = 0.01 read in deg, 0.573 read in rad); each cell: the VH/V "
+        "ratio of median episodes [95% CI] and the verdict:",
+        "",
+        "| learner | pK' | " + " | ".join(f"w = {w:.3g}" for w in weights) + " |",
+        "|---|---|" + "---|" * len(weights),
+    ]
+    for (learner, reference), rows in second.groupby(["a", "haptic_reference"], sort=False):
+        by = rows.set_index("haptic_weight")
+        cells = []
+        for w in weights:
+            r = ratio.loc[(learner, w, reference)]
+            censored = " (VH censored)" if r.censored else ""
+            cells.append(
+                f"{r.ratio:.2f} [{r.ratio_low:.2f}, {r.ratio_high:.2f}]{censored}: "
+                + _short(by.loc[w], LEARNER_LABELS[learner])
+            )
+        lines.append(f"| {LEARNER_LABELS[learner]} | {reference} | " + " | ".join(cells) + " |")
+    lines.append("")
     printed = summary[
         (summary.criterion == PRIMARY_CRITERION) & summary.agent.isin(["reinforce", "nac"])
     ]
     lines.append(
-        "- The tables as printed (the pipeline's run, returns in deg), share learned: "
+        "The tables as printed (the pipeline's run, returns in deg), share learned: "
         + ", ".join(f"{r.label} {r.learned:.0%}" for r in printed.itertuples())
         + "."
     )
