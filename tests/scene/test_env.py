@@ -44,6 +44,24 @@ def test_episode_return_is_the_studys_formula():
     env.close()
 
 
+def test_the_last_reward_reads_the_settled_object_as_push_path_does():
+    """Issue 21: without the settle the env read 6.25 deg at the straight optimum where the
+    grid reads 7.14; an episode's final r_stepV is now push_path's on the same path."""
+    env = gym.make(ENV_ID).unwrapped
+    env.reset(seed=0)
+    rng = np.random.default_rng(3)
+    actions = [np.array([0.5, 0.1], np.float32) + rng.uniform(-0.2, 0.2, 2) for _ in range(12)]
+    directions, terminated = [], False
+    for action in actions[: env.horizon]:
+        _, _, terminated, _, info = env.step(action.astype(np.float32))
+        directions.append(info["direction_deg"])
+    assert terminated and info["valid"]
+    result = env.scene.push_path(directions, env.p_max / env.horizon)
+    expected = float(np.dot(result.visual_rotvec_deg, env.desired))
+    assert np.isclose(info["r_stepV"], expected, rtol=0, atol=1e-6)
+    env.close()
+
+
 def test_env_render():
     env = gym.make(ENV_ID, render_mode="rgb_array")
     env.reset(seed=1)

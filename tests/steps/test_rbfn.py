@@ -149,9 +149,9 @@ def test_reward_k_override_reaches_the_return_terms(fitted):
     cfg = family.cfg
     task = RBFNPushTask.from_config(result.surrogate, cfg)
     rewards = rbfn.random_policy_step_rewards(task, cfg.rbfn.term_episodes, cfg.seed)
-    study_k = [math.pi / 180, 0.01]  # the default unit: rad
+    study_k = [1.0, 0.01]  # the default unit: deg, r_stepV unscaled
     at_study_k = rbfn.terms_frame(
-        StudyReturn(study_k, cfg.agent.gamma, cfg.reward.end_factor * math.pi / 180), rewards
+        StudyReturn(study_k, cfg.agent.gamma, cfg.reward.end_factor), rewards
     )
     assert len(result.terms) == 64
     assert result.terms.haptic_steps.to_numpy() == pytest.approx(

@@ -43,6 +43,12 @@ misses the tag, the last detected ``V_r`` is held for the reward and
 ``info["visual_detected"]`` is False. The initial state is the settled grasp at
 zero push (no noise).
 
+Measurement: steps ``1..H-1`` read the scene right after their move (the object may still
+be turning: the simulation continues into the next step); step ``H`` first holds the last
+set-point for ``physics.push_settle_s``, as :func:`~pushpath.scene.push.push_path` and the
+density grid do, so an episode's final ``r_stepV`` is the grid's quantity for that path
+(tested against ``push_path`` on the same path).
+
 Made with no arguments (``gym.make("pushpath/BulletPush-v0")``), the env is the
 default config's (``overrides=[...]`` or ``config=`` choose another).
 """
@@ -138,6 +144,9 @@ class BulletPushEnv(gym.Env):
         clipped = direction(th, al) * length
         self.run.move(clipped - self.run.displacement_mm, direction_deg=(theta, alpha))
         self.t += 1
+        if self.t >= self.horizon:
+            # the last reward reads the settled object, as push_path and the density grid do
+            self.run.settle()
         result = self.run.measure(step_mm=step, noise_key=(float(self.t),))
         if result.visual_detected:
             self.last_visual = result.visual_rotvec_deg
