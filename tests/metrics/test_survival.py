@@ -13,6 +13,7 @@ import pytest
 from scipy import stats
 
 from pushpath.metrics import censor_at, kaplan_meier, log_rank, not_yet_learned_curves
+from pushpath.metrics.survival import censored_data
 from pushpath.plotting import plot_not_yet_learned
 
 # learned at 2, 3, 3, 5; censored at 4 and 6
@@ -98,6 +99,11 @@ def test_log_rank_matches_scipy_its_sign_and_no_events():
     assert z > 0  # a learns faster
     assert log_rank(b, lb, a, la) == pytest.approx((-z, p))
     assert np.isnan(log_rank(a, np.zeros(4, bool), b, np.zeros(4, bool))).all()
+    # every learner of both groups at one episode (eNAC's 125 in all seeds): zero variance,
+    # where scipy gives NaN; the groups cannot be told apart
+    same, learned = np.full(30, 125.0), np.ones(30, bool)
+    assert np.isnan(stats.logrank(*(censored_data(same, learned) for _ in "ab")).statistic)
+    assert log_rank(same, learned, same, learned) == (0.0, 1.0)
 
 
 def test_the_figure_draws_one_step_curve_per_label_in_order():

@@ -182,7 +182,10 @@ def test_record_inputs_hash_follows_the_tables_of_the_listed_folders(tmp_path):
     (tables / "notes.txt").write_text("not a table\n")
     assert record_inputs_hash(step, tmp_path) == before
     (tables / "best.csv").write_text("a\n2\n")
-    assert record_inputs_hash(step, tmp_path) != before
+    changed = record_inputs_hash(step, tmp_path)
+    assert changed != before
+    (tables / "curve.png").write_bytes(b"\x89PNG")  # a figure counts too
+    assert record_inputs_hash(step, tmp_path) != changed
     with pytest.raises(PipelineError, match=r"git checkout -- results/sweep"):
         record_inputs_hash(Step("06", "n", config_sections=(), record_inputs=("sweep",)), tmp_path)
 

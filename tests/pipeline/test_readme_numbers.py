@@ -31,6 +31,25 @@ def test_a_changed_table_changes_the_numbers(tmp_path):
     assert "50% learned" in after and "50% learned" not in before
 
 
+def test_a_record_with_rows_missing_still_renders_with_dashes(tmp_path):
+    record = tmp_path / "results"
+    shutil.copytree(COMMITTED_RESULTS / "tables", record / "tables")
+    tables = record / "sensitivity" / "tables"
+    shutil.copytree(COMMITTED_RESULTS / "sensitivity" / "tables", tables)
+    tuned = pd.read_csv(tables / "tuned_comparison.csv")
+    keep = ~((tuned.learner == "reinforce") & (tuned.condition == "visual_haptic"))
+    extra = tuned.iloc[[0]].assign(learner="ppo")  # a learner the block does not show
+    pd.concat([tuned[keep], extra]).to_csv(tables / "tuned_comparison.csv", index=False)
+    ratios = pd.read_csv(tables / "haptic_ratios.csv")
+    ratios = ratios[~((ratios.learner == "reinforce") & (ratios.haptic_weight > 4))]
+    ratios.to_csv(tables / "haptic_ratios.csv", index=False)
+    block = numbers_block(record)
+    reinforce = [line for line in block.splitlines() if line.startswith("| REINFORCE |")]
+    assert reinforce[0].endswith("| – |")  # the tuned table's missing visual-haptic cell
+    assert all(line.endswith("| – |") for line in reinforce[1:])  # claim 2 at w = 4.34
+    assert "| ppo |" not in block and "PPO" not in block
+
+
 def test_a_readme_without_its_markers_is_a_clear_error():
     with pytest.raises(ValueError, match="put both markers back"):
         render("# pushpath\n", COMMITTED_RESULTS)

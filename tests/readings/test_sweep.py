@@ -152,6 +152,11 @@ def test_a_launchers_own_folder_is_not_a_job(multirun, tmp_path):
         collect(jobs, expected=16)
 
 
+def test_sweeping_a_key_that_is_not_an_axis_is_refused_before_any_job():
+    with pytest.raises(ConfigError, match=r"reward.visual_unit is not an axis of the sweep"):
+        job_grid(["reward.visual_unit=rad,deg"])
+
+
 @pytest.mark.slow
 def test_the_sweep_command_checks_its_grid_before_any_job():
     assert job_grid(["lobe=main", "+arm=nac_standard,reinforce_lr_5e-3"])["lobe"] == ["main"]

@@ -18,10 +18,15 @@ from pushpath.vocabulary import PRIMARY_CRITERION
 
 def test_the_committed_record_holds_every_table_and_figure_the_notebook_shows():
     fair = read_fair_comparison()
-    assert set(fair.best["round"]) == {"curves"}
-    assert {"reinforce", "nac_standard"} <= set(fair.best.learner)
-    assert set(fair.claims.claim.str[0]) == {"1", "2"}
-    assert all(path.is_file() for path in fair.figures.values())
+    # each learner's best step per reward; claim 1 for every NAC rule against REINFORCE
+    assert sorted(fair.best.groupby("learner").condition.nunique().unique()) == [2]
+    nac_rules = set(fair.best.learner) - {"reinforce"}
+    first = fair.claims[fair.claims.claim.str.startswith("1")]
+    assert set(zip(first.a, first.condition, strict=True)) == {
+        (rule, c) for rule in nac_rules for c in ("visual", "visual_haptic")
+    }
+    assert set(fair.tuned.learner) == set(fair.best.learner)
+    assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in fair.figures.values())
 
 
 def test_a_missing_part_of_the_record_is_named_with_the_fix(tmp_path):

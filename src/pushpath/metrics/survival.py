@@ -103,8 +103,12 @@ def log_rank(
 ) -> tuple[float, float]:
     """Log-rank test of episodes-to-learned, right-censored where not learned: ``(z, p)``,
     ``z > 0`` when ``a`` learns faster (more events than expected under equal hazards), ``p``
-    two-sided; both NaN when no learner of either group learned (no event, no test)."""
+    two-sided; both NaN when no learner of either group learned (no event, no test), and
+    ``(0, 1)`` when the test's variance is zero (every learner of both groups learned at one
+    episode: the groups cannot be told apart, scipy gives NaN)."""
     if not (np.any(learned_a) or np.any(learned_b)):
         return float("nan"), float("nan")
     result = stats.logrank(censored_data(a, learned_a), censored_data(b, learned_b))
+    if not np.isfinite(result.statistic):
+        return 0.0, 1.0
     return float(result.statistic), float(result.pvalue)

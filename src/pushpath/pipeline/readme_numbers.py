@@ -27,10 +27,25 @@ def _read(results: Path, part: str) -> pd.DataFrame:
     return pd.read_csv(path)
 
 
-def _median(row) -> str:
-    if row.median_censored:
-        return f"none by {int(row.budget)}"
-    return f"{row.median_episodes:.0f} [{row.ci_low:.0f}, {row.ci_high:.0f}]"
+MISSING = "–"
+"""A cell the record has no row for."""
+CONDITIONS = ("visual", "visual_haptic")
+
+
+def _true(value) -> bool:
+    """A boolean column's value read from CSV, blank (NaN) as False."""
+    return bool(value) if not pd.isna(value) else False
+
+
+def _tuned_cell(by: pd.DataFrame, condition: str) -> str:
+    if condition not in by.index:
+        return MISSING
+    row = by.loc[condition]
+    if _true(row.median_censored):
+        median = f"none by {int(row.budget)}"
+    else:
+        median = f"{row.median_episodes:.0f} [{row.ci_low:.0f}, {row.ci_high:.0f}]"
+    return f"alpha {row.learning_rate:.3g}: {median}, {row.learned:.0%} learned"
 
 
 def _verdict(row) -> str:
@@ -50,35 +65,37 @@ def numbers_block(results: Path = COMMITTED_RESULTS) -> str:
     claims = _read(results, "sensitivity/tables/sensitivity_claims.csv")
     ratios = _read(results, "sensitivity/tables/haptic_ratios.csv")
     summary = _read(results, "tables/comparison_summary.csv")
+    tuned = tuned[tuned.learner.isin(list(LEARNER_LABELS))]
     lines = [
-        "Median episodes before learned [95% CI] at each learner's tuned step, 30 evaluation "
-        "seeds, task outcome (`docs/results.md` has every number):",
+        "Median episodes before learned [95% CI] at each learner's tuned step, "
+        f"{int(tuned.n.max())} evaluation seeds, task outcome (`docs/results.md` has every "
+        "number):",
         "",
-        "| learner | alpha | visual | visual-haptic (w = 0.01) |",
-        "|---|---|---|---|",
+        "| learner | visual | visual-haptic (the slides' k = [1, 1/100]) |",
+        "|---|---|---|",
     ]
     for learner, rows in tuned.groupby("learner", sort=False):
-        by = rows.set_index("condition")
-        cells = [
-            f"{_median(by.loc[c])}, {by.loc[c, 'learned']:.0%} learned"
-            for c in ("visual", "visual_haptic")
-        ]
-        alpha = by.learning_rate.iloc[0]
-        lines.append(f"| {LEARNER_LABELS[learner]} | {alpha:.3g} | {cells[0]} | {cells[1]} |")
+        by = rows.drop_duplicates("condition").set_index("condition")
+        cells = [_tuned_cell(by, c) for c in CONDITIONS]
+        lines.append(f"| {LEARNER_LABELS[learner]} | {cells[0]} | {cells[1]} |")
     lines += [
         "",
         "Claim 1, NAC faster than REINFORCE at tuned steps (Holm over all the tests):",
         "",
     ]
     lines += ["| NAC rule | visual | visual-haptic |", "|---|---|---|"]
+    claims = claims[claims.a.isin(list(LEARNER_LABELS))]
     first = claims[claims.claim.str.startswith("1")]
     for a, rows in first.groupby("a", sort=False):
-        by = rows.set_index("condition")
-        cells = [_short(by.loc[c], LEARNER_LABELS[a]) for c in ("visual", "visual_haptic")]
+        by = rows.drop_duplicates("condition").set_index("condition")
+        cells = [
+            _short(by.loc[c], LEARNER_LABELS[a]) if c in by.index else MISSING for c in CONDITIONS
+        ]
         lines.append(f"| {LEARNER_LABELS[a]} | {cells[0]} | {cells[1]} |")
-    second = claims[claims.claim.str.startswith("2") & ~claims.control.astype(bool)]
+    second = claims[claims.claim.str.startswith("2") & ~claims.control.map(_true)]
     weights = sorted(second.haptic_weight.unique())
-    ratio = ratios.set_index(["learner", "haptic_weight", "haptic_reference"])
+    keys = ["learner", "haptic_weight", "haptic_reference"]
+    ratio = ratios.drop_duplicates(keys).set_index(keys)
     lines += [
         "",
         "Claim 2, visual-haptic faster than visual-only, along the haptic weight w = k_H / k_V "
@@ -89,11 +106,14 @@ def numbers_block(results: Path = COMMITTED_RESULTS) -> str:
         "|---|---|" + "---|" * len(weights),
     ]
     for (learner, reference), rows in second.groupby(["a", "haptic_reference"], sort=False):
-        by = rows.set_index("haptic_weight")
+        by = rows.drop_duplicates("haptic_weight").set_index("haptic_weight")
         cells = []
         for w in weights:
+            if w not in by.index or (learner, w, reference) not in ratio.index:
+                cells.append(MISSING)
+                continue
             r = ratio.loc[(learner, w, reference)]
-            censored = " (VH censored)" if r.censored else ""
+            censored = " (VH censored)" if _true(r.censored) else ""
             cells.append(
                 f"{r.ratio:.2f} [{r.ratio_low:.2f}, {r.ratio_high:.2f}]{censored}: "
                 + _short(by.loc[w], LEARNER_LABELS[learner])

@@ -119,8 +119,8 @@ def fingerprint(step: Step, cfg, notebooks_dir: Path, results_dir: Path) -> dict
 
 
 def record_inputs_hash(step: Step, root: Path | None = None) -> dict[str, str]:
-    """sha256 of the CSV files in each of the step's ``record_inputs`` (folders of the
-    committed record ``root``, default ``results/``, that other commands write)."""
+    """sha256 of the CSV and PNG files in each of the step's ``record_inputs`` (folders of
+    the committed record ``root``, default ``results/``, that other commands write)."""
     root = COMMITTED_RESULTS if root is None else root
     hashes = {}
     for name in step.record_inputs:
@@ -129,7 +129,8 @@ def record_inputs_hash(step: Step, root: Path | None = None) -> dict[str, str]:
                 f"step {step.number} shows {root / name}, which is missing: restore the "
                 f"committed record (git checkout -- results/{name})"
             )
-        hashes[name] = tree_sha256(root / name, "*.csv")
+        parts = (tree_sha256(root / name, pattern) for pattern in ("*.csv", "*.png"))
+        hashes[name] = hashlib.sha256("".join(parts).encode()).hexdigest()
     return hashes
 
 

@@ -32,9 +32,9 @@ class Step:
     support models, objects, arms, simulators): a change to them reruns the step, though
     the user's composed config does not hold them."""
     record_inputs: tuple[str, ...] = ()
-    """Folders of tables in the committed record that another command writes and the
-    notebook shows (``sensitivity/tables``, under ``results/``): a change to their CSV files
-    reruns the step."""
+    """Folders of the committed record that another command writes and the notebook shows
+    (``sensitivity/tables``, under ``results/``): a change to their CSV or PNG files reruns
+    the step."""
 
     @property
     def name(self) -> str:
@@ -154,7 +154,7 @@ STEPS: tuple[Step, ...] = (
             "density",
         ),
         module="comparison",
-        record_inputs=("sensitivity/tables",),  # its figures are drawn from these tables
+        record_inputs=("sensitivity/tables", "sensitivity/figures"),
     ),
     Step(
         "07",

@@ -2,11 +2,11 @@
 
 A *cell* trains one agent arm (:data:`ARMS`: an agent with one of its open settings)
 under both reward conditions for one reading of the task (one value of each sweep axis,
-:data:`SWEEP_AXES`: the return's visual unit and the task's lobe) and measures both criteria
-(:mod:`.cell`). The sweep is the Hydra multirun grid over cells (:func:`sweep_grid`)
-(:mod:`.app`; any launcher: joblib, submitit/SLURM); a *reading* joins a NAC arm and a
-REINFORCE arm of one value of every axis under one criterion, and :mod:`.report` gives each
-claim's verdict per reading.
+:data:`SWEEP_AXES`: the task's lobe) and measures both criteria (:mod:`.cell`). The sweep
+is the Hydra multirun grid over cells (:func:`sweep_grid`) (:mod:`.app`; any launcher:
+joblib, submitit/SLURM); :mod:`.report` tests each distinct comparison once, per value of
+every axis and criterion (claim 1: a NAC arm against a REINFORCE arm; claim 2: one arm's two
+rewards), Holm over the whole sweep.
 
 Everything here is read from ``conf/``: the arms are ``conf/arm/*.yaml``, the grid and its
 axes ``conf/readings.yaml``'s ``hydra.sweeper.params``, the primary reading the config's

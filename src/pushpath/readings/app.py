@@ -3,8 +3,8 @@
 A multirun over ``conf/readings.yaml``'s grid is the whole sweep, on any Hydra
 launcher (``pushpath sweep`` builds the command)::
 
-    python -m pushpath.readings.app -m +arm=nac_standard,nac_scale_free \\
-        reward.visual_unit=rad,deg lobe=main,minor hydra/launcher=joblib
+    python -m pushpath.readings.app -m +arm=nac_standard,reinforce_tuned \\
+        lobe=main,minor hydra/launcher=joblib
     ... hydra/launcher=slurm            # conf/hydra/launcher/slurm.yaml
 
 Each job writes to its folder: ``learned.csv`` (:data:`~.cell.LEARNED_COLUMNS`),

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import re
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
@@ -197,7 +198,10 @@ def _cell_text(row) -> str:
 
 
 def plot_verdicts(
-    verdicts: pd.DataFrame, labels: Sequence[str] | None = None, primary: str | None = None
+    verdicts: pd.DataFrame,
+    labels: Sequence[str] | None = None,
+    primary: str | None = None,
+    marked: str = "the primary reading",
 ) -> plt.Figure:
     """One row per reading, one column per claim and stratum, coloured by verdict (the key
     below the plot), each cell annotated with the median episodes before learned of a / b
@@ -206,7 +210,7 @@ def plot_verdicts(
 
     ``labels``: each verdict row's reading, in the order shown (default
     :func:`reading_label` of the sweep's columns, sorted); ``primary``: the label of the
-    primary reading (default the sweep's)."""
+    row marked with * (default the sweep's primary reading), ``marked`` what it is."""
     from matplotlib.patches import Patch
 
     primary = reading_label(pd.Series(primary_reading())) if primary is None else primary
@@ -249,7 +253,7 @@ def plot_verdicts(
     )
     fig.legend(handles=handles, loc="outside lower center", ncols=5, fontsize=8, frameon=False)
     ax.set_title(
-        "Verdict per reading (* the primary reading)\ncells: median episodes before learned "
+        f"Verdict per reading (* {marked})\ncells: median episodes before learned "
         "a / b (a: the claim's faster side; >h: censored at the horizon h),\nshare learned a / b",
         fontsize=8,
     )
@@ -298,6 +302,14 @@ def job_grid(config_overrides: Sequence[str]) -> dict[str, list[str]]:
         if key in grid:
             grid[key] = value.split(",")
     fixed = [o for o in config_overrides if _key(o) not in grid]
+    for override in fixed:
+        key, _, value = override.partition("=")
+        if "," in re.sub(r"\[[^\]]*\]|\([^)]*\)|'[^']*'|\"[^\"]*\"", "", value):
+            raise ConfigError(
+                f"{override}: {key} is not an axis of the sweep ({', '.join(grid)}, "
+                "conf/readings.yaml), so its values would be pooled into one comparison; "
+                "set one value, or add it to conf/readings.yaml as an axis (docs/extending.md)"
+            )
     sweep = [f"{key}={','.join(values)}" for key, values in grid.items()]
     for job in train_jobs([*fixed, *sweep]):
         to_validated(compose_config(job))

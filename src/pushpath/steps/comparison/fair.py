@@ -26,7 +26,7 @@ class FairComparison:
     best: pd.DataFrame
     """Each learner's best step per reward on the tuning seeds (the curves round)."""
     tuned: pd.DataFrame
-    """The tuned steps on the evaluation seeds, with PPO and CMA-ES beside them."""
+    """The tuned steps on the evaluation seeds (PPO and CMA-ES are this notebook's run)."""
     claims: pd.DataFrame
     """Both claims' tests, one row per distinct comparison, Holm across all."""
     haptic: pd.DataFrame

@@ -137,5 +137,7 @@ def figures(out: Results) -> dict[str, plt.Figure]:
         "robustness_simulators": simulators_figure(
             pd.read_csv(tables / "robustness_simulators.csv")
         ),
-        "robustness_verdicts": plot_verdicts(verdicts, list(verdicts.variant), primary),
+        "robustness_verdicts": plot_verdicts(
+            verdicts, list(verdicts.variant), primary, marked="the canonical scene"
+        ),
     }
