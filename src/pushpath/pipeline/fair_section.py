@@ -10,14 +10,11 @@ import pandas as pd
 
 from ..sensitivity.plan import printed_step
 from ..sensitivity.report import LEARNER_LABELS, baseline_rows
-from .markdown import MissingResults, markdown_table, p_text
+from .markdown import markdown_table, p_text, read_record
 
 
 def _sensitivity_table(results: Path, name: str) -> pd.DataFrame:
-    path = results / "sensitivity" / "tables" / name
-    if not path.is_file():
-        raise MissingResults(f"sensitivity/tables/{name} (pushpath sensitivity)")
-    return pd.read_csv(path)
+    return read_record(results, f"sensitivity/tables/{name}", "pushpath sensitivity")
 
 
 def _episodes(row) -> str:

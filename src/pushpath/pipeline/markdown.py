@@ -1,12 +1,24 @@
-"""What every section of ``docs/results.md`` shares: a missing input, a Markdown table, a p."""
+"""What every section of ``docs/results.md`` shares: a record file or its absence, a Markdown
+table, a p."""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import pandas as pd
 
 
 class MissingResults(Exception):
     """A section's input file is not in this run's results."""
+
+
+def read_record(results: Path, part: str, writer: str = "") -> pd.DataFrame:
+    """The CSV ``results/<part>``; :class:`MissingResults` naming it (and ``writer``, the
+    command that writes it) when the run has none."""
+    path = results / part
+    if not path.is_file():
+        raise MissingResults(f"{part} ({writer})" if writer else part)
+    return pd.read_csv(path)
 
 
 def markdown_table(frame: pd.DataFrame) -> str:

@@ -13,18 +13,11 @@ from ..files import write_text_atomic
 from ..runs import COMMITTED_RESULTS, REPO_ROOT
 from ..sensitivity.report import LEARNER_LABELS
 from ..vocabulary import PRIMARY_CRITERION
-from .markdown import MissingResults
+from .markdown import read_record
 
 README = REPO_ROOT / "README.md"
 START = "<!-- numbers: generated from results/ by pushpath results-page; do not edit -->"
 END = "<!-- numbers: end -->"
-
-
-def _read(results: Path, part: str) -> pd.DataFrame:
-    path = results / part
-    if not path.is_file():
-        raise MissingResults(part)
-    return pd.read_csv(path)
 
 
 MISSING = "–"
@@ -61,10 +54,10 @@ def _short(row, label: str) -> str:
 def numbers_block(results: Path = COMMITTED_RESULTS) -> str:
     """The block's Markdown: the tuned comparison, claim 1 there, claim 2 at the slides'
     weight and at its best weight, and the pipeline's run of the tables as printed."""
-    tuned = _read(results, "sensitivity/tables/tuned_comparison.csv")
-    claims = _read(results, "sensitivity/tables/sensitivity_claims.csv")
-    ratios = _read(results, "sensitivity/tables/haptic_ratios.csv")
-    summary = _read(results, "tables/comparison_summary.csv")
+    tuned = read_record(results, "sensitivity/tables/tuned_comparison.csv")
+    claims = read_record(results, "sensitivity/tables/sensitivity_claims.csv")
+    ratios = read_record(results, "sensitivity/tables/haptic_ratios.csv")
+    summary = read_record(results, "tables/comparison_summary.csv")
     tuned = tuned[tuned.learner.isin(list(LEARNER_LABELS))]
     lines = [
         "Median episodes before learned [95% CI] at each learner's tuned step, "

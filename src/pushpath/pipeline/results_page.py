@@ -22,17 +22,14 @@ from ..metrics.stats import VERDICTS
 from ..runs import COMMITTED_RESULTS, REPO_ROOT
 from ..vocabulary import PRIMARY_CRITERION
 from .fair_section import fair_section
-from .markdown import MissingResults, markdown_table, p_text
+from .markdown import MissingResults, markdown_table, p_text, read_record
 
 RESULTS_PAGE = REPO_ROOT / "docs" / "results.md"
 """Where the canonical run's page lives (committed)."""
 
 
 def _table(results: Path, name: str) -> pd.DataFrame:
-    path = results / "tables" / name
-    if not path.is_file():
-        raise MissingResults(f"tables/{name}")
-    return pd.read_csv(path)
+    return read_record(results, f"tables/{name}")
 
 
 def _metrics(results: Path, name: str) -> dict:

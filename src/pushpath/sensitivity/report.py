@@ -35,16 +35,7 @@ import pandas as pd
 
 from ..metrics.bootstrap import percentile_ci
 from ..metrics.paired import pair_by_seed
-from ..metrics.stats import (
-    INCONCLUSIVE,
-    NOT_REPRODUCED,
-    NOT_TESTABLE,
-    SUPPORTED,
-    compare,
-    holm,
-    median_ci,
-    untestable,
-)
+from ..metrics.stats import NOT_TESTABLE, compare, holm, median_ci, untestable, verdict
 from ..metrics.survival import censor_at
 from ..vocabulary import CONDITIONS, PRIMARY_CRITERION
 from .app import JOB_NAME, LEARNED_NAME, PLAN_NAME
@@ -218,13 +209,13 @@ def _testable(numbers: dict, names: tuple[str, str]) -> str:
 
 
 def _outcome(row: dict, alpha: float) -> str:
+    """The row's not-testable reason, the control's label, or the study's verdict rule
+    (:func:`~pushpath.metrics.stats.verdict`) on its numbers."""
     if row["reason"]:
         return row["reason"]
     if row["control"]:
         return CONTROL
-    if row["p_holm"] < alpha and row["statistic"] != 0:
-        return SUPPORTED if row["statistic"] > 0 else NOT_REPRODUCED
-    return INCONCLUSIVE
+    return verdict(row, alpha).outcome
 
 
 def _haptic_pairs(tuned: pd.DataFrame, haptic: pd.DataFrame):
