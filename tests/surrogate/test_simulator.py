@@ -13,7 +13,13 @@ from gymnasium.utils.env_checker import check_env
 from pushpath.config import load_config
 from pushpath.scene import geometry
 from pushpath.surrogate import ENV_ID, RBFNPushTask, SurrogatePushEnv, fit_surrogate
-from pushpath.surrogate.simulator import push_params, straight_push_states, unit_directions
+from pushpath.surrogate.simulator import (
+    BLOCK_ROWS,
+    FusedApproximators,
+    push_params,
+    straight_push_states,
+    unit_directions,
+)
 from pushpath.surrogate.synthetic import PK_REF
 from pushpath.tasks import BatchedTask, StudyReturn
 
@@ -68,13 +74,26 @@ def test_states_stay_in_the_measured_range(task):
         assert torch.isfinite(rewards).all() and (rewards[:, 1] <= 0).all()
 
 
+def random_states(task, batch: int, seed: int) -> torch.Tensor:
+    generator = torch.Generator().manual_seed(seed)
+    unit = torch.rand(batch, 3, generator=generator, dtype=torch.float64)
+    return task.state_low + unit * (task.state_high - task.state_low)
+
+
 def test_fused_evaluation_equals_the_four_networks(task):
-    generator = torch.Generator().manual_seed(1)
-    unit = torch.rand(500, 3, generator=generator, dtype=torch.float64)
-    states = task.state_low + unit * (task.state_high - task.state_low)
+    states = random_states(task, 2 * BLOCK_ROWS + 37, seed=1)  # two blocks and a part
     fused = task.approximators(states)
     separate = torch.cat([task.surrogate.visual(states), task.surrogate.haptic(states)], dim=1)
+    assert fused.shape == (len(states), 6)
     assert torch.allclose(fused, separate, rtol=1e-10, atol=1e-9)
+
+
+def test_the_reused_block_buffer_carries_nothing_between_calls(task):
+    fresh = FusedApproximators(task.surrogate)
+    small = random_states(task, 5, seed=2)
+    expected = fresh(small)
+    task.approximators(random_states(task, BLOCK_ROWS + 3, seed=3))  # fills the buffer
+    assert torch.equal(task.approximators(small), expected)
 
 
 def test_haptic_reward_is_near_zero_at_the_initial_grasp(task):

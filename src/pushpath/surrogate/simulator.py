@@ -68,6 +68,9 @@ def push_params(displacement: torch.Tensor) -> torch.Tensor:
     return torch.stack([torch.rad2deg(theta), torch.rad2deg(alpha), length], dim=-1)
 
 
+BLOCK_ROWS = 512  # rows per block of the fused evaluation (benchmarks/bench_simulator.py)
+
+
 class FusedApproximators:
     """All four approximators evaluated as one network, for the hot loop.
 
@@ -104,14 +107,27 @@ class FusedApproximators:
         self.weights = torch.cat(weights)  # (J_total, 6)
         self.betas = torch.stack(betas)  # (6,)
         self.bias = torch.cat(biases)  # (6,)
+        self._buffer = torch.empty(BLOCK_ROWS, self.weights.shape[0], dtype=torch.float64)
 
     def __call__(self, states: torch.Tensor) -> torch.Tensor:
-        """``[V_r (3), pK (3)]`` ``(B, 6)`` of states ``(B, 3)`` in the measured range."""
+        """``[V_r (3), pK (3)]`` ``(B, 6)`` of states ``(B, 3)`` in the measured range.
+
+        Evaluated in blocks of :data:`BLOCK_ROWS` rows through one preallocated
+        activation buffer: a fresh ``(B, J_total)`` tensor per step is tens of MB, above
+        the allocator's mmap threshold, so every step would pay for page faults; a block
+        also stays in cache between its two products.
+        """
         z = states * self.scale + self.offset
         z_aug = torch.cat([z, torch.ones_like(z[:, :1])], dim=1)
-        activations = (z_aug @ self.exponent_rows).exp_()
         row_factor = torch.exp(-(z * z).sum(-1, keepdim=True) * self.betas)
-        return (activations @ self.weights) * row_factor + self.bias
+        outputs = torch.empty(len(states), len(self.bias), dtype=torch.float64)
+        buffer = self._buffer
+        for start in range(0, len(states), BLOCK_ROWS):
+            stop = min(start + BLOCK_ROWS, len(states))
+            activations = buffer[: stop - start]
+            torch.matmul(z_aug[start:stop], self.exponent_rows, out=activations).exp_()
+            torch.matmul(activations, self.weights, out=outputs[start:stop])
+        return outputs.mul_(row_factor).add_(self.bias)
 
 
 class RBFNPushTask:
