@@ -15,9 +15,9 @@ from pushpath.baselines.ppo import (
     make_vec_env,
     noise_free_outcome,
     policy_expected_return,
-    run_ppo_learners,
     train_ppo_learner,
 )
+from pushpath.baselines.ppo_batched import run_ppo_learners
 from pushpath.config import ConfigError, load_config
 from pushpath.metrics import episodes_before_learned
 from pushpath.surrogate.vec_env import SurrogatePushVecEnv

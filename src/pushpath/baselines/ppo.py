@@ -38,13 +38,13 @@ Per learner, :func:`train_ppo_learner` returns
 
 Evaluations and R_init read the policy and the statistics and draw their noise from
 their own ``torch.Generator``: they change nothing training does (tested).
-:func:`run_ppo_learners` runs one process per (condition, seed) (joblib): the same
-numbers for any ``n_jobs``.
+:mod:`.ppo_batched` trains many learners of this algorithm as one batch (what the
+comparison runs); this module's single learner is the reference it is tested against.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -305,70 +305,3 @@ def train_ppo_learner(
         evaluations=evaluations.astype({"episode": np.int64}),
         model=model,
     )
-
-
-@dataclass
-class PPORun:
-    """PPO learners of several conditions and seeds, their frames concatenated."""
-
-    log: pd.DataFrame  # log_columns(A), one row per condition, seed and episode
-    references: pd.DataFrame  # agent, condition, seed, r_init
-    evaluations: pd.DataFrame  # EVALUATION_COLUMNS
-
-
-def _learner_frames(task, reward, gamma, ppo_cfg, metrics_cfg, seed):
-    learner = train_ppo_learner(
-        task,
-        reward,
-        gamma,
-        ppo_cfg,
-        seed,
-        metrics_cfg.eval_every,
-        metrics_cfg.eval_episodes,
-        metrics_cfg.eval_seed,
-    )
-    return learner.log, learner.reference, learner.evaluations
-
-
-def start_ppo_learners(
-    task: RBFNPushTask,
-    rewards: Mapping[str, object],
-    gamma: float,
-    ppo_cfg,
-    metrics_cfg,
-    seeds: Sequence[int],
-    n_jobs: int = 1,
-) -> Callable[[], PPORun]:
-    """Start one PPO learner per (condition, seed), one joblib job each, in that order; the
-    returned function waits for them and gives the :class:`PPORun`.
-
-    With worker processes (``n_jobs`` != 1) the jobs run in the background from this call
-    on, so the caller can compute something else meanwhile. ``rewards``: condition name ->
-    :class:`~pushpath.config.RewardConfig`; ``gamma``: the study's discount inside the
-    return; ``ppo_cfg``: ``cfg.ppo``; ``metrics_cfg``: ``cfg.metrics`` (``eval_every``;
-    ``eval_episodes`` and ``eval_seed`` for R_init); ``n_jobs`` as joblib's (1: in this
-    process, when the result is asked for; -1: one per core). Every learner is seeded:
-    the same numbers for any ``n_jobs``.
-    """
-    from joblib import Parallel, delayed
-
-    jobs = [(reward, int(seed)) for reward in rewards.values() for seed in seeds]
-    frames = Parallel(n_jobs=n_jobs, return_as="generator")(
-        delayed(_learner_frames)(task, reward, gamma, ppo_cfg, metrics_cfg, seed)
-        for reward, seed in jobs
-    )
-
-    def result() -> PPORun:
-        logs, references, evaluations = zip(*frames, strict=True)
-        return PPORun(
-            log=pd.concat(logs, ignore_index=True),
-            references=pd.DataFrame(list(references)),
-            evaluations=pd.concat(evaluations, ignore_index=True),
-        )
-
-    return result
-
-
-def run_ppo_learners(*args, **kwargs) -> PPORun:
-    """:func:`start_ppo_learners` (same arguments), waited for."""
-    return start_ppo_learners(*args, **kwargs)()

@@ -54,7 +54,7 @@ from ..metrics import learned
 from ..metrics.optimum import visual_outcome_optimum
 from ..surrogate import RBFNPushTask, configured_simulator
 from ..vocabulary import CONDITIONS
-from .ppo import run_ppo_learners
+from .ppo_batched import run_ppo_learners
 
 SCORE_NAME = "search_score.json"
 EVALUATIONS_NAME = "search_evaluations.csv"

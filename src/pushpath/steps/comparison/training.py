@@ -10,7 +10,7 @@ import pandas as pd
 
 from ...agents.registry import agent_spec
 from ...baselines.blackbox import train_cmaes
-from ...baselines.ppo import start_ppo_learners
+from ...baselines.ppo_batched import start_ppo_learners
 from ...config import ConfigError, ConfigFamily
 from ...metrics.optimum import Optimum, single_thread
 from ...readings import sweep_axes
