@@ -10,10 +10,7 @@ session if a test left a file in the checkout anyway.
 
 from __future__ import annotations
 
-import copy
 import dataclasses
-import functools
-import inspect
 import os
 import shutil
 import subprocess
@@ -28,42 +25,8 @@ os.environ["PUSHPATH_RUNS"] = str(SESSION_ROOT / "runs")
 os.environ["PUSHPATH_CACHE"] = str(SESSION_ROOT / ".cache")
 
 import pushpath  # noqa: E402, F401  (its numerical pins, before a test module loads numpy)
-import pushpath.config.loader as loader  # noqa: E402
 from pushpath.config import load_config  # noqa: E402
 from pushpath.tasks.lqr import LinearQuadraticTask  # noqa: E402
-
-
-def _composed_once(compose):
-    """``compose`` (the loader's :func:`compose_config`) remembered per override list for the
-    repo's ``conf/``, which :func:`working_tree_untouched` keeps unchanged for the session.
-
-    Hydra's composition costs about a second; the suite composes the same few dozen override
-    lists hundreds of times. Only calls with the default ``conf_dir`` are remembered. Each
-    caller gets its own deep copy, and :func:`load_config` still validates every time, so a
-    test sees exactly what an uncached composition gives. Failed compositions are not
-    remembered (each raises afresh). The uncached function is
-    ``loader.compose_config.__wrapped__`` (tests of Hydra's global state use it).
-    """
-    memo: dict[tuple[str, ...], object] = {}
-    signature = inspect.signature(compose)
-    defaults = [p.default for p in list(signature.parameters.values())[1:]]
-
-    @functools.wraps(compose)
-    def compose_config(*args, **kwargs):
-        bound = signature.bind(*args, **kwargs)
-        bound.apply_defaults()
-        overrides, *rest = bound.arguments.values()
-        if rest != defaults:  # another conf/ than the repo's: compose it
-            return compose(*args, **kwargs)
-        key = tuple(overrides)
-        if key not in memo:
-            memo[key] = compose(*args, **kwargs)
-        return copy.deepcopy(memo[key])
-
-    return compose_config
-
-
-loader.compose_config = _composed_once(loader.compose_config)
 
 IGNORED_NOISE = ("__pycache__", ".pytest_cache", ".ruff_cache")
 """Caches of the tools themselves (Python's bytecode, pytest's, ruff's): not the tests'."""

@@ -4,6 +4,7 @@ input rejected at load (tests/steps/test_parameters.py checks the defaults again
 from __future__ import annotations
 
 import dataclasses
+import shutil
 import typing
 
 import numpy as np
@@ -65,14 +66,33 @@ def test_composition_keeps_no_state_between_calls(monkeypatch):
     """Hydra's global state does not leak: a composition is unaffected by the ones before."""
     from pushpath.config import loader
 
-    # Hydra itself each time, not tests/conftest.py's memo of the compositions
-    monkeypatch.setattr(loader, "compose_config", loader.compose_config.__wrapped__)
-    first = load_config(["agent=nac"])
-    overridden = load_config(["agent=nac", "agent.sigma=0.3", "profile=smoke"])
+    monkeypatch.setattr(loader, "_composed", {})
+
+    def composed(overrides):  # by Hydra itself each time, not from the loader's memo
+        loader._composed.clear()
+        return load_config(overrides)
+
+    first = composed(["agent=nac"])
+    overridden = composed(["agent=nac", "agent.sigma=0.3", "profile=smoke"])
     assert overridden.agent.sigma == 0.3 and overridden.profile.name == "smoke"
-    again = load_config(["agent=nac"])
+    again = composed(["agent=nac"])
     assert again == first and again.agent.sigma == first.agent.sigma != 0.3
     assert again.profile.name == "full"
+
+
+def test_a_remembered_composition_is_a_copy_and_an_edited_conf_is_read_afresh(tmp_path):
+    from pushpath.config import loader
+
+    conf = tmp_path / "conf"
+    shutil.copytree(loader.CONF_DIR, conf)
+    first = loader.compose_config(["agent=nac"], conf_dir=conf)
+    first.agent.sigma = 123.0  # a caller's change stays in its copy
+    assert loader.compose_config(["agent=nac"], conf_dir=conf).agent.sigma != 123.0
+    seeds = conf / "config.yaml"
+    text = seeds.read_text()
+    assert "n_seeds: 30" in text and loader.compose_config([], conf_dir=conf).n_seeds == 30
+    seeds.write_text(text.replace("n_seeds: 30", "n_seeds: 7"))
+    assert loader.compose_config([], conf_dir=conf).n_seeds == 7
 
 
 @pytest.mark.parametrize(

@@ -41,9 +41,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import torch
-from tqdm.auto import tqdm
 
 from ..config import NACConfig
+from ..progress import Bar
 from ..tasks import BatchedTask
 from .evaluation import Snapshots, snapshot_fields
 from .learners import Learners, TrainingResult, check_divergence
@@ -182,7 +182,7 @@ def train_enac(
 
     done, update = 0, 0
     snapshots = Snapshots(eval_every, cfg.max_episodes, params)
-    with tqdm(total=cfg.max_episodes, desc="eNAC", disable=not progress) as bar:
+    with Bar(cfg.max_episodes, "eNAC", "episodes", show=progress) as bar:
         while done < cfg.max_episodes:
             update += 1
             size = min(cfg.batch_size, cfg.max_episodes - done)  # the last batch may be partial

@@ -25,9 +25,9 @@ measures the shrink on the linear-quadratic task against its exact gradient.
 from __future__ import annotations
 
 import torch
-from tqdm.auto import tqdm
 
 from ..config import AgentConfig, ReinforceConfig
+from ..progress import track
 from ..tasks import BatchedTask
 from .evaluation import Snapshots, snapshot_fields
 from .learners import Learners, TrainingResult, check_divergence
@@ -84,7 +84,8 @@ def train_reinforce(
     baseline = torch.zeros(len(learners), dtype=DTYPE)
     snapshots = Snapshots(eval_every, cfg.max_episodes, params)
 
-    for j in tqdm(range(1, cfg.max_episodes + 1), desc="REINFORCE", disable=not progress):
+    episodes = range(1, cfg.max_episodes + 1)
+    for j in track(episodes, len(episodes), "REINFORCE", "episodes", show=progress):
         initial_noise, action_noise = noise.next(1)
         episode = rollout(
             task, policy, params, initial_noise, action_noise, k, cfg.gamma, learners.end_factor

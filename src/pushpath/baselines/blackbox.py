@@ -64,6 +64,7 @@ import torch
 from ..agents import LOG_COLUMNS
 from ..agents.evaluation import EVALUATION_COLUMNS, evaluation_episodes
 from ..metrics.optimum import open_loop_rollout, single_thread
+from ..progress import Bar
 from ..tasks import DTYPE, BatchedTask, StudyReturn
 
 AGENT = "cmaes"
@@ -193,6 +194,7 @@ def _search(task, learners, study_returns, blackbox_cfg):
     popsize = strategies[0].popsize
     means = [np.stack([distribution_mean(es) for es in strategies])]
     chunks, done, generation = [], 0, 0
+    bar = Bar(budget, f"CMA-ES ({len(learners)} learners)", "episodes", show=False)
     while done < budget:
         generation += 1
         n = min(popsize, budget - done)  # a partial last generation: run, log, do not tell
@@ -225,6 +227,8 @@ def _search(task, learners, study_returns, blackbox_cfg):
                 es.tell(x, (-r).tolist())
             means.append(np.stack([distribution_mean(es) for es in strategies]))
         done += n
+        bar.update(n)
+    bar.close()
     return np.stack(means), chunks, popsize
 
 

@@ -40,6 +40,7 @@ from torch import nn
 
 from ..agents.evaluation import EVALUATION_COLUMNS, evaluation_episodes
 from ..metrics.optimum import single_thread
+from ..progress import track
 from ..surrogate import RBFNPushTask
 from ..tasks import DTYPE, StudyReturn
 from .ppo import AGENT, log_columns, make_ppo, make_vec_env
@@ -264,19 +265,21 @@ class Batch:
                 self.net.clip_grad_norms_(MAX_GRAD_NORM)
                 self.optimizer.step()
 
-    def train(self) -> None:
-        """Every learner for exactly ``max_episodes`` episodes in whole rollouts."""
+    def train(self, desc: str = "PPO") -> None:
+        """Every learner for exactly ``max_episodes`` episodes in whole rollouts (progress
+        under ``desc``, :mod:`pushpath.progress`)."""
         L, n = self.L, self.n
         states = self.starts.draw().view(L, n, self.task.state_dim)
         self.obs_stats.update(states)  # VecNormalize.reset
         returns = torch.zeros(L, n, dtype=DTYPE)
-        for update in range(self.cfg.max_episodes // n):
+        updates = self.cfg.max_episodes // n
+        for update in track(range(updates), updates, desc, "updates", show=False):
             if update == 0:
                 self.r_init = self._expected_return()
             self._evaluate(update)
             states, returns, rollout = self._rollout(states, returns, update + 1)
             self._update(rollout)
-        self._evaluate(self.cfg.max_episodes // n)
+        self._evaluate(updates)
 
     def frames(self, condition: str) -> tuple[pd.DataFrame, list[dict], pd.DataFrame]:
         """The log, the R_init rows and the evaluations, seed by seed (as :mod:`.ppo`'s)."""
@@ -324,7 +327,7 @@ def train_ppo_batch(
     study_return = StudyReturn.of_reward(reward, gamma)
     with single_thread():
         batch = Batch(task, study_return, ppo_cfg, seeds, eval_every, eval_episodes, eval_seed)
-        batch.train()
+        batch.train(f"PPO {reward.name} ({len(seeds)} learners)")
     return batch.frames(reward.name)
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import hashlib
 import re
@@ -19,19 +20,44 @@ from .paths import CONF_DIR, require_conf_dir
 from .schema import PushPathConfig
 from .store import register, schema_entries
 
+COMPOSED_KEPT = 256
+"""How many compositions :func:`compose_config` remembers (the oldest is dropped first)."""
+
+_composed: dict[tuple, DictConfig] = {}
+
 
 def compose_config(
     overrides: list[str] | tuple[str, ...] = (), conf_dir: Path = CONF_DIR
 ) -> DictConfig:
     """The composed, typed OmegaConf config (not yet range-checked).
 
-    Clears Hydra's global state first, so a notebook cell can run it again.
-    Raises :class:`ConfigError` for a wrong type, unknown key or missing value.
+    Hydra's composition costs about half a second, and a sweep or the robustness step
+    composes the same override lists again and again: a composition is remembered per
+    override list and state of ``conf_dir`` (every file's path, size and modification
+    time, so an edited YAML file is read afresh), and each caller gets its own deep copy.
+    A failed composition is not remembered. Raises :class:`ConfigError` for a wrong type,
+    unknown key or missing value.
     """
     conf_dir = require_conf_dir(conf_dir)
+    key = (tuple(overrides), str(conf_dir.resolve()), _tree_state(conf_dir))
+    if key not in _composed:
+        if len(_composed) >= COMPOSED_KEPT:
+            del _composed[next(iter(_composed))]
+        _composed[key] = _compose(list(overrides), conf_dir)
+    return copy.deepcopy(_composed[key])
+
+
+def _tree_state(conf_dir: Path) -> tuple:
+    """(path, size, mtime) of every file under ``conf_dir``: its state, cheaply."""
+    stats = ((p, p.stat()) for p in sorted(conf_dir.rglob("*")) if p.is_file())
+    return tuple((str(p), stat.st_size, stat.st_mtime_ns) for p, stat in stats)
+
+
+def _compose(overrides: list[str], conf_dir: Path) -> DictConfig:
+    """Hydra's composition of ``conf_dir`` with ``overrides``, its global state cleared
+    before and after (a notebook cell can run it again)."""
     register()
     GlobalHydra.instance().clear()
-    overrides = list(overrides)
     try:
         with initialize_config_dir(config_dir=str(conf_dir), version_base="1.3"):
             cfg = compose(config_name="config", overrides=overrides)

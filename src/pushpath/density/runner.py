@@ -18,10 +18,10 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pandas as pd
-from tqdm.auto import tqdm
 
 from ..files import tree_sha256
 from ..locks import exclusive
+from ..progress import Bar
 from ..runs import cache_root
 from .dataset import dataset_config_hash, result_row
 from .grid import GridPush, grid_pushes
@@ -109,13 +109,7 @@ def _run_pushes(pushes, cfg, n_workers: int, partial_path: Path, progress: bool)
     """The grid's rows, resuming from (and appending to) ``partial_path``."""
     done = _read_partial(partial_path, len(pushes))
     todo = [push for push in pushes if push.index not in done]
-    bar = tqdm(
-        total=len(pushes),
-        initial=len(done),
-        desc="density push grid",
-        unit="push",
-        disable=not progress,
-    )
+    bar = Bar(len(pushes), "density push grid", "pushes", show=progress, initial=len(done))
     with open(partial_path, "a") as partial:
         for row in _results(todo, cfg, n_workers):
             partial.write(json.dumps(row) + "\n")

@@ -94,20 +94,23 @@ def reference_returns(
         metrics_cfg.eval_episodes,
         metrics_cfg.eval_seed,
     )
-    rows = []
+    rows, ceilings = [], {}  # the ceiling is one per condition and reward: computed once
     for i, (seed, condition) in enumerate(zip(learners.seeds, learners.conditions, strict=True)):
         optimum = optima[condition]
         k = learners.reward_weights[i]
-        ceiling = noisy_sequence_return(
-            task,
-            optimum.actions,
-            k,
-            gamma,
-            learners.end_factor,
-            metrics_cfg.eval_episodes,
-            metrics_cfg.eval_seed,
-            action_sigma=result.policy.sigma,
-        )
+        key = (condition, tuple(float(w) for w in k))
+        if key not in ceilings:
+            ceilings[key] = noisy_sequence_return(
+                task,
+                optimum.actions,
+                k,
+                gamma,
+                learners.end_factor,
+                metrics_cfg.eval_episodes,
+                metrics_cfg.eval_seed,
+                action_sigma=result.policy.sigma,
+            )
+        ceiling = ceilings[key]
         rows.append(
             {
                 "agent": result.agent,

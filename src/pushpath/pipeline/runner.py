@@ -24,6 +24,7 @@ from ..config import REPO_ROOT, compose_config, to_validated, variant_overrides
 from ..files import file_sha256, tree_sha256, write_json_atomic
 from ..locks import Busy, exclusive
 from ..runs import COMMITTED_RESULTS, LOCAL_CACHE, open_run
+from .heartbeat import heartbeat
 from .manifest import MANIFEST_DIR, Manifest, read_manifest
 from .results_page import write_results_page
 from .steps import SHARED_SOURCES, STEPS, Step, with_needs
@@ -391,7 +392,8 @@ def _reproduce(
             log(f"{head}: same inputs as in {target.reference}, copied from there")
         else:
             log(f"{head}: running ...")
-            outputs, status = _run_step(step, overrides, notebooks_dir, target), "ran"
+            with heartbeat(head, target.cache_dir / "progress" / step.number, log):
+                outputs, status = _run_step(step, overrides, notebooks_dir, target), "ran"
             wall_s = time.perf_counter() - start
         for relative in set(previous.outputs if previous else ()) - set(outputs):
             (results_dir / relative).unlink(missing_ok=True)  # no longer written by the step

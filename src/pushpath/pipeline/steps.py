@@ -45,6 +45,7 @@ SHARED_SOURCES = (
     *("__init__.py", "numerics.py", "config", "files.py", "results.py", "plotting.py", "study.py"),
     "locks.py",
     "vocabulary.py",
+    "progress.py",
 )
 """Parts of ``pushpath`` every step depends on."""
 

@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 
 from ...config import ConfigFamily
+from ...progress import track
 from ...scene import PushScene, check_push_input
 from ...scene import evolution as measure
 from ...scene.evolution import AXES, Push
@@ -87,7 +88,7 @@ def compare_supports(
 ) -> pd.DataFrame:
     """The same pushes for every support model (object and the rest from the family)."""
     tables = []
-    for support in supports:
+    for support in track(supports, len(supports), "support models", "models", show=False):
         cfg = family.variant(support=support)
         tables.append(measure.run_push_set(cfg.scene, cfg.sensors, pushes))
     return pd.concat(tables, ignore_index=True)

@@ -11,11 +11,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from joblib import Parallel, delayed
-from tqdm.auto import tqdm
 
 from ...config import ConfigFamily
 from ...config.variants import variant_overrides
 from ...locks import exclusive
+from ...progress import track
 from ...results import Results
 from ...robustness.jobs import (
     VariantResult,
@@ -53,7 +53,7 @@ def n_jobs(setting: int) -> int:
 def parallel(calls: Mapping[Hashable, object], workers: int, desc: str, progress: bool) -> dict:
     """Run named ``delayed`` calls in worker processes: job name -> its result."""
     generator = Parallel(n_jobs=workers, return_as="generator")(calls.values())
-    results = tqdm(generator, total=len(calls), desc=desc, disable=not progress)
+    results = track(generator, len(calls), desc, "jobs", show=progress)
     return dict(zip(calls, results, strict=True))
 
 

@@ -1,0 +1,73 @@
+"""A running step's progress in the pipeline's log, at least every 30 s.
+
+While a step's notebook runs, :func:`heartbeat` points :data:`pushpath.progress.STATUS_ENV`
+at a fresh folder (the step's kernel and its worker processes inherit it; their progress
+bars write their state there) and logs, every ``every_s`` seconds, the elapsed time and
+the status lines written in the last minute, e.g.
+``[7/8] 07_robustness: 2 min 30 s, variants (grid, simulator, reading) 5/14 jobs``.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import threading
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+from ..progress import STATUS_ENV
+
+EVERY_S = 30.0
+FRESH_S = 60.0  # a status file older than this is a finished job's
+
+
+def elapsed(seconds: float) -> str:
+    """``2 min 05 s`` or ``45 s``."""
+    minutes, seconds = divmod(int(seconds), 60)
+    return f"{minutes} min {seconds:02d} s" if minutes else f"{seconds} s"
+
+
+def read_status(folder: Path, now: float | None = None) -> str:
+    """The non-empty status lines written in ``folder`` in the last :data:`FRESH_S`
+    seconds, the oldest writer (the kernel) first, joined with ``; ``."""
+    now = time.time() if now is None else now
+    lines = []
+    for path in sorted(folder.glob("*.txt"), key=lambda p: int(p.stem)):
+        try:
+            if now - path.stat().st_mtime <= FRESH_S and (text := path.read_text().strip()):
+                lines.append(text)
+        except (OSError, ValueError):  # replaced or removed meanwhile
+            continue
+    return "; ".join(lines)
+
+
+@contextmanager
+def heartbeat(
+    head: str, folder: Path, log: Callable[[str], None], every_s: float = EVERY_S
+) -> Iterator[None]:
+    """Log ``head``'s progress every ``every_s`` seconds while the block runs (module doc)."""
+    shutil.rmtree(folder, ignore_errors=True)
+    folder.mkdir(parents=True)
+    previous = os.environ.get(STATUS_ENV)
+    os.environ[STATUS_ENV] = str(folder)
+    stop, start = threading.Event(), time.monotonic()
+
+    def beat() -> None:
+        while not stop.wait(every_s):
+            status = read_status(folder)
+            log(f"{head}: {elapsed(time.monotonic() - start)}{', ' + status if status else ''}")
+
+    thread = threading.Thread(target=beat, name="pipeline-heartbeat", daemon=True)
+    thread.start()
+    try:
+        yield
+    finally:
+        stop.set()
+        thread.join()
+        if previous is None:
+            os.environ.pop(STATUS_ENV, None)
+        else:
+            os.environ[STATUS_ENV] = previous
+        shutil.rmtree(folder, ignore_errors=True)
