@@ -23,3 +23,4 @@ tag_angles_deg: [-10.0, -5.0, 5.0, 10.0]
 tag_random_poses: 8
 tag_random_max_deg: 10.0
 tag_seed: 0
+n_workers: 0  # one per core: each push set (support model, object) is a job

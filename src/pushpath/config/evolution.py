@@ -81,6 +81,10 @@ class EvolutionConfig:
         "AprilTag check: random poses uniform in [-max, max] deg per axis", ge=0.0, le=45.0
     )
     tag_seed: int = param("seed of the random AprilTag poses", ge=0)
+    n_workers: int = param(
+        "worker processes for the push sets (one per support model and object); 0 = one per core",
+        ge=0,
+    )
 
     def check(self, prefix: str) -> None:
         for key in (

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import itertools
+import os
 from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
+from joblib import Parallel, delayed
 
 from ...config import ConfigFamily
 from ...progress import track
@@ -83,15 +85,28 @@ SCENE_IMAGES = ("overview", "tag_camera")
 
 
 # --------------------------------------------------------------------------- config variants
+def push_sets(
+    family: ConfigFamily, variants: Sequence[dict], pushes: Sequence[Push], desc: str
+) -> pd.DataFrame:
+    """The same pushes on every variant (``family.variant(**v)``), stacked in their order.
+
+    Each variant's push set is a job in ``evolution.n_workers`` worker processes (0: one
+    per core); a scene is deterministic, so the table is the same for any number of them.
+    """
+    cfgs = [family.variant(**variant) for variant in variants]
+    workers = family.cfg.evolution.n_workers or os.cpu_count() or 1
+    calls = (delayed(measure.run_push_set)(cfg.scene, cfg.sensors, pushes) for cfg in cfgs)
+    tables = Parallel(n_jobs=min(workers, len(cfgs)), return_as="generator")(calls)
+    return pd.concat(
+        list(track(tables, len(cfgs), desc, "push sets", show=False)), ignore_index=True
+    )
+
+
 def compare_supports(
     family: ConfigFamily, supports: Sequence[str], pushes: Sequence[Push]
 ) -> pd.DataFrame:
     """The same pushes for every support model (object and the rest from the family)."""
-    tables = []
-    for support in track(supports, len(supports), "support models", "models", show=False):
-        cfg = family.variant(support=support)
-        tables.append(measure.run_push_set(cfg.scene, cfg.sensors, pushes))
-    return pd.concat(tables, ignore_index=True)
+    return push_sets(family, [{"support": s} for s in supports], pushes, "support models")
 
 
 def compare_objects(
@@ -101,12 +116,8 @@ def compare_objects(
     pushes: Sequence[Push],
 ) -> pd.DataFrame:
     """The same pushes for every (object, support model) pair, objects slowest."""
-    tables = []
-    for obj in objects:
-        for support in supports:
-            cfg = family.variant(support=support, obj=obj)
-            tables.append(measure.run_push_set(cfg.scene, cfg.sensors, pushes))
-    return pd.concat(tables, ignore_index=True)
+    variants = [{"support": s, "obj": o} for o in objects for s in supports]
+    return push_sets(family, variants, pushes, "objects")
 
 
 def trace_models(
