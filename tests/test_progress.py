@@ -65,5 +65,5 @@ def test_the_heartbeat_logs_elapsed_time_and_status_then_cleans_up(tmp_path, mon
                 assert time.monotonic() < deadline, lines
                 time.sleep(0.02)
     assert lines[0].startswith("[7/8] 07_robustness: 0 s")
-    assert progress.STATUS_ENV not in os.environ and not folder.exists()
+    assert progress.STATUS_ENV not in os.environ and not folder.parent.exists()
     assert elapsed(150.4) == "2 min 30 s" and elapsed(45) == "45 s"

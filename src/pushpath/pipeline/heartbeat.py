@@ -9,6 +9,7 @@ the status lines written in the last minute, e.g.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import threading
@@ -71,3 +72,5 @@ def heartbeat(
         else:
             os.environ[STATUS_ENV] = previous
         shutil.rmtree(folder, ignore_errors=True)
+        with contextlib.suppress(OSError):  # the parent too, once no step uses it
+            folder.parent.rmdir()
