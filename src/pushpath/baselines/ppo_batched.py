@@ -30,7 +30,7 @@ medians; measured in the step-06 record). The log, R_init and evaluations are th
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,6 +39,7 @@ import torch
 from torch import nn
 
 from ..agents.evaluation import EVALUATION_COLUMNS, evaluation_episodes
+from ..jobs import start_jobs
 from ..metrics.optimum import single_thread
 from ..progress import track
 from ..surrogate import RBFNPushTask
@@ -353,6 +354,41 @@ def _condition_frames(task, reward, gamma, ppo_cfg, metrics_cfg, seeds):
     )
 
 
+def ppo_jobs(
+    task: RBFNPushTask,
+    rewards: Mapping[str, object],
+    gamma: float,
+    ppo_cfg,
+    metrics_cfg,
+    seeds: Sequence[int],
+) -> dict[str, object]:
+    """One joblib ``delayed`` job per condition, its learners one batch
+    (:func:`train_ppo_batch`): condition name -> job; :func:`ppo_run` joins their results.
+
+    ``rewards``: condition name -> :class:`~pushpath.config.RewardConfig`; ``gamma``: the
+    study's discount inside the return; ``ppo_cfg``: ``cfg.ppo``; ``metrics_cfg``:
+    ``cfg.metrics`` (``eval_every``; ``eval_episodes`` and ``eval_seed`` for R_init).
+    Every learner is seeded: the same numbers in any process.
+    """
+    from joblib import delayed
+
+    seeds = [int(seed) for seed in seeds]
+    return {
+        name: delayed(_condition_frames)(task, reward, gamma, ppo_cfg, metrics_cfg, seeds)
+        for name, reward in rewards.items()
+    }
+
+
+def ppo_run(results: Iterable[tuple[pd.DataFrame, list[dict], pd.DataFrame]]) -> PPORun:
+    """The :class:`PPORun` of :func:`ppo_jobs`' results, in the order given."""
+    logs, references, evaluations = zip(*results, strict=True)
+    return PPORun(
+        log=pd.concat(logs, ignore_index=True),
+        references=pd.DataFrame([row for rows in references for row in rows]),
+        evaluations=pd.concat(evaluations, ignore_index=True),
+    )
+
+
 def start_ppo_learners(
     task: RBFNPushTask,
     rewards: Mapping[str, object],
@@ -362,35 +398,12 @@ def start_ppo_learners(
     seeds: Sequence[int],
     n_jobs: int = 1,
 ) -> Callable[[], PPORun]:
-    """Start one PPO learner per (condition, seed), one joblib job per condition (its
-    learners one batch, :func:`train_ppo_batch`); the returned function waits for them
-    and gives the :class:`PPORun`, condition by condition, seed by seed.
-
-    With worker processes (``n_jobs`` != 1) the jobs run in the background from this call
-    on, so the caller can compute something else meanwhile. ``rewards``: condition name ->
-    :class:`~pushpath.config.RewardConfig`; ``gamma``: the study's discount inside the
-    return; ``ppo_cfg``: ``cfg.ppo``; ``metrics_cfg``: ``cfg.metrics`` (``eval_every``;
-    ``eval_episodes`` and ``eval_seed`` for R_init); ``n_jobs`` as joblib's (1: in this
-    process, when the result is asked for; -1: one per core). Every learner is seeded:
-    the same numbers for any ``n_jobs``.
-    """
-    from joblib import Parallel, delayed
-
-    seeds = [int(seed) for seed in seeds]
-    frames = Parallel(n_jobs=n_jobs, return_as="generator")(
-        delayed(_condition_frames)(task, reward, gamma, ppo_cfg, metrics_cfg, seeds)
-        for reward in rewards.values()
-    )
-
-    def result() -> PPORun:
-        logs, references, evaluations = zip(*frames, strict=True)
-        return PPORun(
-            log=pd.concat(logs, ignore_index=True),
-            references=pd.DataFrame([row for rows in references for row in rows]),
-            evaluations=pd.concat(evaluations, ignore_index=True),
-        )
-
-    return result
+    """Start :func:`ppo_jobs` in ``n_jobs`` worker processes (:func:`pushpath.jobs.start_jobs`:
+    -1 one per core, 1 in this process when the result is asked for); the returned function
+    waits for them and gives the :class:`PPORun`, condition by condition, seed by seed."""
+    jobs = ppo_jobs(task, rewards, gamma, ppo_cfg, metrics_cfg, seeds)
+    wait = start_jobs(jobs, n_jobs)
+    return lambda: ppo_run(wait()[name] for name in jobs)
 
 
 def run_ppo_learners(*args, **kwargs) -> PPORun:

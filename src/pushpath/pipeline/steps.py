@@ -144,6 +144,7 @@ STEPS: tuple[Step, ...] = (
         sources=(
             "steps/__init__.py",
             "steps/comparison",
+            "jobs.py",
             "agents",
             "metrics",
             "transfer",

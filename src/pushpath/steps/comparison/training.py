@@ -7,12 +7,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import pandas as pd
+from joblib import delayed
 
 from ...agents.registry import agent_spec
 from ...baselines.blackbox import train_cmaes
-from ...baselines.ppo_batched import start_ppo_learners
+from ...baselines.ppo_batched import ppo_jobs, ppo_run
 from ...config import ConfigError, ConfigFamily
-from ...metrics.optimum import Optimum, single_thread
+from ...jobs import start_jobs
+from ...metrics.optimum import Optimum
 from ...readings import sweep_axes
 from ...readings.cell import Cell, measure, run_cell
 from ...surrogate import RBFNPushTask, Simulator
@@ -65,17 +67,19 @@ def train_all(
     rewards = {name: family.variant(reward=name).reward for name in CONDITIONS}
     gamma, seeds = cfg.agent.gamma, [cfg.seed + i for i in range(cfg.n_seeds)]
     ppo_seeds = [cfg.seed + i for i in range(cfg.ppo.n_seeds)]
-    # PPO's jobs run in worker processes from here on, while this process trains the rest
-    ppo_result = start_ppo_learners(
-        task, rewards, gamma, cfg.ppo, cfg.metrics, ppo_seeds, n_jobs=n_jobs or -1
-    )
+    jobs = {
+        f"ppo {c}": job
+        for c, job in ppo_jobs(task, rewards, gamma, cfg.ppo, cfg.metrics, ppo_seeds).items()
+    }
+    jobs["cmaes"] = delayed(train_cmaes)(task, rewards, gamma, cfg.blackbox, cfg.metrics, seeds)
+    # the baselines run in worker processes from here on, while this process trains the rest
+    background = start_jobs(jobs, n_jobs or -1)
     cells, optima = {}, None
     for agent, agent_family in families.items():
         cells[agent] = cell = run_cell(agent_family, surrogate, optima)
         optima = (cell.visual_optimum, cell.return_optima)
-    with single_thread():
-        cmaes = train_cmaes(task, rewards, gamma, cfg.blackbox, cfg.metrics, seeds)
-    ppo = ppo_result()
+    done = background()
+    ppo, cmaes = ppo_run(done[f"ppo {c}"] for c in rewards), done["cmaes"]
     visual, return_optima = optima
     r_opt = {name: optimum.nominal_return for name, optimum in return_optima.items()}
     baselines = []
