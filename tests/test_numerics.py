@@ -79,6 +79,7 @@ def _worker_state() -> dict:
     return in_force()
 
 
+@pytest.mark.slow  # a worker process
 def test_a_worker_process_runs_pinned():
     (state,) = joblib.Parallel(n_jobs=2, backend="loky")(
         joblib.delayed(_worker_state)() for _ in range(1)
@@ -86,6 +87,7 @@ def test_a_worker_process_runs_pinned():
     assert _pinned_part(state) == _expected()
 
 
+@pytest.mark.slow  # a subprocess
 def test_a_subprocess_importing_numpy_first_runs_pinned():
     """A fresh interpreter that imports pushpath after numpy: the variables it inherits pin
     it all the same (as for a Hydra job or a worker started by a pushpath process)."""
@@ -94,6 +96,7 @@ def test_a_subprocess_importing_numpy_first_runs_pinned():
     assert _pinned_part(json.loads(out.stdout)) == _expected()
 
 
+@pytest.mark.slow  # a Jupyter kernel
 def test_the_pushpath_kernel_runs_pinned(monkeypatch):
     """The notebook kernel, started without pushpath's variables (as Jupyter Lab starts it),
     applies the pins before its first cell loads numpy."""

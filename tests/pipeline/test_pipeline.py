@@ -224,6 +224,7 @@ def test_outputs_a_step_no_longer_writes_are_removed(project):
     assert (project["results_dir"] / "tables" / "sigma.csv").is_file()
 
 
+@pytest.mark.slow  # runs a notebook twice
 def test_a_run_copies_the_steps_whose_inputs_equal_its_reference_run(project, tmp_path):
     earlier = project["results_dir"]
     assert _statuses(reproduce(["agent.sigma=0.3"], only="00", **project)) == ["ran"]

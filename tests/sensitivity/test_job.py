@@ -63,6 +63,7 @@ def test_an_entry_runs_once_and_a_rerun_keeps_it(tmp_path):
         run_entry(plan, 3, folder)
 
 
+@pytest.mark.slow  # a subprocess of the Hydra app
 def test_a_job_gives_the_same_rows_in_another_process(tmp_path):
     job = Job("haptic_tune", "reinforce", -1.0, "tuning", ("visual_haptic",), 0.5, "optimum")
     plan = write_plan(tmp_path, Settings(), ["profile=smoke"], [job])
@@ -132,6 +133,7 @@ def test_the_command_runs_every_round_and_a_rerun_does_no_job_again(tmp_path):
     assert {p: p.stat().st_mtime_ns for p in stamps} == stamps  # every job was kept
 
 
+@pytest.mark.slow  # two subprocesses of the command
 def test_a_bad_override_stops_before_any_job(tmp_path):
     env = {**os.environ, "PUSHPATH_RUNS": str(tmp_path)}
     for bad, message in (

@@ -18,7 +18,7 @@ from pushpath.steps import evolution as step
 PUSHES = [(30.0, 0.0, 4.0), (-30.0, 15.0, 8.0), (0.0, 0.0, 10.0)]
 TINY = [
     "profile=smoke",
-    "evolution.n_workers=2",
+    "evolution.n_workers=1",
     "evolution.supports=[fixed,fixed_spring,hybrid]",
     "evolution.thetas_deg=[0.0,30.0]",
     "evolution.alphas_deg=[0.0]",
@@ -49,10 +49,11 @@ def test_one_table_row_per_push_and_model_in_order(supports_table):
     assert t.has_s2.tolist() == [False] * 3 + [True] * 6
 
 
+@pytest.mark.slow  # starts worker processes
 def test_the_push_sets_are_the_same_in_one_process_or_two(supports_table):
-    one = ConfigFamily([*TINY, "evolution.n_workers=1"])  # supports_table: two workers
-    alone = step.compare_supports(one, ["fixed", "fixed_spring", "hybrid"], PUSHES)
-    pd.testing.assert_frame_equal(alone, supports_table, check_exact=True)
+    two = ConfigFamily([*TINY, "evolution.n_workers=2"])  # supports_table: this process
+    in_workers = step.compare_supports(two, ["fixed", "fixed_spring", "hybrid"], PUSHES)
+    pd.testing.assert_frame_equal(in_workers, supports_table, check_exact=True)
 
 
 def test_variants_keep_the_users_other_overrides():
