@@ -42,13 +42,22 @@ def test_without_the_variable_nothing_is_written(tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_the_status_keeps_the_fresh_lines_kernel_first(tmp_path):
-    (tmp_path / "200.txt").write_text("PPO visual 3/50 updates")
-    (tmp_path / "17.txt").write_text("jobs 1/2 jobs")
-    (tmp_path / "5.txt").write_text("")  # a process with no open bar
-    stale = tmp_path / "9.txt"
-    stale.write_text("a finished job 9/9")
-    os.utime(stale, (time.time() - 120, time.time() - 120))
+def test_the_status_keeps_the_live_processes_lines_kernel_first(tmp_path):
+    import subprocess
+    import sys
+
+    older, younger = sorted([os.getppid(), os.getpid()])  # two live processes
+    gone = subprocess.run(
+        [sys.executable, "-c", "import os; print(os.getpid())"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.strip()
+    (tmp_path / f"{younger}.txt").write_text("PPO visual 3/50 updates")
+    (tmp_path / f"{older}.txt").write_text("jobs 1/2 jobs")
+    (tmp_path / "1.txt").write_text("")  # a process with no open bar
+    (tmp_path / f"{gone}.txt").write_text("a killed job 9/9")  # its process has ended
+    (tmp_path / "notes.txt").write_text("not a process's")
     assert read_status(tmp_path) == "jobs 1/2 jobs; PPO visual 3/50 updates"
 
 

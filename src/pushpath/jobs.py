@@ -17,8 +17,8 @@ def start_jobs(calls: Mapping[str, Any], n_jobs: int) -> Callable[[], dict[str, 
     done: dict[str, Any] = {}
 
     def wait() -> dict[str, Any]:
-        if not done:
-            done.update(zip(calls, results, strict=True))
+        if not done:  # all or nothing: a job that raised leaves no partial answer
+            done.update(dict(zip(calls, results, strict=True)))
         return done
 
     return wait

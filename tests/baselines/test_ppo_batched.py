@@ -20,8 +20,10 @@ SEEDS = [0, 3]
 
 @pytest.fixture(scope="module")
 def smoke():
-    # 20 episodes in 4 rollouts of 5; evaluations every 2 episodes (inside rollouts too)
-    return load_config(["profile=smoke", "reward=visual_haptic", "metrics.eval_every=2"])
+    # 20 episodes in 4 rollouts of 5; evaluations every 2 episodes (inside rollouts too);
+    # 3 minibatches per epoch and an entropy bonus, so their order and term matter
+    overrides = ["metrics.eval_every=2", "ppo.batch_size=20", "ppo.ent_coef=0.01"]
+    return load_config(["profile=smoke", "reward=visual_haptic", *overrides])
 
 
 def batch_frames(task, cfg, seeds=SEEDS):

@@ -91,8 +91,26 @@ def test_a_remembered_composition_is_a_copy_and_an_edited_conf_is_read_afresh(tm
     seeds = conf / "config.yaml"
     text = seeds.read_text()
     assert "n_seeds: 30" in text and loader.compose_config([], conf_dir=conf).n_seeds == 30
-    seeds.write_text(text.replace("n_seeds: 30", "n_seeds: 7"))
-    assert loader.compose_config([], conf_dir=conf).n_seeds == 7
+    seeds.write_text(text.replace("n_seeds: 30", "n_seeds: 31"))  # same size: the mtime tells
+    assert loader.compose_config([], conf_dir=conf).n_seeds == 31
+
+
+def test_a_schema_stored_anew_or_removed_composes_afresh():
+    from hydra.core.config_store import ConfigStore
+
+    from pushpath.config import ConfigError, NACConfig, loader
+
+    nac = load_config(["agent=nac"]).agent  # a complete agent config, stored under a new name
+    store = ConfigStore.instance()
+    store.store(group="agent", name="memo_toy", node=NACConfig(**{**vars(nac), "sigma": 0.1}))
+    try:
+        assert loader.compose_config(["agent=memo_toy"]).agent.sigma == 0.1
+        store.store(group="agent", name="memo_toy", node=NACConfig(**{**vars(nac), "sigma": 0.7}))
+        assert loader.compose_config(["agent=memo_toy"]).agent.sigma == 0.7
+    finally:
+        store.repo["agent"].pop("memo_toy.yaml")
+    with pytest.raises(ConfigError, match="memo_toy"):
+        loader.compose_config(["agent=memo_toy"])
 
 
 @pytest.mark.parametrize(

@@ -88,6 +88,26 @@ def test_fused_evaluation_equals_the_four_networks(task):
     assert torch.allclose(fused, separate, rtol=1e-10, atol=1e-9)
 
 
+def test_threads_pickles_and_gradients_each_get_a_correct_evaluation(task):
+    import pickle
+    from concurrent.futures import ThreadPoolExecutor
+
+    states = random_states(task, 3 * BLOCK_ROWS + 1, seed=4)
+    expected = task.approximators(states)
+    with ThreadPoolExecutor(3) as pool:  # each thread its own block buffer
+        results = list(pool.map(lambda _: task.approximators(states), range(6)))
+    assert all(torch.equal(result, expected) for result in results)
+    shipped = pickle.dumps(task.approximators)
+    buffer_bytes = BLOCK_ROWS * task.approximators.weights.shape[0] * 8
+    assert len(shipped) < buffer_bytes / 2  # no block buffer travels to a worker
+    assert torch.equal(pickle.loads(shipped)(states), expected)
+    x = states[:7].clone().requires_grad_(True)
+    (gradient,) = torch.autograd.grad(task.approximators(x)[:, 0].sum(), x)
+    y = states[:7].clone().requires_grad_(True)
+    (reference,) = torch.autograd.grad(task.surrogate.visual(y)[:, 0].sum(), y)
+    assert torch.allclose(gradient, reference, rtol=1e-8, atol=1e-10)
+
+
 def test_the_reused_block_buffer_carries_nothing_between_calls(task):
     fresh = FusedApproximators(task.surrogate)
     small = random_states(task, 5, seed=2)

@@ -194,41 +194,42 @@ def _search(task, learners, study_returns, blackbox_cfg):
     popsize = strategies[0].popsize
     means = [np.stack([distribution_mean(es) for es in strategies])]
     chunks, done, generation = [], 0, 0
-    bar = Bar(budget, f"CMA-ES ({len(learners)} learners)", "episodes", show=False)
-    while done < budget:
-        generation += 1
-        n = min(popsize, budget - done)  # a partial last generation: run, log, do not tell
-        asked = [es.ask() for es in strategies]
-        points = np.stack([np.asarray(x[:n]) for x in asked])  # (L, n, D)
-        noise = torch.stack(
-            [torch.randn(popsize, s, generator=g, dtype=DTYPE)[:n] for g in generators]
-        )
-        _, step_rewards = open_loop_rollout(
-            task, sequence_actions(task, points.reshape(-1, h * a)), noise.reshape(-1, s)
-        )
-        step_rewards = step_rewards.reshape(len(learners), n, h, 2)
-        returns = torch.stack([r.total(x) for r, x in zip(per_learner, step_rewards, strict=True)])
-        haptic = torch.stack(
-            [r.terms(x).haptic for r, x in zip(per_learner, step_rewards, strict=True)]
-        )
-        chunks.append(
-            {
-                "update": np.full(n, generation),
-                "episode": done + np.arange(1, n + 1),
-                "return": returns.numpy(),
-                "visual_outcome": step_rewards[:, :, -1, 0].numpy(),
-                "haptic_outcome": step_rewards[:, :, -1, 1].numpy(),
-                "haptic_term": haptic.numpy(),
-                "mean": means[-1],  # (L, D): the distribution the candidates came from
-            }
-        )
-        if n == popsize:
-            for es, x, r in zip(strategies, asked, returns, strict=True):
-                es.tell(x, (-r).tolist())
-            means.append(np.stack([distribution_mean(es) for es in strategies]))
-        done += n
-        bar.update(n)
-    bar.close()
+    with Bar(budget, f"CMA-ES ({len(learners)} learners)", "episodes", show=False) as bar:
+        while done < budget:
+            generation += 1
+            n = min(popsize, budget - done)  # a partial last generation: run, log, do not tell
+            asked = [es.ask() for es in strategies]
+            points = np.stack([np.asarray(x[:n]) for x in asked])  # (L, n, D)
+            noise = torch.stack(
+                [torch.randn(popsize, s, generator=g, dtype=DTYPE)[:n] for g in generators]
+            )
+            _, step_rewards = open_loop_rollout(
+                task, sequence_actions(task, points.reshape(-1, h * a)), noise.reshape(-1, s)
+            )
+            step_rewards = step_rewards.reshape(len(learners), n, h, 2)
+            returns = torch.stack(
+                [r.total(x) for r, x in zip(per_learner, step_rewards, strict=True)]
+            )
+            haptic = torch.stack(
+                [r.terms(x).haptic for r, x in zip(per_learner, step_rewards, strict=True)]
+            )
+            chunks.append(
+                {
+                    "update": np.full(n, generation),
+                    "episode": done + np.arange(1, n + 1),
+                    "return": returns.numpy(),
+                    "visual_outcome": step_rewards[:, :, -1, 0].numpy(),
+                    "haptic_outcome": step_rewards[:, :, -1, 1].numpy(),
+                    "haptic_term": haptic.numpy(),
+                    "mean": means[-1],  # (L, D): the distribution the candidates came from
+                }
+            )
+            if n == popsize:
+                for es, x, r in zip(strategies, asked, returns, strict=True):
+                    es.tell(x, (-r).tolist())
+                means.append(np.stack([distribution_mean(es) for es in strategies]))
+            done += n
+            bar.update(n)
     return np.stack(means), chunks, popsize
 
 

@@ -18,7 +18,7 @@ from omegaconf.errors import OmegaConfBaseException
 from .fields import ConfigError, validate
 from .paths import CONF_DIR, require_conf_dir
 from .schema import PushPathConfig
-from .store import register, schema_entries
+from .store import register, schema_entries, store_state
 
 COMPOSED_KEPT = 256
 """How many compositions :func:`compose_config` remembers (the oldest is dropped first)."""
@@ -33,13 +33,15 @@ def compose_config(
 
     Hydra's composition costs about half a second, and a sweep or the robustness step
     composes the same override lists again and again: a composition is remembered per
-    override list and state of ``conf_dir`` (every file's path, size and modification
-    time, so an edited YAML file is read afresh), and each caller gets its own deep copy.
+    override list, state of ``conf_dir`` (every file's path, size and modification time,
+    so an edited YAML file is read afresh) and of Hydra's ConfigStore (a schema stored
+    anew or removed composes afresh), and each caller gets its own deep copy.
     A failed composition is not remembered. Raises :class:`ConfigError` for a wrong type,
     unknown key or missing value.
     """
     conf_dir = require_conf_dir(conf_dir)
-    key = (tuple(overrides), str(conf_dir.resolve()), _tree_state(conf_dir))
+    register()
+    key = (tuple(overrides), str(conf_dir.resolve()), _tree_state(conf_dir), store_state())
     if key not in _composed:
         if len(_composed) >= COMPOSED_KEPT:
             del _composed[next(iter(_composed))]

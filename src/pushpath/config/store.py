@@ -35,6 +35,31 @@ def register() -> None:
     OmegaConf.register_new_resolver("pid", launcher_pid, replace=True)
     OmegaConf.register_new_resolver("train_name", train_run_name, replace=True)
     store = ConfigStore.instance()
-    store.store(name=ROOT_SCHEMA, node=PushPathConfig)
-    for group, name, node in schema_entries():
-        store.store(group=group, name=name, node=node)
+    for group, name, node in [(None, ROOT_SCHEMA, PushPathConfig), *schema_entries()]:
+        if _stored.get((group, name)) is not node or _entry(group, name) is None:
+            store.store(group=group, name=name, node=node)
+            _stored[(group, name)] = node  # stored once: its entry stays the same object
+
+
+_stored: dict[tuple[str | None, str], type] = {}
+
+
+def _entry(group: str | None, name: str):
+    folder = ConfigStore.instance().repo
+    for part in group.split("/") if group else ():
+        folder = folder.get(part, {})
+    return folder.get(f"{name}.yaml")
+
+
+def store_state() -> tuple:
+    """The identity of every entry in Hydra's ConfigStore (path, object id): it changes when
+    an entry is stored anew or removed, as when a user registers an agent's schema."""
+    entries, folders = [], [("", ConfigStore.instance().repo)]
+    while folders:
+        path, folder = folders.pop()
+        for key, value in folder.items():
+            if isinstance(value, dict):
+                folders.append((f"{path}{key}/", value))
+            else:
+                entries.append((f"{path}{key}", id(value)))
+    return tuple(sorted(entries))

@@ -109,14 +109,13 @@ def _run_pushes(pushes, cfg, n_workers: int, partial_path: Path, progress: bool)
     """The grid's rows, resuming from (and appending to) ``partial_path``."""
     done = _read_partial(partial_path, len(pushes))
     todo = [push for push in pushes if push.index not in done]
-    bar = Bar(len(pushes), "density push grid", "pushes", show=progress, initial=len(done))
-    with open(partial_path, "a") as partial:
-        for row in _results(todo, cfg, n_workers):
-            partial.write(json.dumps(row) + "\n")
-            partial.flush()
-            done[row["push_index"]] = row
-            bar.update()
-    bar.close()
+    with Bar(len(pushes), "density push grid", "pushes", show=progress, initial=len(done)) as bar:
+        with open(partial_path, "a") as partial:
+            for row in _results(todo, cfg, n_workers):
+                partial.write(json.dumps(row) + "\n")
+                partial.flush()
+                done[row["push_index"]] = row
+                bar.update()
     frame = pd.DataFrame([done[i] for i in range(len(pushes))])
     partial_path.unlink()
     return frame

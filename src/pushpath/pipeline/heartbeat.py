@@ -3,7 +3,7 @@
 While a step's notebook runs, :func:`heartbeat` points :data:`pushpath.progress.STATUS_ENV`
 at a fresh folder (the step's kernel and its worker processes inherit it; their progress
 bars write their state there) and logs, every ``every_s`` seconds, the elapsed time and
-the status lines written in the last minute, e.g.
+the status lines of the processes still alive, e.g.
 ``[7/8] 07_robustness: 2 min 30 s, variants (grid, simulator, reading) 5/14 jobs``.
 """
 
@@ -21,7 +21,6 @@ from pathlib import Path
 from ..progress import STATUS_ENV
 
 EVERY_S = 30.0
-FRESH_S = 60.0  # a status file older than this is a finished job's
 
 
 def elapsed(seconds: float) -> str:
@@ -30,18 +29,29 @@ def elapsed(seconds: float) -> str:
     return f"{minutes} min {seconds:02d} s" if minutes else f"{seconds} s"
 
 
-def read_status(folder: Path, now: float | None = None) -> str:
-    """The non-empty status lines written in ``folder`` in the last :data:`FRESH_S`
-    seconds, the oldest writer (the kernel) first, joined with ``; ``."""
-    now = time.time() if now is None else now
+def read_status(folder: Path) -> str:
+    """The non-empty status lines in ``folder`` of processes still alive, the oldest writer
+    (the kernel) first, joined with ``; ``. A line stays until its process rewrites it: an
+    outer bar that advances once a minute is still shown."""
+    writers = sorted((int(p.stem), p) for p in folder.glob("*.txt") if p.stem.isdigit())
     lines = []
-    for path in sorted(folder.glob("*.txt"), key=lambda p: int(p.stem)):
+    for pid, path in writers:
         try:
-            if now - path.stat().st_mtime <= FRESH_S and (text := path.read_text().strip()):
+            if _alive(pid) and (text := path.read_text().strip()):
                 lines.append(text)
-        except (OSError, ValueError):  # replaced or removed meanwhile
+        except OSError:  # replaced or removed meanwhile
             continue
     return "; ".join(lines)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 @contextmanager

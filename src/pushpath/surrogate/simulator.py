@@ -38,6 +38,8 @@ Step rewards of the new state ``x'`` (columns of the ``(B, 2)`` output):
 
 from __future__ import annotations
 
+import threading
+
 import torch
 
 from ..study import HAPTIC
@@ -107,21 +109,42 @@ class FusedApproximators:
         self.weights = torch.cat(weights)  # (J_total, 6)
         self.betas = torch.stack(betas)  # (6,)
         self.bias = torch.cat(biases)  # (6,)
-        self._buffer = torch.empty(BLOCK_ROWS, self.weights.shape[0], dtype=torch.float64)
+        self._local = threading.local()  # each thread's block buffer, made when first needed
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        del state["_local"]  # a worker process makes its own buffer
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._local = threading.local()
+
+    def _block_buffer(self) -> torch.Tensor:
+        buffer = getattr(self._local, "buffer", None)
+        if buffer is None:
+            buffer = torch.empty(BLOCK_ROWS, self.weights.shape[0], dtype=torch.float64)
+            self._local.buffer = buffer
+        return buffer
 
     def __call__(self, states: torch.Tensor) -> torch.Tensor:
         """``[V_r (3), pK (3)]`` ``(B, 6)`` of states ``(B, 3)`` in the measured range.
 
         Evaluated in blocks of :data:`BLOCK_ROWS` rows through one preallocated
-        activation buffer: a fresh ``(B, J_total)`` tensor per step is tens of MB, above
-        the allocator's mmap threshold, so every step would pay for page faults; a block
-        also stays in cache between its two products.
+        activation buffer per thread: a fresh ``(B, J_total)`` tensor per step is tens of
+        MB, above the allocator's mmap threshold, so every step would pay for page faults;
+        a block also stays in cache between its two products. States that require a
+        gradient are evaluated in one piece instead (``out=`` products are not
+        differentiable).
         """
         z = states * self.scale + self.offset
         z_aug = torch.cat([z, torch.ones_like(z[:, :1])], dim=1)
         row_factor = torch.exp(-(z * z).sum(-1, keepdim=True) * self.betas)
+        if torch.is_grad_enabled() and states.requires_grad:
+            activations = (z_aug @ self.exponent_rows).exp()
+            return (activations @ self.weights) * row_factor + self.bias
         outputs = torch.empty(len(states), len(self.bias), dtype=torch.float64)
-        buffer = self._buffer
+        buffer = self._block_buffer()
         for start in range(0, len(states), BLOCK_ROWS):
             stop = min(start + BLOCK_ROWS, len(states))
             activations = buffer[: stop - start]
