@@ -15,8 +15,9 @@ rate, PPO's step size, whose default 3e-4 comes from benchmarks of a million ste
 updates (100 or 50, the issue's floor) against the gradient noise of each. ``n_epochs``
 and ``ent_coef`` stay SB3's (10, 0): 10 epochs on 240 steps already reuse each rollout
 hard, and the policy's std is learned (exploration needs no bonus to start). A job
-(6 learners: 3 seeds x 2 conditions) takes about 50-100 s on one core, so the 8 jobs
-take ~4-7 min on 2 workers.
+(6 learners: 3 seeds x 2 conditions) took about 50-100 s on one core when each learner
+was its own SB3 model, as when the committed table was made; its learners now train as
+one batch per condition (:mod:`.ppo_batched`).
 
 Score (:func:`search_score`): per learner, its evaluations' ``visual_outcome``
 normalised between its episode-0 evaluation (0) and the CEM optimum of the visual
