@@ -37,14 +37,15 @@ def read_status(folder: Path) -> str:
     lines = []
     for pid, path in writers:
         try:
-            if _alive(pid) and (text := path.read_text().strip()):
+            if pid_alive(pid) and (text := path.read_text().strip()):
                 lines.append(text)
         except OSError:  # replaced or removed meanwhile
             continue
     return "; ".join(lines)
 
 
-def _alive(pid: int) -> bool:
+def pid_alive(pid: int) -> bool:
+    """Whether a process ``pid`` exists (one of another user's counts)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:

@@ -24,7 +24,7 @@ from ..config import REPO_ROOT, compose_config, to_validated, variant_overrides
 from ..files import file_sha256, tree_sha256, write_json_atomic
 from ..locks import Busy, exclusive
 from ..runs import COMMITTED_RESULTS, LOCAL_CACHE, open_run
-from .heartbeat import heartbeat
+from .heartbeat import heartbeat, pid_alive
 from .manifest import MANIFEST_DIR, Manifest, read_manifest
 from .results_page import write_results_page
 from .steps import SHARED_SOURCES, STEPS, Step, with_needs
@@ -232,22 +232,12 @@ def _copy_reference(manifest: Manifest, reference: Path, results_dir: Path) -> d
     return dict(manifest.outputs)
 
 
-def _pid_alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
 def remove_stale_staging(results_dir: Path) -> list[Path]:
     """Remove staging folders left by runs that are no longer alive (``NN-<pid>``)."""
     removed = []
     for folder in sorted((Path(results_dir) / STAGING_DIR).glob("*-*")):
         pid = folder.name.rsplit("-", 1)[-1]
-        if not pid.isdigit() or not _pid_alive(int(pid)):
+        if not pid.isdigit() or not pid_alive(int(pid)):
             shutil.rmtree(folder, ignore_errors=True)
             removed.append(folder)
     return removed
