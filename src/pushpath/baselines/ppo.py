@@ -130,8 +130,13 @@ def policy_actions(
     unit = distribution.mean.to(DTYPE)
     if eps is not None:
         unit = unit + distribution.stddev.to(DTYPE) * eps
+    return to_actions(task, unit)
+
+
+def to_actions(task: RBFNPushTask, unit: torch.Tensor) -> torch.Tensor:
+    """Normalised actions ``(..., A)`` in [-1, 1] (clipped) -> rad on the task's box."""
     low, high = task.action_low, task.action_high
-    return low + (unit.clamp(-1.0, 1.0) + 1.0) * 0.5 * (high - low)
+    return low + (unit.to(DTYPE).clamp(-1.0, 1.0) + 1.0) * 0.5 * (high - low)
 
 
 def noise_free_outcome(model: PPO, env: VecNormalize, task: RBFNPushTask) -> float:

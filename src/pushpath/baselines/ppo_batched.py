@@ -30,7 +30,7 @@ medians; measured in the step-06 record). The log, R_init and evaluations are th
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,7 +44,7 @@ from ..metrics.optimum import single_thread
 from ..progress import track
 from ..surrogate import RBFNPushTask
 from ..tasks import DTYPE, StudyReturn
-from .ppo import AGENT, log_columns, make_ppo, make_vec_env
+from .ppo import AGENT, log_columns, make_ppo, make_vec_env, to_actions
 from .ppo_stacked import RunningMeanStd, StackedActorCritic, gaussian_log_prob
 
 ADAM_EPS = 1e-5  # SB3's ActorCriticPolicy gives Adam eps=1e-5
@@ -93,12 +93,6 @@ class InitialStates:
             [g.standard_normal((1, self.task.state_dim)) for g in self.generators]
         )
         return self.task.reset(torch.as_tensor(noise, dtype=DTYPE))
-
-
-def to_actions(task: RBFNPushTask, unit: torch.Tensor) -> torch.Tensor:
-    """Normalised actions ``(..., A)`` in [-1, 1] (clipped) -> rad on the task's box."""
-    low, high = task.action_low, task.action_high
-    return low + (unit.to(DTYPE).clamp(-1.0, 1.0) + 1.0) * 0.5 * (high - low)
 
 
 class Batch:
@@ -389,7 +383,7 @@ def ppo_run(results: Iterable[tuple[pd.DataFrame, list[dict], pd.DataFrame]]) ->
     )
 
 
-def start_ppo_learners(
+def run_ppo_learners(
     task: RBFNPushTask,
     rewards: Mapping[str, object],
     gamma: float,
@@ -397,15 +391,9 @@ def start_ppo_learners(
     metrics_cfg,
     seeds: Sequence[int],
     n_jobs: int = 1,
-) -> Callable[[], PPORun]:
-    """Start :func:`ppo_jobs` in ``n_jobs`` worker processes (:func:`pushpath.jobs.start_jobs`:
-    -1 one per core, 1 in this process when the result is asked for); the returned function
-    waits for them and gives the :class:`PPORun`, condition by condition, seed by seed."""
+) -> PPORun:
+    """:func:`ppo_jobs` run in ``n_jobs`` worker processes (joblib's: 1 in this process,
+    -1 one per core) and joined: the :class:`PPORun`, condition by condition, seed by seed."""
     jobs = ppo_jobs(task, rewards, gamma, ppo_cfg, metrics_cfg, seeds)
-    wait = start_jobs(jobs, n_jobs)
-    return lambda: ppo_run(wait()[name] for name in jobs)
-
-
-def run_ppo_learners(*args, **kwargs) -> PPORun:
-    """:func:`start_ppo_learners` (same arguments), waited for."""
-    return start_ppo_learners(*args, **kwargs)()
+    done = start_jobs(jobs, n_jobs)()
+    return ppo_run(done[name] for name in jobs)
