@@ -23,6 +23,10 @@ n_seeds: 10
 # REINFORCE visual-only: the arm and condition whose paths step 06 also takes to physics
 transfer_agent: reinforce
 transfer_condition: visual
+# decided here, as the claim tests' rule (a group that learns in under half its runs is not
+# tested): a cell whose mean rests on under half its paths is shown, marked, and left out of
+# the own-object and other-object averages
+transfer_min_valid_share: 0.5
 surrogates: [rbfn, gp, thin_plate]  # the study's RBFN first, then the two standard regressors
 offgrid_pushes: 100  # decided here: 100 fresh pushes give RMSEs to about +-7% (1/sqrt(2N))
 offgrid_seed: 12  # decided here: apart from the learners' seeds 0..29

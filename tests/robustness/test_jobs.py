@@ -97,6 +97,7 @@ def test_job_inputs_follow_the_composed_config_not_the_override_strings():
 
 def test_transfer_averages_only_the_executions_that_kept_the_grasp():
     from pushpath.steps.robustness import transfer_frames
+    from pushpath.steps.robustness.tables import own_and_other
 
     def executions(values, valid):
         return pd.DataFrame({"source": ["a", "a", "b"], "r_stepV": values, "valid": valid})
@@ -117,15 +118,12 @@ def test_transfer_averages_only_the_executions_that_kept_the_grasp():
         name: jobs.VariantResult(Variant("hybrid", name, 300.0), grid, 0.0, optimum_deg=2.0)
         for name in ("a", "b")
     }
-    transfer = transfer_frames(
-        {
-            "a": executions([1.0, 9.0, 2.0], [True, False, True]),
-            "b": executions([3.0, 5.0, 4.0], [True, True, False]),
-        },
-        {"a": {"r_stepV": 2.0}, "b": {"r_stepV": 4.0}},
-        objects,
-        [0.0, 0.0, -1.0],
-    )
+    paths_on = {
+        "a": executions([1.0, 9.0, 2.0], [True, False, True]),
+        "b": executions([3.0, 5.0, 4.0], [True, True, False]),
+    }
+    best_on = {"a": {"r_stepV": 2.0}, "b": {"r_stepV": 4.0}}
+    transfer = transfer_frames(paths_on, best_on, objects, [0.0, 0.0, -1.0], 0.5)
     matrix = transfer.matrix.set_index("learned on")
     assert matrix.loc["a", "a"] == 1.0  # the invalid 9.0 is not averaged
     assert matrix.loc["a", "b"] == 4.0
@@ -134,6 +132,22 @@ def test_transfer_averages_only_the_executions_that_kept_the_grasp():
     assert valid.loc["a", "a"] == 1 and valid.loc["b", "b"] == 0
     assert transfer.fraction.set_index("learned on").loc["a", "b"] == 1.0
     assert list(matrix.loc["best straight push (grid node)"]) == [1.0, 1.0]
+
+    # a cell enters the own/other averages only with at least half its executions valid:
+    # a on a keeps 1 of 2 (its share 0.5 counts), b on b none
+    averaged = transfer.averaged.set_index("learned on")
+    assert averaged.to_dict("index") == {
+        "a": {"a": True, "b": True},
+        "b": {"a": True, "b": False},
+    }
+    fraction = transfer.fraction.set_index("learned on")
+    assert own_and_other(fraction, averaged) == (0.5, 1.0)
+    stricter = transfer_frames(paths_on, best_on, objects, [0.0, 0.0, -1.0], 0.75)
+    averaged = stricter.averaged.set_index("learned on")
+    assert not averaged.loc["a", "a"]  # its 0.5 is still in the matrix, not in the mean
+    assert fraction.loc["a", "a"] == 0.5
+    own, other = own_and_other(fraction, averaged)
+    assert np.isnan(own) and other == 1.0
 
 
 @pytest.mark.slow

@@ -98,3 +98,41 @@ def test_run_writes_every_file_and_the_figures_redraw_from_them(agent, results):
 def test_the_learning_step_trains_on_the_simulator_only(results):
     with pytest.raises(ConfigError, match="drop the task= override"):
         learning.run(ConfigFamily([*SMOKE, "task=lqr"]), results, "reinforce")
+
+
+@pytest.mark.slow
+def test_an_extra_run_in_a_worker_equals_the_same_training_here(results):
+    """The sweep's runs train in worker processes: a run's curves are the ones this process
+    gives for the same config and learners, bit for bit (one code path, another process)."""
+    import dataclasses
+
+    import numpy as np
+
+    from pushpath.agents import Learners
+    from pushpath.agents.curves import mean_curves, train_reporting_divergence
+    from pushpath.agents.registry import agent_spec
+    from pushpath.surrogate import RBFNPushTask, load_simulator
+    from pushpath.vocabulary import CONDITIONS
+
+    family = ConfigFamily(SMOKE)
+    learning.run(family, results, "reinforce")
+    written = pd.read_csv(results.root / "data" / "reinforce_sensitivity_curves.csv")
+    cfg = family.variant(agent="reinforce")
+    rate = learning.EXTRA_RUNS["reinforce"].sweeps[0].values(cfg.agent, cfg.report)[-1]
+    rewards = [family.variant(agent="reinforce", reward=name).reward for name in CONDITIONS]
+    task = RBFNPushTask.from_config(
+        load_simulator(cfg, results.input("surrogate"), results.input("data")), cfg
+    )
+    learners = Learners.grid([cfg.seed + i for i in range(cfg.n_seeds)], rewards)
+    here, _ = train_reporting_divergence(
+        agent_spec("reinforce").train,
+        task,
+        dataclasses.replace(cfg.agent, learning_rate=rate),
+        learners,
+    )
+    window = learning.curve_window(cfg.agent, cfg.report)
+    curves = mean_curves(here.log, window=window, by=["condition"])
+    run = written[written.learning_rate == rate].drop(columns="learning_rate")
+    assert len(run) == len(curves) > 0
+    for column in curves.columns.drop("condition"):
+        assert np.array_equal(run[column].to_numpy(), curves[column].to_numpy()), column

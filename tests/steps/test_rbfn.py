@@ -182,3 +182,25 @@ def test_figures_redraw_from_the_written_files(fitted):
     assert titles == ["depth_mm = 4", "depth_mm = 14 (extrapolation)"]
     for fig in figures.values():
         plt.close(fig)
+
+
+def test_an_agent_or_reward_change_reruns_the_step_but_not_the_fit(fitted, tmp_path, monkeypatch):
+    """The fit reads neither the agent nor the reward: a run that changes them loads it from
+    .cache/surrogate, with the same surrogate, report and comparison; an rbfn change refits."""
+    family, out, result = fitted
+    frame, meta = rbfn.load_dataset(out.input("data"), family.cfg)
+    fits = []
+    real_fit = rbfn.fit_surrogate
+    monkeypatch.setattr(rbfn, "fit_surrogate", lambda *a, **k: fits.append(1) or real_fit(*a, **k))
+
+    other = ConfigFamily([*family.overrides, "agent=nac", "reward=visual_haptic"])
+    surrogate, report, comparison = rbfn.fit_and_compare(other, frame, meta)
+    assert fits == []  # loaded: the fixture's run fitted the same data with the same rbfn
+    pd.testing.assert_frame_equal(comparison, result.comparison)
+    pd.testing.assert_frame_equal(report.scores, result.report.scores)
+    x = torch.tensor([[10.0, -5.0, 8.0]], dtype=torch.float64)
+    assert torch.equal(surrogate.visual(x), result.surrogate.visual(x))
+
+    refit = ConfigFamily([*family.overrides, "rbfn.ridges=[1.0e-3]"])
+    rbfn.fit_and_compare(refit, frame, meta)
+    assert fits == [1]

@@ -64,6 +64,8 @@ def test_transfer_matrix_is_square_with_the_references(step):
     fraction = result.transfer_fraction.set_index("learned on")
     physics = matrix.loc[robustness.PHYSICS_BEST]
     assert np.allclose(fraction * physics, matrix.loc[["box", "remote"]], equal_nan=True)
+    averaged = result.transfer_averaged.set_index("learned on")
+    assert (averaged == (counts / 2 >= 0.5)).all().all()  # 2 learners, the default rule
     # the search starts at the best grid node: physics finds at least that
     assert (physics >= matrix.loc[robustness.GRID_BEST] - 1e-9).all()
 

@@ -43,6 +43,12 @@ class RobustnessConfig:
     transfer_condition: str = param(
         "reward condition whose learned paths are transferred", choices=("visual", "visual_haptic")
     )
+    transfer_min_valid_share: float = param(
+        "a transfer-matrix cell enters the own/other-object averages only when at least this "
+        "share of its executions kept the grasp",
+        ge=0.0,
+        le=1.0,
+    )
     surrogates: list[str] = param(
         "simulators compared (surrogate group names)", choices=SURROGATE_KINDS, min_len=1
     )

@@ -71,6 +71,7 @@ def _learning_step(number: str, agent: str) -> Step:
         sources=(
             "steps/__init__.py",
             "steps/learning.py",
+            "jobs.py",
             "agents",
             "surrogate",
             "density",
@@ -112,6 +113,7 @@ STEPS: tuple[Step, ...] = (
         sources=(
             "steps/__init__.py",
             "steps/rbfn.py",
+            "cache.py",
             "density",
             "surrogate",
             "tasks",
@@ -179,6 +181,7 @@ STEPS: tuple[Step, ...] = (
             "steps/__init__.py",
             "steps/robustness",
             "robustness",
+            "cache.py",
             "readings",
             "agents",
             "metrics",

@@ -12,17 +12,17 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-import joblib
 import numpy as np
 import pandas as pd
 import torch
 
+from ..cache import PACKAGE, library_versions
+from ..cache import cached as kept
 from ..config import ConfigError, ConfigFamily, config_hash, variant_overrides
 from ..density import load_dataset, run_grid
 from ..density.dataset import pk_reference, result_row
@@ -37,8 +37,6 @@ from ..surrogate import fit_simulator, load_simulator
 from ..transfer import best_continuous_straight_push, learned_directions
 from ..vocabulary import CONDITIONS
 from .variants import Variant
-
-PACKAGE = Path(__file__).resolve().parents[1]
 
 
 @dataclass
@@ -83,39 +81,22 @@ def run_cache(overrides: Sequence[str]) -> Path:
 def job_inputs(overrides: Sequence[str], **more) -> dict:
     """What a job's result depends on: the composed config of ``overrides`` (every value,
     so an edited conf file misses the cache), the libraries that compute it, and ``more``."""
-    import pybullet
-    import scipy
-    import sklearn
-
     return {
         "config": config_hash(ConfigFamily(overrides).cfg),
-        "versions": [
-            pybullet.getAPIVersion(),
-            np.__version__,
-            scipy.__version__,
-            sklearn.__version__,
-            torch.__version__,
-        ],
+        "versions": library_versions(),
         **more,
     }
 
 
 def cached(cache: Path, name: str, inputs: dict, compute: Callable[[], object]) -> object:
-    """``compute()``, or its result kept in ``cache`` by an interrupted run with the same
-    ``inputs`` (:func:`job_inputs`; the cache folder itself is per package code,
-    :func:`run_cache`). Written to a temporary file and renamed: a job killed mid-write
-    leaves none."""
-    text = json.dumps(inputs, sort_keys=True, default=str)
-    path = Path(cache) / f"{name}-{hashlib.sha256(text.encode()).hexdigest()[:16]}.joblib"
-    if path.is_file():
-        return joblib.load(path)
-    torch.set_num_threads(1)
-    result = compute()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    partial = path.with_suffix(f".{os.getpid()}.partial")
-    joblib.dump(result, partial)
-    partial.replace(path)
-    return result
+    """:func:`pushpath.cache.cached` on one torch thread (the job's numbers must not depend
+    on its worker), in the run's cache folder (:func:`run_cache`, per package code)."""
+
+    def on_one_thread() -> object:
+        torch.set_num_threads(1)
+        return compute()
+
+    return kept(cache, name, inputs, on_one_thread)
 
 
 def transfer_arm(rb) -> str:

@@ -4,7 +4,8 @@
 batch (the study's table), reports diverged learners, the learning curves (mean over
 seeds and t-band of each learner's moving average), first/last-window finals, policy
 diagnostics and the learned push paths over the reward landscape, then the agent's
-labelled extra runs (:data:`EXTRA_RUNS`: other values of one agent field, same learners).
+labelled extra runs (:data:`EXTRA_RUNS`: other values of one agent field, same learners),
+which train in worker processes (one per core) while this process trains the table's.
 Every file is named ``<agent>_...``. :func:`figures` redraws every figure from the files.
 
 The curves' window is ``report.curve_window`` capped at a tenth of the budget
@@ -21,8 +22,9 @@ from dataclasses import dataclass, field
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from joblib import delayed
 
-from ..agents import Learners
+from ..agents import Learners, TrainingResult
 from ..agents.app import params_frame
 from ..agents.curves import (
     first_and_last,
@@ -36,6 +38,7 @@ from ..agents.curves import (
 )
 from ..agents.registry import agent_spec
 from ..config import AgentConfig, ConfigError, ConfigFamily, ReportConfig
+from ..jobs import start_jobs
 from ..metrics.optimum import single_thread
 from ..results import Results
 from ..surrogate import RBFNPushTask, load_simulator
@@ -222,11 +225,18 @@ def _run(family: ConfigFamily, out: Results, agent: str) -> LearningStep:
     learners = Learners.grid([cfg.seed + i for i in range(cfg.n_seeds)], rewards)
     window = curve_window(cfg.agent, cfg.report)
 
-    def train(agent_cfg):
-        return train_reporting_divergence(spec.train, task, agent_cfg, learners)
-
+    # the extra runs train in worker processes while this one trains the study's table
+    extra = {
+        (sweep.field, value): delayed(train_reporting_divergence)(
+            spec.train, task, dataclasses.replace(cfg.agent, **{sweep.field: value}), learners
+        )
+        for sweep in report.sweeps
+        for value in dict.fromkeys(sweep.values(cfg.agent, cfg.report))
+        if value != getattr(cfg.agent, sweep.field)
+    }
+    trained = start_jobs(extra, -1)
     start = time.perf_counter()
-    result, diverged = train(cfg.agent)
+    result, diverged = train_reporting_divergence(spec.train, task, cfg.agent, learners)
     seconds = time.perf_counter() - start
     out.table(diverged, f"{agent}_diverged")
     out.data(result.log, f"{agent}_log", compress=True)
@@ -269,9 +279,12 @@ def _run(family: ConfigFamily, out: Results, agent: str) -> LearningStep:
     metrics.update(final_metrics(final, diagnostics, report.diagnostic_metrics))
     metrics["landscape_best_r_stepV"] = float(landscape.r_stepV.max())
     sweeps = {}
+    main = (result, diverged)
+    runs = {**trained(), **{(s.field, getattr(cfg.agent, s.field)): main for s in report.sweeps}}
     for sweep in report.sweeps:
+        values = dict.fromkeys(sweep.values(cfg.agent, cfg.report))
         table = sweep_runs(
-            sweep, agent, cfg.agent, cfg.report, result, diverged, train, task, window, out
+            sweep, agent, {v: runs[sweep.field, v] for v in values}, task, window, out
         )
         sweeps[sweep.table] = table
         titles[f"{agent}_{sweep.table}"] = sweep.title.format(agent=cfg.agent)
@@ -305,24 +318,19 @@ def _run(family: ConfigFamily, out: Results, agent: str) -> LearningStep:
 def sweep_runs(
     sweep: Sweep,
     agent: str,
-    agent_cfg: AgentConfig,
-    report: ReportConfig,
-    result,
-    diverged,
-    train,
+    trained: dict[object, tuple[TrainingResult | None, pd.DataFrame]],
     task,
     window: int,
     out: Results,
 ) -> pd.DataFrame:
-    """Train the sweep's runs (reusing the main ``result`` at the table's value), write its
-    diverged learners, curves and table; returns the table (:func:`summarise` per value)."""
+    """Write the sweep's diverged learners, curves and table from its runs (``trained``:
+    value -> :func:`~pushpath.agents.curves.train_reporting_divergence`'s result and
+    diverged learners, the study's value included); returns the table (:func:`summarise`
+    per value)."""
     column, by = sweep.field, [sweep.field, "condition"]
     runs, lost = {}, []
-    for value in dict.fromkeys(sweep.values(agent_cfg, report)):
-        if value == getattr(agent_cfg, column):
-            runs[value], lost_here = result, diverged
-        else:
-            runs[value], lost_here = train(dataclasses.replace(agent_cfg, **{column: value}))
+    for value, (run, lost_here) in trained.items():
+        runs[value] = run
         lost.append(lost_here.assign(**{column: value}))
     out.table(pd.concat(lost, ignore_index=True), f"{agent}_{sweep.prefix}_diverged")
     done = {value: run for value, run in runs.items() if run is not None}

@@ -17,12 +17,15 @@ import pandas as pd
 import seaborn as sns
 import torch
 
-from ..config import ConfigFamily
+from ..cache import PACKAGE, cached, library_versions
+from ..config import ConfigFamily, config_hash
 from ..density import load_dataset
 from ..density.grid import axis_values
+from ..files import tree_sha256
 from ..metrics.optimum import open_loop_rollout, visual_outcome_optimum
 from ..plotting import direction_maps, parity
 from ..results import Results
+from ..runs import cache_root
 from ..surrogate import RBFNPushTask, fit_surrogate
 from ..surrogate.model import FitReport, Surrogate
 from ..surrogate.report import compare_regressors, reward_landscape, surface
@@ -198,6 +201,34 @@ def rbfn_metrics(report: FitReport, comparison: pd.DataFrame, terms: pd.DataFram
     return metrics
 
 
+def fit_and_compare(
+    family: ConfigFamily, frame: pd.DataFrame, meta: dict
+) -> tuple[Surrogate, FitReport, pd.DataFrame]:
+    """The RBFN fitted on the data set (``frame``, its ``meta``) and compared with the two
+    baselines on the same folds (:func:`~pushpath.surrogate.report.compare_regressors`).
+
+    Kept in ``.cache/surrogate`` (:mod:`pushpath.cache`) by the data set's content, the
+    ``rbfn`` section, the GP baseline's settings, the package's code and the libraries:
+    the step reruns when the agent or the reward changes (its landscape and the return's
+    terms read them), but the fit, which reads neither, is then loaded, not redone."""
+    cfg = family.cfg
+    gp_cfg = family.variant(surrogate="gp").surrogate  # the GP simulator's settings
+    pk_ref = np.array(meta["pk_ref"])
+
+    def compute() -> tuple[Surrogate, FitReport, pd.DataFrame]:
+        surrogate, report = fit_surrogate(frame, pk_ref, cfg.rbfn, meta["content_sha256"])
+        return surrogate, report, compare_regressors(frame, pk_ref, cfg.rbfn, report, gp_cfg)
+
+    inputs = {
+        "data": meta["content_sha256"],
+        "rbfn": config_hash(cfg.rbfn),
+        "gp": config_hash(gp_cfg),
+        "code": tree_sha256(PACKAGE),
+        "versions": library_versions(),
+    }
+    return cached(cache_root() / "surrogate", "fit", inputs, compute)
+
+
 def run(family: ConfigFamily, out: Results) -> RBFNResult:
     """Fit on ``out.input("data")`` (refuses stale data) and write every output of notebook 03.
 
@@ -206,12 +237,9 @@ def run(family: ConfigFamily, out: Results) -> RBFNResult:
     """
     cfg = family.cfg
     frame, meta = load_dataset(out.input("data"), cfg)
-    pk_ref = np.array(meta["pk_ref"])
-    surrogate, report = fit_surrogate(frame, pk_ref, cfg.rbfn, meta["content_sha256"])
+    surrogate, report, comparison = fit_and_compare(family, frame, meta)
     surrogate.save(out.root / "surrogate")
     out.data(cv_curves(report), "rbfn_cv_curves")
-    gp_cfg = family.variant(surrogate="gp").surrogate  # the GP simulator's settings
-    comparison = compare_regressors(frame, pk_ref, cfg.rbfn, report, gp_cfg)
     out.table(comparison, "rbfn_vs_baselines")
     out.data(report.held_out, "rbfn_parity")
     step = cfg.rbfn.surface_step_deg

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
@@ -53,13 +55,17 @@ def hybrid_figure(hybrid: pd.DataFrame) -> plt.Figure:
     return fig
 
 
-def transfer_figure(matrix: pd.DataFrame, valid: pd.DataFrame) -> plt.Figure:
+def transfer_figure(
+    matrix: pd.DataFrame, valid: pd.DataFrame, averaged: pd.DataFrame, metrics: dict
+) -> plt.Figure:
     """Left: the mean r_stepV (deg) in physics of each source's valid learned paths on each
-    target, annotated with the valid executions; right: each target's references."""
+    target, annotated with the valid executions, hatched where too few are valid for the
+    averages (``metrics``: step 07's, with the rule); right: each target's references."""
     square, counts = matrix.set_index("learned on"), valid.set_index("learned on")
     names = list(counts.index)
     paths, references = square.loc[names].astype(float), square.drop(index=names).astype(float)
-    learners = int(counts.to_numpy().max())
+    left_out = ~averaged.set_index("learned on").loc[names, names].to_numpy(bool)
+    learners = int(metrics["transfer_executions_per_cell"])
     text = (
         paths.map(lambda v: "" if np.isnan(v) else f"{v:.2f}")
         + "\n"
@@ -87,8 +93,17 @@ def transfer_figure(matrix: pd.DataFrame, valid: pd.DataFrame) -> plt.Figure:
         axes[0].text(
             j + 0.5, i + 0.5, text.iloc[i, j].strip(), ha="center", va="center", fontsize=7
         )
+    for i, j in zip(*np.nonzero(left_out & ~np.isnan(paths.to_numpy())), strict=True):
+        axes[0].add_patch(
+            plt.Rectangle((j, i), 1, 1, fill=False, hatch="///", edgecolor="0.6", lw=0)
+        )
     axes[0].set(xlabel="executed on", ylabel="learned on")
-    axes[0].set_title("learned paths in physics: mean r_stepV of the valid ones (deg)", fontsize=8)
+    axes[0].set_title(
+        "learned paths in physics: mean r_stepV of the valid ones (deg)\n"
+        f"hatched or grey: under {metrics['transfer_min_valid_share']:.0%} valid, "
+        "left out of the own/other averages",
+        fontsize=8,
+    )
     axes[1].set(xlabel="", ylabel="target object")
     axes[1].set_title("each target's references (deg)", fontsize=8)
     axes[1].tick_params(axis="x", labelrotation=20, labelsize=7)
@@ -123,6 +138,7 @@ def figures(out: Results) -> dict[str, plt.Figure]:
     """Travel, hybrid vs fixed+spring, the transfer matrix, the simulators' off-grid error and
     the verdicts per variant."""
     tables, data = out.root / "tables", out.root / "data"
+    metrics = json.loads((out.root / "metrics" / "robustness.json").read_text())
     sns.set_theme(**THEME)  # as notebook 01: figure layouts do not depend on what ran before
     variants_ = pd.read_csv(tables / "robustness_variants.csv")
     verdicts = pd.read_csv(tables / "robustness_verdicts.csv")
@@ -133,6 +149,8 @@ def figures(out: Results) -> dict[str, plt.Figure]:
         "robustness_transfer_matrix": transfer_figure(
             pd.read_csv(tables / "robustness_transfer_matrix.csv"),
             pd.read_csv(tables / "robustness_transfer_valid.csv"),
+            pd.read_csv(tables / "robustness_transfer_averaged.csv"),
+            metrics,
         ),
         "robustness_simulators": simulators_figure(
             pd.read_csv(tables / "robustness_simulators.csv")

@@ -225,11 +225,14 @@ def _run(family: ConfigFamily, out: Results, progress: bool, cache: Path) -> Rob
     hybrid = hybrid_table(table, rb.support_models, cfg.scene.object.name)
     out.table(hybrid, "robustness_hybrid")
     out.data(travel_data(results.values(), cfg.scene.object.name), "robustness_travel")
-    transfer = transfer_frames(executed.paths_on, executed.best_on, executed.objects, desired)
+    transfer = transfer_frames(
+        executed.paths_on, executed.best_on, executed.objects, desired, rb.transfer_min_valid_share
+    )
     out.data(transfer.executed, "robustness_transfer_paths")
     out.table(transfer.matrix, "robustness_transfer_matrix")
     out.table(transfer.valid, "robustness_transfer_valid")
     out.table(transfer.fraction, "robustness_transfer_fraction")
+    out.table(transfer.averaged, "robustness_transfer_averaged")
     out.data(measured.offgrid, "robustness_offgrid_pushes")
     offgrid_rmse = offgrid_scores(measured.offgrid, {n: r.simulator for n, r in simulators.items()})
     sims = simulator_table(
@@ -244,6 +247,7 @@ def _run(family: ConfigFamily, out: Results, progress: bool, cache: Path) -> Rob
     seconds = time.perf_counter() - start
     metrics = robustness_metrics(compliance, hybrid, transfer, sims, seconds)
     metrics["outcome_horizon"] = cfg.metrics.outcome_horizon
+    metrics["transfer_min_valid_share"] = rb.transfer_min_valid_share
     metrics["seconds_per_job"] = {
         **{name: round(r.seconds, 1) for name, r in results.items()},
         **{f"simulator_{k}": round(r.seconds, 1) for k, r in measured.other_simulators.items()},
@@ -259,6 +263,7 @@ def _run(family: ConfigFamily, out: Results, progress: bool, cache: Path) -> Rob
         transfer.matrix,
         transfer.valid,
         transfer.fraction,
+        transfer.averaged,
         sims,
         metrics,
     )

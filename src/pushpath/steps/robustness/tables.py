@@ -135,6 +135,9 @@ class Transfer:
     """Valid executions per source and target (of ``learners``)."""
     fraction: pd.DataFrame
     """``matrix``'s sources as a fraction of each target's physics best straight push."""
+    averaged: pd.DataFrame
+    """Per source and target, whether the cell enters the own/other-object averages
+    (:func:`own_and_other`): at least ``min_valid_share`` of its executions kept the grasp."""
 
 
 def transfer_frames(
@@ -142,11 +145,13 @@ def transfer_frames(
     best_on: dict[str, dict],
     objects: dict[str, VariantResult],
     desired,
+    min_valid_share: float,
 ) -> Transfer:
     """The transfer matrix of the executed paths (``paths_on``: target -> its executions),
     each target's best straight push in physics (``best_on``), its grid's best node and its
     simulator's CEM optimum. An execution that lost the grasp (invalid) is counted, not
-    averaged."""
+    averaged; a cell with under ``min_valid_share`` of its executions valid is kept in the
+    matrix but left out of the averages."""
     executed = pd.concat(
         [frame.assign(target=target) for target, frame in paths_on.items()], ignore_index=True
     )
@@ -154,9 +159,10 @@ def transfer_frames(
     ok = executed[executed.valid.astype(bool)]
     matrix = ok.groupby(["source", "target"]).r_stepV.mean().unstack("target")
     matrix = matrix.reindex(index=names, columns=names)
-    valid = (executed.groupby(["source", "target"]).valid.sum().unstack("target").reindex(names))[
-        names
-    ]
+    by_cell = executed.groupby(["source", "target"]).valid
+    valid = by_cell.sum().unstack("target").reindex(index=names, columns=names)
+    share = (by_cell.sum() / by_cell.size()).unstack("target").reindex(index=names, columns=names)
+    averaged = share.fillna(0.0) >= min_valid_share
     physics = pd.Series({t: best_on[t]["r_stepV"] for t in names})
     fraction = matrix / physics
     matrix.loc[PHYSICS_BEST] = physics
@@ -168,7 +174,7 @@ def transfer_frames(
     def tidy(frame: pd.DataFrame) -> pd.DataFrame:
         return frame.rename_axis(index="learned on", columns="executed on").reset_index()
 
-    return Transfer(executed, tidy(matrix), tidy(valid), tidy(fraction))
+    return Transfer(executed, tidy(matrix), tidy(valid), tidy(fraction), tidy(averaged))
 
 
 def offgrid_scores(pushes: pd.DataFrame, simulators: dict[str, object]) -> pd.DataFrame:
@@ -284,11 +290,19 @@ def travel_data(results: Sequence[VariantResult], obj: str) -> pd.DataFrame:
     return pd.concat(frames, ignore_index=True)
 
 
-def own_and_other(square: pd.DataFrame) -> tuple[float, float]:
-    """Mean of the diagonal (own object) and of the rest (another object), NaN cells left out."""
+def own_and_other(square: pd.DataFrame, averaged: pd.DataFrame) -> tuple[float, float]:
+    """Mean of the diagonal (own object) and of the rest (another object) of ``square``, over
+    the cells ``averaged`` keeps (:attr:`Transfer.averaged`, same index and columns); NaN
+    where none is kept."""
     values = square.to_numpy(float)
+    values = np.where(averaged.loc[square.index, square.columns].to_numpy(bool), values, np.nan)
     own = np.eye(len(values), dtype=bool)
-    return float(np.nanmean(values[own])), float(np.nanmean(values[~own]))
+
+    def mean(cells: np.ndarray) -> float:
+        cells = cells[~np.isnan(cells)]
+        return float(cells.mean()) if len(cells) else float("nan")
+
+    return mean(values[own]), mean(values[~own])
 
 
 def robustness_metrics(compliance, hybrid, transfer: Transfer, sims, seconds: float) -> dict:
@@ -306,9 +320,13 @@ def robustness_metrics(compliance, hybrid, transfer: Transfer, sims, seconds: fl
     )
     for k, row in yaw.iterrows():
         metrics[f"straight_yaw_deg_k{k:g}"] = {s: float(v) for s, v in row.items()}
-    own, other = own_and_other(transfer.fraction.set_index("learned on"))
+    averaged = transfer.averaged.set_index("learned on")
+    own, other = own_and_other(transfer.fraction.set_index("learned on"), averaged)
     metrics["transfer_own_object_fraction"] = own
     metrics["transfer_other_object_fraction"] = other
+    metrics["transfer_cells_left_out"] = int((~averaged.to_numpy(bool)).sum())
+    per_cell = transfer.executed.groupby(["source", "target"]).size()
+    metrics["transfer_executions_per_cell"] = int(per_cell.max())
     for row in sims.itertuples():
         metrics[f"offgrid_rmse_yaw_deg_{row.simulator}"] = float(row.offgrid_rmse_yaw_deg)
     return metrics
@@ -326,5 +344,6 @@ class RobustnessResult:
     transfer_matrix: pd.DataFrame
     transfer_valid: pd.DataFrame
     transfer_fraction: pd.DataFrame
+    transfer_averaged: pd.DataFrame
     simulators: pd.DataFrame
     metrics: dict

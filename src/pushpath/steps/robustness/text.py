@@ -84,29 +84,48 @@ def object_lines(result: RobustnessResult) -> list[str]:
     m = result.transfer_matrix.set_index("learned on")
     fraction = result.transfer_fraction.set_index("learned on")
     valid = result.transfer_valid.set_index("learned on")
+    averaged = result.transfer_averaged.set_index("learned on").astype(bool)
     names = list(fraction.index)
-    learners = int(valid.to_numpy().max())
-    own, other = own_and_other(fraction)
+    learners = int(result.metrics["transfer_executions_per_cell"])
+    rule = result.metrics["transfer_min_valid_share"]
+    own, other = own_and_other(fraction, averaged)
+    left_out = int((~averaged.to_numpy()).sum())
     lines = [
         "\n**The five objects** (learned on one object, executed on another; r_stepV of the "
         "valid executions, as a share of the target's best straight push found in physics).",
-        f"- Own object: {own:.0%} of the target's best on average; another object: {other:.0%}.",
+        f"- Own object: {percent(own)} of the target's best on average; another object: "
+        f"{percent(other)}. A cell enters these averages only when at least {rule:.0%} of its "
+        f"{learners} executions kept the grasp: {left_out} of {averaged.size} cells are left "
+        "out (marked below).",
     ]
 
-    def share(value: float) -> str:
-        return "no execution kept the grasp" if np.isnan(value) else f"{value:.0%}"
+    def share(source: str, target: str) -> str:
+        value = fraction.loc[source, target]
+        if np.isnan(value):
+            return "no execution kept the grasp"
+        return f"{value:.0%}" + ("" if averaged.loc[source, target] else " (left out)")
 
     for target in names:
-        others = fraction[target].drop(target).dropna()
-        spread = f"{others.min():.0%} to {others.max():.0%}" if len(others) else share(np.nan)
+        kept = averaged[target].drop(target)
+        others = fraction[target].drop(target)[kept]
+        spread = (
+            f"{others.min():.0%} to {others.max():.0%}"
+            if len(others)
+            else "no other object's cell has enough valid executions"
+        )
         lines.append(
             f"- on {target} (best straight push {m.loc[PHYSICS_BEST, target]:.2f} deg in "
             f"physics, {m.loc[GRID_BEST, target]:.2f} at the best grid node): own path "
-            f"{share(fraction.loc[target, target])} ({int(valid.loc[target, target])}/"
-            f"{learners} valid), others {spread} "
+            f"{share(target, target)} ({int(valid.loc[target, target])}/{learners} valid), "
+            f"others {spread} over {int(kept.sum())} of {len(kept)} objects "
             f"({int(valid[target].drop(target).sum())}/{learners * (len(names) - 1)} valid)."
         )
     return lines
+
+
+def percent(value: float) -> str:
+    """A share as a whole percentage, or a dash where nothing was averaged."""
+    return "-" if np.isnan(value) else f"{value:.0%}"
 
 
 def answers(result: RobustnessResult) -> str:

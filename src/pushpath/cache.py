@@ -1,0 +1,53 @@
+"""Computations kept on disk, keyed by what they were computed from: a finished one is
+loaded, not recomputed, while its inputs are the same (step 03's fit, step 07's jobs).
+
+The inputs name everything the result depends on (data hashes, config hashes, the package's
+code, :func:`library_versions`), so an entry is never stale: another input is another file.
+Entries live under :func:`pushpath.runs.cache_root` (``.cache/``, ignored by git).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from collections.abc import Callable
+from pathlib import Path
+
+import joblib
+
+PACKAGE = Path(__file__).resolve().parent
+"""The pushpath package, whose code (:func:`pushpath.files.tree_sha256`) keys most entries."""
+
+
+def library_versions() -> list[str]:
+    """The versions of the libraries whose numbers a cached result holds."""
+    import numpy
+    import pybullet
+    import scipy
+    import sklearn
+    import torch
+
+    return [
+        str(pybullet.getAPIVersion()),
+        numpy.__version__,
+        scipy.__version__,
+        sklearn.__version__,
+        torch.__version__,
+    ]
+
+
+def cached(folder: Path, name: str, inputs: dict, compute: Callable[[], object]) -> object:
+    """``compute()``, or its result kept in ``folder`` by an earlier call with the same
+    ``inputs`` (JSON-serialisable). Written to a temporary file and renamed: a process killed
+    mid-write leaves no entry."""
+    text = json.dumps(inputs, sort_keys=True, default=str)
+    path = Path(folder) / f"{name}-{hashlib.sha256(text.encode()).hexdigest()[:16]}.joblib"
+    if path.is_file():
+        return joblib.load(path)
+    result = compute()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    partial = path.with_suffix(f".{os.getpid()}.partial")
+    joblib.dump(result, partial)
+    partial.replace(path)
+    return result
