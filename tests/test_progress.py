@@ -65,8 +65,8 @@ def test_the_heartbeat_logs_elapsed_time_and_status_then_cleans_up(tmp_path, mon
     monkeypatch.delenv(progress.STATUS_ENV, raising=False)
     monkeypatch.setattr(progress, "STATUS_EVERY_S", 0.0)
     lines, folder = [], tmp_path / "progress" / "07"
+    monkeypatch.setenv(progress.STATUS_ENV, str(folder))  # as the runner starts the kernel
     with heartbeat("[7/8] 07_robustness", folder, lines.append, every_s=0.05):
-        assert os.environ[progress.STATUS_ENV] == str(folder)  # the kernel inherits it
         with progress.Bar(14, "variants", "jobs", show=False) as bar:
             bar.update(5)
             deadline = time.monotonic() + 5
@@ -74,5 +74,5 @@ def test_the_heartbeat_logs_elapsed_time_and_status_then_cleans_up(tmp_path, mon
                 assert time.monotonic() < deadline, lines
                 time.sleep(0.02)
     assert lines[0].startswith("[7/8] 07_robustness: 0 s")
-    assert progress.STATUS_ENV not in os.environ and not folder.parent.exists()
+    assert not folder.parent.exists()
     assert elapsed(150.4) == "2 min 30 s" and elapsed(45) == "45 s"

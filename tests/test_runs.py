@@ -125,7 +125,7 @@ def test_failure_and_interrupt_leave_no_staging_and_stale_staging_is_removed(rec
     live = committed / ".staging" / f"01-{os.getppid()}"  # a live process's run: kept
     live.mkdir()
 
-    def interrupted(step, overrides, notebooks_dir, staging, results_dir, failed_dir):
+    def interrupted(step, overrides, notebooks_dir, staging, *rest):
         (staging / "tables").mkdir(parents=True)
         (staging / "tables" / "half.csv").write_text("x\n")
         raise KeyboardInterrupt

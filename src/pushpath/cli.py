@@ -23,14 +23,19 @@ def _reproduce(args: argparse.Namespace) -> int:
 
     try:
         reproduce(
-            args.overrides, force=args.force, only=args.only, run=args.run, reference=args.reference
+            args.overrides,
+            force=args.force,
+            only=args.only,
+            run=args.run,
+            reference=args.reference,
+            slots=args.jobs,
         )
     except (ConfigError, PipelineError, KeyError, ValueError) as error:
         print(f"pushpath reproduce: {error}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(
-            "pushpath reproduce: interrupted; the running step's staging folder was removed, "
+            "pushpath reproduce: interrupted; the running steps' staging folders were removed, "
             "finished steps are kept (run the same command again to go on)",
             file=sys.stderr,
         )
@@ -199,6 +204,14 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="DIR",
         help="copy steps whose inputs equal those in DIR (an earlier run's folder; "
         "default: the committed results/) instead of recomputing them",
+    )
+    run.add_argument(
+        "-j",
+        "--jobs",
+        type=int,
+        metavar="N",
+        help="steps run at once, each as soon as the steps it needs are done (default: 2, "
+        "1 on a one-core machine)",
     )
     run.set_defaults(func=_reproduce)
 

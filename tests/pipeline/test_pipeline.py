@@ -134,7 +134,7 @@ def test_unknown_step_is_named(project):
 
 
 def test_source_hash_follows_only_declared_sources(tmp_path):
-    from pushpath.pipeline.runner import source_hash
+    from pushpath.pipeline.fingerprint import source_hash
 
     (tmp_path / "config").mkdir()
     for name in (*SHARED_SOURCES, "alpha.py", "beta.py"):
@@ -154,7 +154,7 @@ def test_source_hash_follows_only_declared_sources(tmp_path):
 
 
 def test_config_files_hash_follows_the_listed_conf_files(tmp_path):
-    from pushpath.pipeline.runner import config_files_hash
+    from pushpath.pipeline.fingerprint import config_files_hash
 
     (tmp_path / "scene").mkdir()
     (tmp_path / "scene" / "a.yaml").write_text("k: 1\n")
@@ -172,7 +172,7 @@ def test_config_files_hash_follows_the_listed_conf_files(tmp_path):
 
 
 def test_record_inputs_hash_follows_the_tables_of_the_listed_folders(tmp_path):
-    from pushpath.pipeline.runner import record_inputs_hash
+    from pushpath.pipeline.fingerprint import record_inputs_hash
 
     tables = tmp_path / "sensitivity" / "tables"
     tables.mkdir(parents=True)
@@ -245,3 +245,86 @@ def test_a_reference_that_is_not_a_run_is_refused(project, tmp_path):
         reproduce(["agent.sigma=0.3"], only="00", reference=tmp_path / "nothing", **project)
     with pytest.raises(PipelineError, match="needs a run folder"):
         reproduce([], reference=project["results_dir"])
+
+
+WRITE_PROGRESS_FOLDER = """
+import os, time
+from pathlib import Path
+out = Path(results_dir) / "tables"
+out.mkdir(parents=True, exist_ok=True)
+started = time.time()
+time.sleep(1.0)
+name = Path(os.environ["PUSHPATH_PROGRESS"]).name
+(out / f"progress_{name}.csv").write_text(f"folder,start,end\\n{name},{started},{time.time()}\\n")
+"""
+
+
+@pytest.mark.slow  # two notebooks in two kernels at once
+def test_independent_steps_run_at_once_each_kernel_with_its_own_progress_folder(tmp_path):
+    """Two steps that need nothing run in two slots at once; each kernel starts with its own
+    step's progress folder in its environment (not the process's, which both share)."""
+    notebooks = tmp_path / "notebooks"
+    notebooks.mkdir()
+    for number in ("00", "01"):
+        _notebook(notebooks / f"{number}_progress.ipynb", WRITE_PROGRESS_FOLDER)
+    steps = tuple(Step(n, f"{n}_progress.ipynb", config_sections=()) for n in ("00", "01"))
+    results = tmp_path / "results"
+    outcomes = reproduce(
+        [], steps=steps, notebooks_dir=notebooks, results_dir=results, slots=2, log=print
+    )
+    assert _statuses(outcomes) == ["ran", "ran"]
+    spans = {}
+    for number in ("00", "01"):
+        folder, start, end = (
+            (results / "tables" / f"progress_{number}.csv").read_text().split()[1].split(",")
+        )
+        assert folder == number  # its own step's folder
+        spans[number] = (float(start), float(end))
+    (a0, a1), (b0, b1) = spans["00"], spans["01"]
+    assert a0 < b1 and b0 < a1  # they overlapped
+
+
+INTERRUPTED_RUN = """
+import json, signal, sys
+from pathlib import Path
+signal.signal(signal.SIGINT, signal.default_int_handler)  # a shell may start us ignoring it
+from pushpath.pipeline import Step, reproduce
+notebooks, results = Path(sys.argv[1]), Path(sys.argv[2])
+steps = tuple(Step(n, f"{n}_sleep.ipynb", config_sections=()) for n in ("00", "01"))
+try:
+    reproduce([], steps=steps, notebooks_dir=notebooks, results_dir=results, slots=2)
+except KeyboardInterrupt:
+    print("interrupted", flush=True)
+"""
+
+
+@pytest.mark.slow  # two kernels, interrupted
+def test_ctrl_c_stops_every_running_step_and_leaves_no_staging(tmp_path):
+    """Jupyter starts each kernel in a session of its own, so the terminal's Ctrl-C reaches
+    only the pipeline: it interrupts every running step's kernel, each step removes its
+    staging folder, and the run ends at once instead of after the steps."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    notebooks, results = tmp_path / "notebooks", tmp_path / "results"
+    notebooks.mkdir()
+    body = WRITE_PROGRESS_FOLDER.replace("time.sleep(1.0)", "time.sleep(120.0)")
+    for number in ("00", "01"):
+        _notebook(notebooks / f"{number}_sleep.ipynb", body)
+    script = tmp_path / "run.py"
+    script.write_text(INTERRUPTED_RUN)
+    command = [sys.executable, str(script), str(notebooks), str(results)]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, text=True)
+    staging = results / ".staging"
+    deadline = time.monotonic() + 60
+    while len(list(staging.glob("*/tables"))) < 2:  # both notebooks are in their cell
+        assert time.monotonic() < deadline and process.poll() is None
+        time.sleep(0.2)
+    sent = time.monotonic()
+    process.send_signal(signal.SIGINT)
+    out, _ = process.communicate(timeout=60)
+    assert time.monotonic() - sent < 30  # not the notebooks' 120 s
+    assert "interrupted" in out
+    assert not list(staging.iterdir()) and not (results / "tables").exists()

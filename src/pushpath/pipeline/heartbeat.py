@@ -1,9 +1,10 @@
 """A running step's progress in the pipeline's log, at least every 30 s.
 
-While a step's notebook runs, :func:`heartbeat` points :data:`pushpath.progress.STATUS_ENV`
-at a fresh folder (the step's kernel and its worker processes inherit it; their progress
-bars write their state there) and logs, every ``every_s`` seconds, the elapsed time and
-the status lines of the processes still alive, e.g.
+While a step's notebook runs, :func:`heartbeat` makes a fresh folder for it (the runner
+starts the step's kernel with :data:`pushpath.progress.STATUS_ENV` pointing there, and its
+worker processes inherit it; their progress bars write their state there) and logs, every
+``every_s`` seconds, the elapsed time and the status lines of the processes still alive,
+e.g.
 ``[7/8] 07_robustness: 2 min 30 s, variants (grid, simulator, reading) 5/14 jobs``.
 """
 
@@ -17,8 +18,6 @@ import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-
-from ..progress import STATUS_ENV
 
 EVERY_S = 30.0
 
@@ -59,11 +58,10 @@ def pid_alive(pid: int) -> bool:
 def heartbeat(
     head: str, folder: Path, log: Callable[[str], None], every_s: float = EVERY_S
 ) -> Iterator[None]:
-    """Log ``head``'s progress every ``every_s`` seconds while the block runs (module doc)."""
+    """Log ``head``'s progress every ``every_s`` seconds while the block runs (module doc),
+    read from ``folder`` (made fresh here, removed after)."""
     shutil.rmtree(folder, ignore_errors=True)
     folder.mkdir(parents=True)
-    previous = os.environ.get(STATUS_ENV)
-    os.environ[STATUS_ENV] = str(folder)
     stop, start = threading.Event(), time.monotonic()
 
     def beat() -> None:
@@ -78,10 +76,6 @@ def heartbeat(
     finally:
         stop.set()
         thread.join()
-        if previous is None:
-            os.environ.pop(STATUS_ENV, None)
-        else:
-            os.environ[STATUS_ENV] = previous
         shutil.rmtree(folder, ignore_errors=True)
         with contextlib.suppress(OSError):  # the parent too, once no step uses it
             folder.parent.rmdir()

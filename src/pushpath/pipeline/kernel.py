@@ -7,8 +7,10 @@ kernel spec declares ``supported_encryption: curve``, so ``auto`` provisions key
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
+import signal
 from pathlib import Path
 
 from jupyter_client.manager import AsyncKernelManager
@@ -21,6 +23,46 @@ class EncryptedKernelManager(AsyncKernelManager):
     @default("transport_encryption")
     def _encrypt_when_supported(self) -> str:
         return "auto"
+
+
+RUNNING: set[EncryptedKernelManager] = set()
+"""The step kernels running now (:func:`with_environment`'s managers), for
+:func:`interrupt_kernels`."""
+
+
+def with_environment(env: dict[str, str]) -> type[EncryptedKernelManager]:
+    """:class:`EncryptedKernelManager` whose kernels start with ``env`` over this process's
+    environment: one step's settings reach its own kernel, not through ``os.environ``, which
+    steps running at once share. Its kernels are in :data:`RUNNING` while they run."""
+
+    class StepKernelManager(EncryptedKernelManager):
+        async def _async_pre_start_kernel(self, **kw):
+            kw["env"] = {**(kw.get("env") or os.environ), **env}
+            return await super()._async_pre_start_kernel(**kw)
+
+        async def _async_post_start_kernel(self, **kw) -> None:
+            await super()._async_post_start_kernel(**kw)
+            RUNNING.add(self)
+
+        async def _async_shutdown_kernel(self, *args, **kw) -> None:
+            RUNNING.discard(self)
+            await super()._async_shutdown_kernel(*args, **kw)
+
+    return StepKernelManager
+
+
+def interrupt_kernels(signum: int = signal.SIGINT) -> int:
+    """Send ``signum`` to every running step kernel's process group (the kernel and its
+    worker processes; Jupyter starts each kernel in a session of its own, so a Ctrl-C at the
+    terminal reaches only the pipeline). Returns how many were signalled."""
+    signalled = 0
+    for manager in list(RUNNING):
+        pgid = getattr(manager.provisioner, "pgid", None)
+        if pgid:
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.killpg(pgid, signum)
+                signalled += 1
+    return signalled
 
 
 PINNED_LAUNCHER = "pushpath.kernel"

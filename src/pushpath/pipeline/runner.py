@@ -9,7 +9,6 @@ step leaves every earlier result intact.
 
 from __future__ import annotations
 
-import hashlib
 import os
 import shutil
 import sys
@@ -21,25 +20,23 @@ from omegaconf import OmegaConf
 
 from .. import __version__
 from ..config import REPO_ROOT, compose_config, to_validated, variant_overrides
-from ..files import file_sha256, tree_sha256, write_json_atomic
+from ..files import file_sha256, write_json_atomic
 from ..locks import Busy, exclusive
+from ..progress import STATUS_ENV
 from ..runs import COMMITTED_RESULTS, LOCAL_CACHE, open_run
+from .fingerprint import PipelineError, fingerprint, is_current, reference_match
 from .heartbeat import heartbeat, pid_alive
+from .kernel import interrupt_kernels, with_environment
 from .manifest import MANIFEST_DIR, Manifest, read_manifest
 from .results_page import write_results_page
-from .steps import SHARED_SOURCES, STEPS, Step, with_needs
+from .schedule import default_slots, run_by_needs
+from .steps import STEPS, Step, with_needs
 
 KERNEL_NAME = "pushpath"
 NOTEBOOKS_DIR = REPO_ROOT / "notebooks"
 STAGING_DIR = ".staging"
 FAILED_DIR = LOCAL_CACHE / "failed"
 """Executed copies of failed notebooks (with their tracebacks), kept for reading."""
-ENCRYPTED_KERNEL_MANAGER = "pushpath.pipeline.kernel.EncryptedKernelManager"
-SOURCE_DIR = Path(__file__).resolve().parents[1]
-
-
-class PipelineError(RuntimeError):
-    """A step failed or cannot start; the message names the notebook, the cell and the fix."""
 
 
 @dataclass
@@ -71,104 +68,6 @@ def _check_kernel() -> None:
         )
 
 
-def source_hash(step: Step, root: Path = SOURCE_DIR) -> str:
-    """sha256 of the ``pushpath`` sources the step depends on (all of them if undeclared)."""
-    if step.sources is None:
-        return tree_sha256(root)
-    digest = hashlib.sha256()
-    for name in sorted({*SHARED_SOURCES, *step.sources}):
-        path = root / name
-        if not path.exists():
-            raise PipelineError(f"step {step.number} lists source {name!r}, not in {root}")
-        digest.update(name.encode())
-        digest.update((tree_sha256(path) if path.is_dir() else file_sha256(path)).encode())
-    return digest.hexdigest()
-
-
-def _config_hash(cfg, key: str) -> str:
-    """Hash of the top-level ``key``: a section as is, a scalar (``n_seeds``) as ``{key: v}``."""
-    from ..config import config_hash
-
-    value = cfg[key]
-    return config_hash(value if OmegaConf.is_config(value) else OmegaConf.create({key: value}))
-
-
-def fingerprint(step: Step, cfg, notebooks_dir: Path, results_dir: Path) -> dict:
-    """Everything a step's outputs depend on, as hashes.
-
-    ``cfg`` is the config the step's notebook composes (for an agent's step,
-    ``variant_overrides(overrides, {"agent": step.agent})``).
-    """
-
-    inputs = {}
-    for need in step.needs:
-        manifest = read_manifest(results_dir, need)
-        if manifest is None:
-            raise PipelineError(f"step {step.number} needs step {need}, which has not run")
-        inputs.update(manifest.data_outputs())
-    prints = {
-        "notebook": file_sha256(notebooks_dir / step.notebook),
-        "config": {key: _config_hash(cfg, key) for key in step.config_sections},
-        "source": source_hash(step),
-        "inputs": inputs,
-    }
-    if step.config_files:
-        prints["config_files"] = config_files_hash(step)
-    if step.record_inputs:
-        prints["record_inputs"] = record_inputs_hash(step)
-    return prints
-
-
-def record_inputs_hash(step: Step, root: Path | None = None) -> dict[str, str]:
-    """sha256 of the CSV and PNG files in each of the step's ``record_inputs`` (folders of
-    the committed record ``root``, default ``results/``, that other commands write)."""
-    root = COMMITTED_RESULTS if root is None else root
-    hashes = {}
-    for name in step.record_inputs:
-        if not (root / name).is_dir():
-            raise PipelineError(
-                f"step {step.number} shows {root / name}, which is missing: restore the "
-                f"committed record (git checkout -- results/{name})"
-            )
-        parts = (tree_sha256(root / name, pattern) for pattern in ("*.csv", "*.png"))
-        hashes[name] = hashlib.sha256("".join(parts).encode()).hexdigest()
-    return hashes
-
-
-def config_files_hash(step: Step, root: Path | None = None) -> dict[str, str]:
-    """sha256 of each of the step's ``config_files`` (a folder: every YAML file in it)."""
-    from ..config import CONF_DIR
-
-    root = CONF_DIR if root is None else root
-    hashes = {}
-    for name in step.config_files:
-        path = root / name
-        if not path.exists():
-            raise PipelineError(f"step {step.number} lists config file {name!r}, not in {root}")
-        hashes[name] = tree_sha256(path, "*.yaml") if path.is_dir() else file_sha256(path)
-    return hashes
-
-
-def _is_current(step: Step, prints: dict, cache_dir: Path, results_dir: Path) -> bool:
-    """The step's last run into ``results_dir`` (cached in ``cache_dir``) had these inputs."""
-    manifest = read_manifest(cache_dir, step.number, in_subfolder=False)
-    return (
-        manifest is not None
-        and manifest.fingerprint == prints
-        and manifest.outputs_intact(results_dir)
-    )
-
-
-def _reference_match(step: Step, prints: dict, reference: Path) -> Manifest | None:
-    """``reference``'s manifest of the step (the committed record, or an earlier run's
-    folder), when it was made from the same inputs and its outputs are intact."""
-    manifest = read_manifest(reference, step.number)
-    if manifest is not None and manifest.fingerprint == prints:
-        if manifest.outputs_intact(reference):
-            return manifest
-    return None
-
-
 def _execute(
     step: Step,
     overrides: list[str],
@@ -176,6 +75,7 @@ def _execute(
     staging: Path,
     results_dir: Path,
     failed_dir: Path,
+    progress: Path,
 ) -> None:
     import papermill
     from papermill.exceptions import PapermillExecutionError
@@ -192,7 +92,7 @@ def _execute(
                 "inputs_dir": str(results_dir),
             },
             kernel_name=KERNEL_NAME,
-            kernel_manager_class=ENCRYPTED_KERNEL_MANAGER,
+            kernel_manager_class=with_environment({STATUS_ENV: str(progress)}),
             cwd=str(notebooks_dir),
             progress_bar=sys.stderr.isatty(),
             log_output=False,
@@ -317,9 +217,12 @@ def reproduce(
     results_dir: Path | None = None,
     run: str | None = None,
     reference: Path | None = None,
+    slots: int | None = None,
     log=print,
 ) -> list[StepOutcome]:
-    """Run the pipeline (or ``only`` one step and what it needs) under ``overrides``.
+    """Run the pipeline (or ``only`` one step and what it needs) under ``overrides``,
+    ``slots`` steps at once (default :func:`~.schedule.default_slots`), each as soon as the
+    steps it needs are done.
 
     With no overrides (and no ``results_dir`` or ``run``) it is the canonical run and writes
     the committed ``results/``; otherwise it writes ``results_dir`` or ``runs/<run>/``
@@ -341,79 +244,112 @@ def reproduce(
             f"{target.results_dir}",
             "wait for it to finish, or write elsewhere with --run NAME",
         ):
-            return _reproduce(plan, overrides, cfg, target, force, notebooks_dir, log)
+            return _reproduce(
+                plan, overrides, cfg, target, force, notebooks_dir, log, slots or default_slots()
+            )
     except Busy as busy:
         raise PipelineError(str(busy)) from None
 
 
 def _reproduce(
-    plan: list[Step], overrides: list[str], cfg, target: Target, force: bool, notebooks_dir, log
+    plan: list[Step],
+    overrides: list[str],
+    cfg,
+    target: Target,
+    force: bool,
+    notebooks_dir,
+    log,
+    slots: int,
 ) -> list[StepOutcome]:
-    """:func:`reproduce`'s steps, run while it holds the target's lock."""
+    """:func:`reproduce`'s steps, run while it holds the target's lock, ``slots`` at once
+    (:func:`~.schedule.run_by_needs`)."""
     results_dir = target.results_dir
     remove_stale_staging(results_dir)
     if not target.canonical:
         log(f"writing to {results_dir} (the committed results/ are not touched)")
-    outcomes = []
-    for index, step in enumerate(plan, start=1):
-        head = f"[{index}/{len(plan)}] {step.name}"
-        step_cfg = (
-            compose_config(
-                variant_overrides(overrides, {"agent": step.agent}, selected_agent=cfg.agent.name)
-            )
-            if step.agent
-            else cfg
-        )
-        prints = fingerprint(step, step_cfg, notebooks_dir, results_dir)
-        if not force and _is_current(step, prints, target.cache_dir, results_dir):
-            log(f"{head}: skipped (unchanged since its last run here)")
-            outcomes.append(StepOutcome(step, "skipped", 0.0))
-            continue
-        reused = (
-            None
-            if (force or target.canonical)
-            else _reference_match(step, prints, target.reference)
-        )
-        previous = read_manifest(results_dir, step.number)
-        start = time.perf_counter()
-        if reused is not None:
-            outputs = _copy_reference(reused, target.reference, results_dir)
-            wall_s, status = reused.wall_s, "copied"
-            log(f"{head}: same inputs as in {target.reference}, copied from there")
-        else:
-            log(f"{head}: running ...")
-            with heartbeat(head, target.cache_dir / "progress" / step.number, log):
-                outputs, status = _run_step(step, overrides, notebooks_dir, target), "ran"
-            wall_s = time.perf_counter() - start
-        for relative in set(previous.outputs if previous else ()) - set(outputs):
-            (results_dir / relative).unlink(missing_ok=True)  # no longer written by the step
-        manifest = Manifest(
-            step=step.number,
-            notebook=step.notebook,
-            fingerprint=prints,
-            outputs=outputs,
-            overrides=overrides,
-            profile=OmegaConf.select(cfg, "profile.name"),
-            package_version=__version__,
-            wall_s=round(wall_s, 2),
-        )
-        write_json_atomic(manifest.path(results_dir), manifest.to_json())
-        write_json_atomic(target.cache_dir / f"{step.number}.json", manifest.to_json())
-        if status == "ran":
-            log(f"{head}: done in {wall_s:.1f} s, {len(outputs)} files")
-        outcomes.append(StepOutcome(step, status, wall_s))
+    heads = {step.number: f"[{i}/{len(plan)}] {step.name}" for i, step in enumerate(plan, 1)}
+
+    def run_one(step: Step) -> StepOutcome:
+        return _step(step, heads[step.number], overrides, cfg, target, force, notebooks_dir, log)
+
+    def expected_s(step: Step) -> float:  # the last run's wall time here, else the record's
+        last = read_manifest(results_dir, step.number)
+        return last.wall_s if last else 0.0
+
+    outcomes = run_by_needs(plan, run_one, slots, expected_s, log, interrupt_kernels)
     write_results_page(results_dir, target.results_page)
     return outcomes
 
 
-def _run_step(step: Step, overrides: list[str], notebooks_dir: Path, target: Target):
-    """Execute the step's notebook into staging, then promote its outputs; staging is
-    removed whatever happens (a failure, Ctrl-C)."""
+def _step(
+    step: Step,
+    head: str,
+    overrides: list[str],
+    cfg,
+    target: Target,
+    force: bool,
+    notebooks_dir,
+    log,
+) -> StepOutcome:
+    """One step: skipped when unchanged here, copied from the reference when its inputs
+    equal the reference's, else run; its manifest written."""
+    results_dir = target.results_dir
+    step_cfg = (
+        compose_config(
+            variant_overrides(overrides, {"agent": step.agent}, selected_agent=cfg.agent.name)
+        )
+        if step.agent
+        else cfg
+    )
+    prints = fingerprint(step, step_cfg, notebooks_dir, results_dir)
+    if not force and is_current(step, prints, target.cache_dir, results_dir):
+        log(f"{head}: skipped (unchanged since its last run here)")
+        return StepOutcome(step, "skipped", 0.0)
+    reused = (
+        None if (force or target.canonical) else reference_match(step, prints, target.reference)
+    )
+    previous = read_manifest(results_dir, step.number)
+    start = time.perf_counter()
+    if reused is not None:
+        outputs = _copy_reference(reused, target.reference, results_dir)
+        wall_s, status = reused.wall_s, "copied"
+        log(f"{head}: same inputs as in {target.reference}, copied from there")
+    else:
+        log(f"{head}: running ...")
+        progress = target.cache_dir / "progress" / step.number
+        with heartbeat(head, progress, log):
+            outputs, status = _run_step(step, overrides, notebooks_dir, target, progress), "ran"
+        wall_s = time.perf_counter() - start
+    for relative in set(previous.outputs if previous else ()) - set(outputs):
+        (results_dir / relative).unlink(missing_ok=True)  # no longer written by the step
+    manifest = Manifest(
+        step=step.number,
+        notebook=step.notebook,
+        fingerprint=prints,
+        outputs=outputs,
+        overrides=overrides,
+        profile=OmegaConf.select(cfg, "profile.name"),
+        package_version=__version__,
+        wall_s=round(wall_s, 2),
+    )
+    write_json_atomic(manifest.path(results_dir), manifest.to_json())
+    write_json_atomic(target.cache_dir / f"{step.number}.json", manifest.to_json())
+    if status == "ran":
+        log(f"{head}: done in {wall_s:.1f} s, {len(outputs)} files")
+    return StepOutcome(step, status, wall_s)
+
+
+def _run_step(
+    step: Step, overrides: list[str], notebooks_dir: Path, target: Target, progress: Path
+):
+    """Execute the step's notebook into staging (its kernel's progress bars write to
+    ``progress``), then promote its outputs; staging is removed whatever happens (a
+    failure, Ctrl-C)."""
     results_dir = target.results_dir
     staging = results_dir / STAGING_DIR / f"{step.number}-{os.getpid()}"
     shutil.rmtree(staging, ignore_errors=True)
     try:
-        _execute(step, overrides, notebooks_dir, staging, results_dir, target.failed_dir)
+        _execute(step, overrides, notebooks_dir, staging, results_dir, target.failed_dir, progress)
         return _promote(staging, results_dir)
     finally:
         shutil.rmtree(staging, ignore_errors=True)

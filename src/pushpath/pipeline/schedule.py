@@ -1,0 +1,91 @@
+"""Steps run as soon as the steps they need are done, several at once.
+
+Each step is a notebook in its own kernel process (with its own worker processes), so the
+pipeline's threads only wait: with ``slots`` steps at a time, a step that leaves a core
+idle (one process training, a serial fit) lends it to another. Every step computes the
+same numbers at any slot count (its inputs are the finished outputs of the steps it
+needs, its processes run under the same pins).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
+from typing import TypeVar
+
+from .steps import Step
+
+Outcome = TypeVar("Outcome")
+
+
+def default_slots() -> int:
+    """Steps at once by default: two where the machine has two cores or more, else one."""
+    return 2 if (os.cpu_count() or 1) >= 2 else 1
+
+
+def run_by_needs(
+    plan: Sequence[Step],
+    run_one: Callable[[Step], Outcome],
+    slots: int,
+    expected_s: Callable[[Step], float] = lambda step: 0.0,
+    log: Callable[[str], None] = print,
+    interrupt: Callable[[], object] = lambda: None,
+) -> list[Outcome]:
+    """``run_one(step)`` for every step of ``plan``, each once its needs in ``plan`` have
+    finished, at most ``slots`` at a time; of the steps ready at once, the longest
+    ``expected_s`` first (then plan order), so that a long step does not start last.
+    Returns the outcomes in plan order.
+
+    When a step raises, no further step starts; the steps already running finish (their
+    outputs are complete and kept), then the first error is raised. On Ctrl-C (in this
+    thread) ``interrupt()`` stops the running steps (the runner interrupts their kernels,
+    which run in sessions of their own), each removes its own staging folder, then the
+    KeyboardInterrupt is raised.
+    """
+    if slots < 1:
+        raise ValueError(f"steps at once must be at least 1, got {slots}")
+    order = {step.number: i for i, step in enumerate(plan)}
+    with ThreadPoolExecutor(max_workers=slots, thread_name_prefix="step") as pool:
+        try:
+            finished = _run(pool, plan, run_one, slots, expected_s, log)
+        except KeyboardInterrupt:
+            interrupt()  # before the pool waits for the running steps to end
+            raise
+    return [finished[step.number] for step in sorted(plan, key=lambda s: order[s.number])]
+
+
+def _run(pool, plan, run_one, slots, expected_s, log) -> dict[str, object]:
+    """:func:`run_by_needs`' loop: start what is ready, wait for a step to end, repeat;
+    step number -> outcome."""
+    in_plan = {step.number for step in plan}
+    order = {step.number: i for i, step in enumerate(plan)}
+    pending, finished = list(plan), {}
+    running: dict[Future, Step] = {}
+    error: BaseException | None = None
+    while running or (pending and error is None):
+        ready = [
+            step
+            for step in pending
+            if all(need in finished or need not in in_plan for need in step.needs)
+        ]
+        ready.sort(key=lambda step: (-expected_s(step), order[step.number]))
+        while error is None and ready and len(running) < slots:
+            step = ready.pop(0)
+            pending.remove(step)
+            running[pool.submit(run_one, step)] = step
+        if not running:
+            raise RuntimeError(f"steps {[s.number for s in pending]} need steps not run")
+        done, _ = wait(running, return_when=FIRST_COMPLETED)
+        for future in done:
+            step = running.pop(future)
+            if future.exception() is None:
+                finished[step.number] = future.result()
+            elif error is None:
+                error = future.exception()
+                if running:
+                    names = ", ".join(s.name for s in running.values())
+                    log(f"{step.name} failed: waiting for {names} to finish")
+    if error is not None:
+        raise error
+    return finished
