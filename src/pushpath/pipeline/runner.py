@@ -273,7 +273,9 @@ def _reproduce(
         return _step(step, heads[step.number], overrides, cfg, target, force, notebooks_dir, log)
 
     def expected_s(step: Step) -> float:  # the last run's wall time here, else the record's
-        last = read_manifest(results_dir, step.number)
+        last = read_manifest(results_dir, step.number) or read_manifest(
+            COMMITTED_RESULTS, step.number
+        )
         return last.wall_s if last else 0.0
 
     outcomes = run_by_needs(plan, run_one, slots, expected_s, log, interrupt_kernels)
