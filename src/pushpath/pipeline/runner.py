@@ -244,33 +244,33 @@ def reproduce(
             f"{target.results_dir}",
             "wait for it to finish, or write elsewhere with --run NAME",
         ):
-            return _reproduce(
-                plan, overrides, cfg, target, force, notebooks_dir, log, slots or default_slots()
-            )
+            shared = _Run(overrides, cfg, target, force, Path(notebooks_dir), log)
+            return _reproduce(plan, shared, slots or default_slots())
     except Busy as busy:
         raise PipelineError(str(busy)) from None
 
 
-def _reproduce(
-    plan: list[Step],
-    overrides: list[str],
-    cfg,
-    target: Target,
-    force: bool,
-    notebooks_dir,
-    log,
-    slots: int,
-) -> list[StepOutcome]:
+@dataclass(frozen=True)
+class _Run:
+    """What every step of one ``reproduce`` call shares."""
+
+    overrides: list[str]
+    cfg: object
+    """The composed config of ``overrides``."""
+    target: Target
+    force: bool
+    notebooks_dir: Path
+    log: object
+
+
+def _reproduce(plan: list[Step], run: _Run, slots: int) -> list[StepOutcome]:
     """:func:`reproduce`'s steps, run while it holds the target's lock, ``slots`` at once
     (:func:`~.schedule.run_by_needs`)."""
-    results_dir = target.results_dir
+    results_dir = run.target.results_dir
     remove_stale_staging(results_dir)
-    if not target.canonical:
-        log(f"writing to {results_dir} (the committed results/ are not touched)")
+    if not run.target.canonical:
+        run.log(f"writing to {results_dir} (the committed results/ are not touched)")
     heads = {step.number: f"[{i}/{len(plan)}] {step.name}" for i, step in enumerate(plan, 1)}
-
-    def run_one(step: Step) -> StepOutcome:
-        return _step(step, heads[step.number], overrides, cfg, target, force, notebooks_dir, log)
 
     def expected_s(step: Step) -> float:  # the last run's wall time here, else the record's
         last = read_manifest(results_dir, step.number) or read_manifest(
@@ -278,23 +278,19 @@ def _reproduce(
         )
         return last.wall_s if last else 0.0
 
-    outcomes = run_by_needs(plan, run_one, slots, expected_s, log, interrupt_kernels)
-    write_results_page(results_dir, target.results_page)
+    def run_one(step: Step) -> StepOutcome:
+        return _step(step, heads[step.number], run)
+
+    outcomes = run_by_needs(plan, run_one, slots, expected_s, run.log, interrupt_kernels)
+    write_results_page(results_dir, run.target.results_page)
     return outcomes
 
 
-def _step(
-    step: Step,
-    head: str,
-    overrides: list[str],
-    cfg,
-    target: Target,
-    force: bool,
-    notebooks_dir,
-    log,
-) -> StepOutcome:
+def _step(step: Step, head: str, run: _Run) -> StepOutcome:
     """One step: skipped when unchanged here, copied from the reference when its inputs
     equal the reference's, else run; its manifest written."""
+    overrides, cfg, target, log = run.overrides, run.cfg, run.target, run.log
+    force, notebooks_dir = run.force, run.notebooks_dir
     results_dir = target.results_dir
     step_cfg = (
         compose_config(
