@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 import shutil
 import sys
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -250,6 +251,11 @@ def reproduce(
         raise PipelineError(str(busy)) from None
 
 
+_CONFIGS = threading.Lock()
+"""Held while a step's thread composes or hashes configs (steps run in threads, several at
+once)."""
+
+
 @dataclass(frozen=True)
 class _Run:
     """What every step of one ``reproduce`` call shares."""
@@ -292,14 +298,14 @@ def _step(step: Step, head: str, run: _Run) -> StepOutcome:
     overrides, cfg, target, log = run.overrides, run.cfg, run.target, run.log
     force, notebooks_dir = run.force, run.notebooks_dir
     results_dir = target.results_dir
-    step_cfg = (
-        compose_config(
-            variant_overrides(overrides, {"agent": step.agent}, selected_agent=cfg.agent.name)
-        )
-        if step.agent
-        else cfg
-    )
-    prints = fingerprint(step, step_cfg, notebooks_dir, results_dir)
+    with _CONFIGS:  # Hydra composes through one global instance; the run's cfg is shared
+        step_cfg = cfg
+        if step.agent:
+            step_cfg = compose_config(
+                variant_overrides(overrides, {"agent": step.agent}, selected_agent=cfg.agent.name)
+            )
+        prints = fingerprint(step, step_cfg, notebooks_dir, results_dir)
+        profile = OmegaConf.select(cfg, "profile.name")
     if not force and is_current(step, prints, target.cache_dir, results_dir):
         log(f"{head}: skipped (unchanged since its last run here)")
         return StepOutcome(step, "skipped", 0.0)
@@ -326,7 +332,7 @@ def _step(step: Step, head: str, run: _Run) -> StepOutcome:
         fingerprint=prints,
         outputs=outputs,
         overrides=overrides,
-        profile=OmegaConf.select(cfg, "profile.name"),
+        profile=profile,
         package_version=__version__,
         wall_s=round(wall_s, 2),
     )

@@ -287,14 +287,27 @@ def run(family: ConfigFamily, out: Results) -> RBFNResult:
     )
 
 
+APPROXIMATOR_LABELS = {
+    "visual": "visual: roll, pitch, yaw (deg)",
+    "pk1": "pk1, pusher (PDC)",
+    "pk2": "pk2, support s1 (PDC)",
+    "pk4": "pk4, support s2 (PDC)",
+}
+"""Each approximator's panel title: what it predicts, in its outputs' unit."""
+
+
 def cv_figure(curves: pd.DataFrame) -> plt.Figure:
-    """Held-out RMSE against centres (log), one line per beta, one panel per approximator."""
+    """Held-out RMSE against centres (log, ticks at the centre counts searched), one line per
+    beta, one panel per approximator titled with its outputs' unit."""
+    named = curves.assign(approximator=curves.approximator.map(APPROXIMATOR_LABELS))
+    named = named.rename(columns={"beta": "beta in exp(-beta |z - c|^2)"})
     grid = sns.relplot(
-        data=curves,
+        data=named,
         x="n_centres",
         y="cv_rmse",
-        hue="beta",
+        hue="beta in exp(-beta |z - c|^2)",
         col="approximator",
+        col_order=[APPROXIMATOR_LABELS[a] for a in curves.approximator.unique()],
         kind="line",
         marker="o",
         facet_kws={"sharey": False},
@@ -302,7 +315,12 @@ def cv_figure(curves: pd.DataFrame) -> plt.Figure:
         palette="viridis",
     )
     grid.set(xscale="log")
-    grid.set_axis_labels("centres", "held-out RMSE")
+    counts = sorted(curves.n_centres.unique())
+    for ax in grid.axes.flat:
+        ax.set_xticks(counts, labels=[str(c) for c in counts])
+        ax.minorticks_off()
+    grid.set_titles("{col_name}")
+    grid.set_axis_labels("RBF centres", "held-out RMSE (panel's unit)")
     return grid.figure
 
 

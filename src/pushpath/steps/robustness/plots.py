@@ -38,9 +38,13 @@ def travel_figure(travel: pd.DataFrame) -> plt.Figure:
     return grid.figure
 
 
+SUPPORT_LABELS = {"fixed_spring": "fixed + spring", "hybrid": "hybrid (P2 = -S_O2)"}
+"""The support models of step 07 in words (conf/support)."""
+
+
 def hybrid_figure(hybrid: pd.DataFrame) -> plt.Figure:
     """Straight-ahead yaw and the best straight push's r_stepV per support model and stiffness."""
-    fig, axes = plt.subplots(1, 2, figsize=(8, 3), layout="constrained")
+    fig, axes = plt.subplots(1, 2, figsize=(8, 3.8), layout="constrained")
     for ax, (column, label) in zip(
         axes,
         (
@@ -49,9 +53,16 @@ def hybrid_figure(hybrid: pd.DataFrame) -> plt.Figure:
         ),
         strict=True,
     ):
-        sns.barplot(data=hybrid, x="pusher_stiffness_n_per_m", y=column, hue="support", ax=ax)
+        named = hybrid.assign(
+            support=hybrid.support.map(SUPPORT_LABELS).fillna(hybrid.support),
+            stiffness=hybrid.pusher_stiffness_n_per_m.map("{:g}".format),
+        )
+        sns.barplot(data=named, x="stiffness", y=column, hue="support", ax=ax)
         ax.set_xlabel("pusher stiffness (N/m)")
         ax.set_ylabel(label)
+        handles, labels = ax.get_legend_handles_labels()
+        ax.get_legend().remove()  # one key for both panels, above them, clear of the bars
+    fig.legend(handles, labels, title="support model", loc="outside upper center", ncols=2)
     return fig
 
 
@@ -110,25 +121,51 @@ def transfer_figure(
     return fig
 
 
+OUTPUT_LABELS = {
+    "roll_deg": "roll (deg)",
+    "pitch_deg": "pitch (deg)",
+    "yaw_deg": "yaw (deg)",
+    "pk1": "pk1, pusher (PDC)",
+    "pk2": "pk2, support s1 (PDC)",
+    "pk4": "pk4, support s2 (PDC)",
+}
+"""Each simulator output's panel title, with its unit."""
+SIMULATOR_LABELS = {"rbfn": "RBFN", "gp": "GP", "thin_plate": "thin-plate spline"}
+"""Simulator kinds in words; the finer grid's simulator is named after its step."""
+
+
+def simulator_label(name: str) -> str:
+    """``rbfn`` -> ``RBFN``; ``rbfn_step7.5`` -> ``RBFN, 7.5 deg grid``."""
+    kind, _, step = name.partition("_step")
+    label = SIMULATOR_LABELS.get(kind, kind)
+    return f"{label}, {step} deg grid" if step else label
+
+
 def simulators_figure(simulators: pd.DataFrame) -> plt.Figure:
-    """Off-grid physics RMSE of each simulator, one panel per output."""
+    """Off-grid physics RMSE of each simulator, one panel per output (titled with its
+    unit)."""
     long = simulators.melt(
         id_vars="simulator",
         value_vars=[f"offgrid_rmse_{o}" for o in OUTPUTS],
         var_name="output",
         value_name="rmse",
-    ).assign(output=lambda f: f.output.str.removeprefix("offgrid_rmse_"))
+    ).assign(
+        output=lambda f: f.output.str.removeprefix("offgrid_rmse_").map(OUTPUT_LABELS),
+        simulator=lambda f: f.simulator.map(simulator_label),
+    )
     grid = sns.catplot(
         data=long,
         x="simulator",
         y="rmse",
         col="output",
+        col_order=[OUTPUT_LABELS[o] for o in OUTPUTS],
         kind="bar",
         sharey=False,
         height=2.6,
         col_wrap=3,
     )
-    grid.set_axis_labels("", "off-grid RMSE (deg | PDC)")
+    grid.set_titles("{col_name}")
+    grid.set_axis_labels("", "off-grid RMSE (panel's unit)")
     for ax in grid.axes.flat:
         ax.tick_params(axis="x", labelrotation=30, labelsize=7)
     return grid.figure
