@@ -7,6 +7,8 @@ import numpy as np
 import pandas as pd
 import seaborn as sns
 
+from .vocabulary import CONDITIONS
+
 THEME = {"context": "notebook", "style": "whitegrid"}
 """The seaborn theme of the notebooks that set one (01, 07): set for the process, since
 tick labels are laid out when a figure is saved."""
@@ -18,6 +20,14 @@ def _limits(values: pd.Series, diverging: bool) -> tuple[float, float]:
         bound = max(abs(low), abs(high)) or 1.0
         return -bound, bound
     return low, high
+
+
+def panel_title(column: str, value: float) -> str:
+    """A facet's title in words with its unit: ``length_mm``, 2 -> ``length = 2 mm``."""
+    for suffix, unit in (("_mm", "mm"), ("_deg", "deg")):
+        if column.endswith(suffix):
+            return f"{column.removesuffix(suffix)} = {value:g} {unit}"
+    return f"{column} = {value:g}"
 
 
 def direction_maps(
@@ -64,7 +74,7 @@ def direction_maps(
         )
         beyond = extrapolated is not None and bool(part[extrapolated].iloc[0])
         ax.set_title(
-            f"{panel} = {key:g}" + (" (extrapolation)" if beyond else ""),
+            panel_title(panel, key) + (" (extrapolation)" if beyond else ""),
             fontsize=9,
             color="firebrick" if beyond else "black",
         )
@@ -201,10 +211,19 @@ def plot_not_yet_learned(curves: pd.DataFrame, order: list[str]) -> plt.Figure:
 
 
 def plot_median_curves(curves: pd.DataFrame, signal: str, ylabel: str) -> plt.Figure:
-    """Median and inter-quartile band over seeds of ``signal`` per episode, one line per label."""
+    """Median and inter-quartile band over seeds of ``signal`` per episode, one line per label;
+    the visual-haptic condition's lines dashed, so that one lying on its visual twin (NAC
+    learns alike under both) still shows."""
     fig, ax = plt.subplots(figsize=(8.5, 4.2), layout="constrained")
     for label, part in curves.groupby("label", sort=False):
-        (line,) = ax.plot(part.episode, part[f"{signal}_median"], lw=1.2, label=label)
+        dashed = "condition" in part and part.condition.iloc[0] != CONDITIONS[0]
+        (line,) = ax.plot(
+            part.episode,
+            part[f"{signal}_median"],
+            lw=1.4 if dashed else 1.2,
+            ls=(0, (4, 2)) if dashed else "-",
+            label=label,
+        )
         ax.fill_between(
             part.episode,
             part[f"{signal}_q25"],

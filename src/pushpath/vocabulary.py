@@ -14,6 +14,9 @@ CONDITIONS: tuple[str, ...] = ("visual", "visual_haptic")
 """The reward conditions (``conf/reward/<name>.yaml``), in display order: the visual
 return alone and the visual-haptic one."""
 
+CONDITION_LABELS: dict[str, str] = {"visual": "visual", "visual_haptic": "visual-haptic"}
+"""Each reward condition as figures and text name it."""
+
 CRITERIA: tuple[str, ...] = ("task_outcome", "return")
 """The criteria of "episodes before learned" every learner is measured under: the task
 outcome of the noise-free policy mean (primary) and the study's normalised return."""

@@ -168,3 +168,12 @@ def test_figures_draw(task, learners):
     )
     fig = plot_paths(landscape, paths)
     assert len(fig.axes) == 2  # one panel and its colour bar
+
+
+def test_figure_words_name_conditions_and_fields_without_underscores():
+    from pushpath.agents.curves import facet_title, words
+
+    assert words("visual_haptic") == "visual-haptic" and words("scale_free") == "scale free"
+    assert words(0.0005) == "0.0005"
+    assert facet_title("condition", "visual_haptic") == "visual-haptic reward"
+    assert facet_title("batch_size", 15) == "batch size = 15"

@@ -51,7 +51,7 @@ def test_figures_are_the_six_heat_maps_drawn_from_the_files(density_run):
         f"density_push_{c}" for c in ("yaw_deg", "pitch_deg", "roll_deg", "pk1", "pk2", "pk4")
     }
     panels = [ax for ax in figures["density_push_yaw_deg"].axes if ax.get_title()]
-    assert [ax.get_title() for ax in panels] == ["length_mm = 4", "length_mm = 10"]
+    assert [ax.get_title() for ax in panels] == ["length = 4 mm", "length = 10 mm"]
     for fig in figures.values():
         plt.close(fig)
 

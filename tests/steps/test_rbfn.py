@@ -179,7 +179,7 @@ def test_figures_redraw_from_the_written_files(fitted):
         "rbfn_reward_landscape_r_stepH",
     }
     titles = [ax.get_title() for ax in figures["rbfn_surface_yaw"].axes if ax.get_title()]
-    assert titles == ["depth_mm = 4", "depth_mm = 14 (extrapolation)"]
+    assert titles == ["depth = 4 mm", "depth = 14 mm (extrapolation)"]
     for fig in figures.values():
         plt.close(fig)
 

@@ -34,6 +34,7 @@ from scipy import stats
 
 from ..config import AgentConfig
 from ..tasks import BatchedTask
+from ..vocabulary import CONDITION_LABELS
 from .enac import SingularFisherError
 from .learners import DivergenceError, Learners, TrainingResult
 from .policies import MLPGaussianPolicy, normalise
@@ -263,6 +264,21 @@ def policy_diagnostics(task, result: TrainingResult) -> pd.DataFrame:
     )
 
 
+def words(value) -> str:
+    """A column name or value as a figure shows it: ``visual_haptic`` -> ``visual-haptic``,
+    ``scale_free`` -> ``scale free``, ``learning_rate`` -> ``learning rate``."""
+    text = str(value)
+    return CONDITION_LABELS.get(text, text.replace("_", " "))
+
+
+def facet_title(column: str, value) -> str:
+    """``condition``, ``visual_haptic`` -> ``visual-haptic reward``; else ``column = value``
+    in words."""
+    if column == "condition":
+        return f"{words(value)} reward"
+    return f"{words(column)} = {words(value)}"
+
+
 def plot_curves(
     curves: pd.DataFrame,
     labels: dict[str, str],
@@ -292,15 +308,15 @@ def plot_curves(
                 if part.empty:
                     continue
                 colour = colours[hue_value]
-                ax.plot(part.episode, part["mean"], color=colour, lw=1.2, label=str(hue_value))
+                ax.plot(part.episode, part["mean"], color=colour, lw=1.2, label=words(hue_value))
                 ax.fill_between(part.episode, part.low, part.high, color=colour, alpha=0.25, lw=0)
             ax.axhline(0.0, color="grey", lw=0.6, ls=":")
             ax.set_ylabel(label)
             if row is not None:
-                ax.set_title(f"{row} = {row_value}", fontsize=9)
+                ax.set_title(facet_title(row, row_value), fontsize=9)
             if r == len(rows) - 1:
                 ax.set_xlabel("episode")
-    axes[0, -1].legend(title=hue, fontsize=8, title_fontsize=8, loc="best")
+    axes[0, -1].legend(title=words(hue), fontsize=8, title_fontsize=8, loc="best")
     if title:
         fig.suptitle(title, fontsize=10)
     return fig
