@@ -190,7 +190,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="pushpath", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
 
-    run = sub.add_parser("reproduce", help="run the numbered notebooks in order (papermill)")
+    run = sub.add_parser(
+        "reproduce", help="run the numbered notebooks (papermill), each after the steps it needs"
+    )
     run.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. profile=smoke agent=nac")
     run.add_argument("--force", action="store_true", help="rerun steps even when unchanged")
     run.add_argument("--only", metavar="NN", help="run step NN and the steps it needs")

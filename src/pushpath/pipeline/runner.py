@@ -1,4 +1,5 @@
-"""``pushpath reproduce``: run the numbered notebooks in order with papermill.
+"""``pushpath reproduce``: run the numbered notebooks with papermill, each after the steps
+it needs (several at once, :mod:`.schedule`).
 
 Each step runs only when something it depends on changed: the notebook, the
 config sections it reads, the ``pushpath`` source, or the outputs of the steps
