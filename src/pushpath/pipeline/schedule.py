@@ -45,21 +45,21 @@ def run_by_needs(
     """
     if slots < 1:
         raise ValueError(f"steps at once must be at least 1, got {slots}")
-    order = {step.number: i for i, step in enumerate(plan)}
+    # ready steps start longest first (each step's time read once), then in plan order
+    rank = {step.number: (-expected_s(step), i) for i, step in enumerate(plan)}
     with ThreadPoolExecutor(max_workers=slots, thread_name_prefix="step") as pool:
         try:
-            finished = _run(pool, plan, run_one, slots, expected_s, log)
+            finished = _run(pool, plan, run_one, slots, rank, log)
         except KeyboardInterrupt:
             interrupt()  # before the pool waits for the running steps to end
             raise
-    return [finished[step.number] for step in sorted(plan, key=lambda s: order[s.number])]
+    return [finished[step.number] for step in plan]
 
 
-def _run(pool, plan, run_one, slots, expected_s, log) -> dict[str, object]:
-    """:func:`run_by_needs`' loop: start what is ready, wait for a step to end, repeat;
-    step number -> outcome."""
+def _run(pool, plan, run_one, slots, rank, log) -> dict[str, object]:
+    """:func:`run_by_needs`' loop: start what is ready (by ``rank``), wait for a step to end,
+    repeat; step number -> outcome."""
     in_plan = {step.number for step in plan}
-    order = {step.number: i for i, step in enumerate(plan)}
     pending, finished = list(plan), {}
     running: dict[Future, Step] = {}
     error: BaseException | None = None
@@ -69,7 +69,7 @@ def _run(pool, plan, run_one, slots, expected_s, log) -> dict[str, object]:
             for step in pending
             if all(need in finished or need not in in_plan for need in step.needs)
         ]
-        ready.sort(key=lambda step: (-expected_s(step), order[step.number]))
+        ready.sort(key=lambda step: rank[step.number])
         while error is None and ready and len(running) < slots:
             step = ready.pop(0)
             pending.remove(step)
