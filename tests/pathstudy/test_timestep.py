@@ -24,6 +24,7 @@ from pushpath.pathstudy.timestep import (
     scaled_iterations,
     timestep_pushes,
     timestep_table,
+    write_study,
 )
 
 SMOKE = ["profile=smoke"]
@@ -182,3 +183,18 @@ def test_a_small_real_run_at_2_and_1_ms(smoke_cfg):
     assert np.isfinite(summary.loc[0.002, ["r_stepV_max_abs_deg", "pk_max_abs_counts"]]).all()
     assert summary.at[0.002, "r_stepV_max_abs_deg"] > 0.0  # dt changes the physics
     assert summary.at[0.002, "pushes_run"] == 2
+
+
+def test_the_study_writes_its_tables_and_checks_the_iterations(tmp_path):
+    summary = write_study(tmp_path, SMOKE, timesteps_s=[0.004, 0.002, 0.001], n_pushes=2)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "timestep_errors.csv",
+        "timestep_summary.csv",
+        "timestep_table.csv",
+    ]
+    table = pd.read_csv(tmp_path / "timestep_table.csv")
+    assert len(table) == 1 + 2 * 3  # the refused 4 ms, then 2 grid pushes and the optimum
+    assert (table["label"] == "optimum").sum() == 2
+    assert list(summary["scaled_iterations"]) == [25, 50, 100]
+    assert summary["solver_check_max_abs_deg"].iloc[1:].notna().all()
+    assert summary["optimum_source"].str.endswith("transfer.continuous_straight").all()

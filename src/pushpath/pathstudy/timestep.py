@@ -9,10 +9,13 @@ A ``dt`` the config refuses (the explicit mount springs need ``dt * sqrt(k/m) <=
 :class:`~pushpath.config.scene.SceneConfig`) is a row with ``ran=False`` and the refusal;
 it is recorded, never run with the check relaxed.
 
-Solver iterations: :func:`timestep_table` keeps the config's count at every ``dt`` unless told
-otherwise; :func:`write_study` reruns every ``dt`` with the count scaled so that
-``iterations * dt`` stays constant (:func:`scaled_iterations`) and records the largest change
-of ``r_stepV`` it makes (``solver_check_max_abs_deg``), so whether they must scale is measured.
+Solver iterations: kept at the config's count (50) at every ``dt``. :func:`write_study`
+reruns every ``dt`` with them scaled so that ``iterations * dt`` stays constant
+(:func:`scaled_iterations`: 100 at 1 ms, 200 at 0.5 ms) and records the largest change of
+``r_stepV`` it makes (``solver_check_max_abs_deg``). Measured on 41 pushes of the default
+scene: zero at 1 and 0.5 ms (bit-identical: the solver has converged before 50 iterations),
+and at 2 ms 25 iterations already agree with 50 to 4e-5 deg (15: 0.03 deg; from 30 on
+bit-identical), so the iterations need not grow as ``dt`` shrinks.
 """
 
 from __future__ import annotations
@@ -230,6 +233,10 @@ def _max_abs(errors: pd.Series) -> float:
 def convergence(table: pd.DataFrame) -> Convergence:
     """Errors of every run ``dt`` against the finest run ``dt`` (plain differences), per push
     and quantity, with Richardson's observed order where three ``dt`` in a constant ratio exist.
+
+    The summary's errors are the plain differences: the per-push orders scatter widely (from
+    negative to above 5 on the default scene), so they describe the convergence rather than
+    feed an extrapolation.
 
     ``table``: :func:`timestep_table`'s. Errors of the summary count only pushes valid at both
     ``dt`` and the finest. Summary columns per ``dt``: ``timestep_s``, ``solver_iterations``,
