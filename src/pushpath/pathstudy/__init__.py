@@ -1,0 +1,1 @@
+"""Does the push path matter in physics? (issue 21)"""
