@@ -18,6 +18,7 @@ from pushpath.pathstudy.dependence import (
     grid_bins,
     grid_box,
     path_dependence_table,
+    plot_beside_simulators,
     plot_dependence_map,
     random_paths,
 )
@@ -186,4 +187,16 @@ def test_the_map_is_drawn_with_titled_axes(cfg):
     ax = figure.axes[0]
     assert "(deg)" in ax.get_xlabel() and "(deg)" in ax.get_ylabel() and ax.get_title()
     assert ax.get_yticklabels()[0].get_text() == "60"  # alpha up
+    plt.close(figure)
+
+
+def test_the_simulators_panels_share_one_scale_and_name_each_simulator(cfg):
+    binned = dependence_map(synthetic_table(), grid_bins(cfg.grid))
+    figure = plot_beside_simulators(binned, ["sim"])
+    panels = [ax for ax in figure.axes if ax.get_title()]  # not the colour bars
+    assert len(panels) == 2
+    assert panels[0].get_title().startswith("How much the push path")
+    assert "sim simulator" in panels[1].get_title()
+    limits = [ax.collections[0].get_clim() for ax in panels]
+    assert limits == [(0.0, 3.0)] * 2  # the largest value of either panel (3 deg, 2 deg)
     plt.close(figure)

@@ -315,33 +315,62 @@ def dependence_map(
     return pd.DataFrame(rows)
 
 
+def map_labels(value: str) -> tuple[str, str]:
+    """(title, colour-bar label) in words of a :func:`dependence_map` column."""
+    for suffix, what in (("_rmse_vs_path_deg", "path"), ("_rmse_vs_straight_deg", "straight push")):
+        if value.endswith(suffix):
+            name = value.removesuffix(suffix).replace("_", " ")
+            error = "error on the paths" if what == "path" else "fit error at their end points"
+            return f"The {name} simulator's {error}", f"RMSE of {name} minus {what} (deg)"
+    if value == "max_abs_deg":
+        return "Largest change of r_stepV by the path", "max |path minus straight push| (deg)"
+    return "How much the push path changes r_stepV", "RMSE of path minus straight push (deg)"
+
+
 def plot_dependence_map(
-    binned: pd.DataFrame, ax: plt.Axes | None = None, value: str = "rmse_deg"
+    binned: pd.DataFrame,
+    ax: plt.Axes | None = None,
+    value: str = "rmse_deg",
+    vmax: float | None = None,
 ) -> plt.Figure:
-    """Heat map of ``value`` of :func:`dependence_map` over the end points' theta and alpha
-    (deg; alpha up), each cell annotated with its value; empty bins blank."""
+    """Heat map of ``value`` of :func:`dependence_map` (default: path dependence's RMSE;
+    or ``<name>_rmse_vs_path_deg`` ...) over the end points' theta and alpha (deg; alpha
+    up), each cell annotated with its value in deg; empty bins blank; ``vmax``: the top of
+    the colour scale (deg; default the largest value)."""
     if ax is None:
         _, ax = plt.subplots(figsize=(7.5, 6), layout="constrained")
     grid = binned.pivot(index="alpha_centre_deg", columns="theta_centre_deg", values=value)
     grid = grid.sort_index(ascending=False)
-    label = {
-        "rmse_deg": "RMSE of path minus straight push (deg)",
-        "max_abs_deg": "largest |path minus straight push| (deg)",
-    }.get(value, value)
+    title, label = map_labels(value)
     sns.heatmap(
         grid,
         ax=ax,
         annot=True,
         fmt=".2f",
         cmap="rocket_r",
+        vmin=0.0,
+        vmax=vmax,
         cbar_kws={"label": label},
         xticklabels=[f"{v:g}" for v in grid.columns],
         yticklabels=[f"{v:g}" for v in grid.index],
     )
     ax.set_xlabel("end point's direction theta (deg)")
     ax.set_ylabel("end point's tilt alpha (deg)")
-    ax.set_title("How much the push path changes r_stepV, by end point")
+    ax.set_title(f"{title}, by end point")
     return ax.figure
+
+
+def plot_beside_simulators(binned: pd.DataFrame, names: Sequence[str]) -> plt.Figure:
+    """Path dependence's map beside each simulator's error on the same paths (RMSE deg per
+    bin, one colour scale): :func:`plot_dependence_map` panels in a row."""
+    values = ["rmse_deg", *(f"{name}_rmse_vs_path_deg" for name in names)]
+    fig, axes = plt.subplots(
+        1, len(values), figsize=(7.0 * len(values), 6), squeeze=False, layout="constrained"
+    )
+    top = float(binned[values].max().max())
+    for ax, value in zip(axes[0], values, strict=True):
+        plot_dependence_map(binned, ax=ax, value=value, vmax=top)
+    return fig
 
 
 def study_simulators(overrides: Sequence[str] = ()) -> dict[str, object]:
@@ -367,8 +396,9 @@ def measure_dependence(
 ) -> pd.DataFrame:
     """The measurement: :func:`random_paths` of the config of ``overrides`` executed
     against the straight pushes and :func:`study_simulators`; writes
-    ``dependence_table.csv``, ``dependence_summary.csv``, ``dependence_map.csv`` and
-    ``dependence_map.png`` to ``out_dir`` and returns the summary (``seconds``: wall time)."""
+    ``dependence_table.csv``, ``dependence_summary.csv``, ``dependence_map.csv``,
+    ``dependence_map.png`` and ``dependence_map_simulators.png`` to ``out_dir`` and returns
+    the summary (``seconds``: wall time)."""
     from ..config import load_config
 
     started = time.perf_counter()
@@ -391,6 +421,9 @@ def measure_dependence(
     binned.to_csv(out_dir / "dependence_map.csv", index=False)
     figure = plot_dependence_map(binned)
     figure.savefig(out_dir / "dependence_map.png", dpi=120)
+    plt.close(figure)
+    figure = plot_beside_simulators(binned, list(simulators))
+    figure.savefig(out_dir / "dependence_map_simulators.png", dpi=100)
     plt.close(figure)
     summary["seconds"] = time.perf_counter() - started
     summary.to_csv(out_dir / "dependence_summary.csv", index=False)
