@@ -104,6 +104,7 @@ LAYERS = {
     "pushpath.agents": ("pushpath.steps", "pushpath.pipeline", "pushpath.readings"),
     "pushpath.metrics": ("pushpath.steps", "pushpath.pipeline"),
     "pushpath.surrogate": ("pushpath.steps", "pushpath.pipeline", "pushpath.agents"),
+    "pushpath.pathstudy": ("pushpath.steps", "pushpath.pipeline"),
 }
 """Area -> the areas it must not import (``pushpath.`` alone: anything outside itself)."""
 

@@ -186,6 +186,22 @@ def _sensitivity(args: argparse.Namespace) -> int:
     return 0
 
 
+def _paths(args: argparse.Namespace) -> int:
+    import time
+
+    from .locks import Busy
+    from .pathstudy.command import run_path_study
+
+    start = time.perf_counter()
+    try:
+        folder = run_path_study(args.overrides)
+    except (ConfigError, RuntimeError, Busy) as error:
+        print(f"pushpath paths: {error}", file=sys.stderr)
+        return 2
+    print(f"pushpath paths: done in {time.perf_counter() - start:.0f} s; tables in {folder}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="pushpath", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -270,6 +286,19 @@ def build_parser() -> argparse.ArgumentParser:
         "--name", help="run folder runs/sensitivity/NAME (default: from the overrides)"
     )
     sensitivity.set_defaults(func=_sensitivity)
+
+    paths = sub.add_parser(
+        "paths",
+        help="does the path matter in physics? learning and a path search in the pybullet "
+        "scene (conf/pathstudy.yaml)",
+    )
+    paths.add_argument(
+        "overrides",
+        nargs="*",
+        help="settings.<field>=... (conf/pathstudy.yaml) and config overrides for every job "
+        "(scene/object=bottle); with none, the canonical run that writes results/paths/",
+    )
+    paths.set_defaults(func=_paths)
 
     page = sub.add_parser(
         "results-page", help="regenerate docs/results.md (or a run's results.md) from its tables"

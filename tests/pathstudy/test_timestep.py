@@ -3,7 +3,6 @@ with a known order, the chosen time step, and a small real run at 2 and 1 ms."""
 
 from __future__ import annotations
 
-import json
 import math
 
 import numpy as np
@@ -20,11 +19,10 @@ from pushpath.pathstudy.timestep import (
     convergence,
     mount_omega_dt,
     observed_order,
-    recorded_optimum,
     scaled_iterations,
+    solver_check,
     timestep_pushes,
     timestep_table,
-    write_study,
 )
 
 SMOKE = ["profile=smoke"]
@@ -150,17 +148,6 @@ def test_the_pushes_are_a_seeded_subset_of_the_grid_then_the_optimum(smoke_cfg):
     assert len(timestep_pushes(smoke_cfg.grid, 10_000, seed=0)) == len(grid)
 
 
-def test_the_recorded_optimum(tmp_path):
-    record = tmp_path / "comparison.json"
-    assert recorded_optimum(10.0, record) is None
-    record.write_text(json.dumps({"transfer": {"continuous_straight": {"theta_deg": 42.5}}}))
-    with pytest.raises(KeyError):
-        recorded_optimum(10.0, record)
-    best = {"theta_deg": 42.5, "alpha_deg": -5.25, "r_stepV": 7.0}
-    record.write_text(json.dumps({"transfer": {"continuous_straight": best}}))
-    assert recorded_optimum(10.0, record) == TimestepPush("optimum", 42.5, -5.25, 10.0)
-
-
 def test_scaled_iterations_keep_iterations_per_second():
     rule = scaled_iterations(50, 0.002)
     assert [rule(dt) for dt in STEPS_S] == [25, 50, 100, 200]
@@ -185,16 +172,16 @@ def test_a_small_real_run_at_2_and_1_ms(smoke_cfg):
     assert summary.at[0.002, "pushes_run"] == 2
 
 
-def test_the_study_writes_its_tables_and_checks_the_iterations(tmp_path):
-    summary = write_study(tmp_path, SMOKE, timesteps_s=[0.004, 0.002, 0.001], n_pushes=2)
-    assert sorted(p.name for p in tmp_path.iterdir()) == [
-        "timestep_errors.csv",
-        "timestep_summary.csv",
-        "timestep_table.csv",
-    ]
-    table = pd.read_csv(tmp_path / "timestep_table.csv")
-    assert len(table) == 1 + 2 * 3  # the refused 4 ms, then 2 grid pushes and the optimum
-    assert (table["label"] == "optimum").sum() == 2
-    assert list(summary["scaled_iterations"]) == [25, 50, 100]
-    assert summary["solver_check_max_abs_deg"].iloc[1:].notna().all()
-    assert summary["optimum_source"].str.endswith("transfer.continuous_straight").all()
+def test_the_solver_check_is_the_largest_change_per_time_step():
+    base = {"ran": True, "label": "grid"}
+    table = pd.DataFrame(
+        [
+            {**base, "timestep_s": 0.002, "push": 0, "r_stepV": 1.0},
+            {**base, "timestep_s": 0.002, "push": 1, "r_stepV": 2.0},
+            {**base, "timestep_s": 0.001, "push": 0, "r_stepV": 1.5},
+        ]
+    )
+    scaled = table.assign(r_stepV=[1.25, 1.5, 1.5])
+    refused = pd.DataFrame([{"timestep_s": 0.004, "ran": False, "push": None, "r_stepV": None}])
+    checks = solver_check(table, pd.concat([refused, scaled], ignore_index=True))
+    assert checks == {0.001: 0.0, 0.002: 0.5}

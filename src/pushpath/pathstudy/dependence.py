@@ -14,9 +14,7 @@ All rotations are ``r_stepV = V_r . V_r'`` in deg, ``V_r'`` the unit desired rot
 
 from __future__ import annotations
 
-import time
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -383,48 +381,3 @@ def study_simulators(overrides: Sequence[str] = ()) -> dict[str, object]:
         kind: configured_simulator(load_config([*overrides, f"surrogate={kind}"]))
         for kind in ("rbfn", "gp", "thin_plate")
     }
-
-
-def measure_dependence(
-    out_dir: Path,
-    n: int,
-    seed: int,
-    spread_deg: float,
-    overrides: Sequence[str] = (),
-    smooth: bool = True,
-    simulators: Mapping[str, object] | None = None,
-) -> pd.DataFrame:
-    """The measurement: :func:`random_paths` of the config of ``overrides`` executed
-    against the straight pushes and :func:`study_simulators`; writes
-    ``dependence_table.csv``, ``dependence_summary.csv``, ``dependence_map.csv``,
-    ``dependence_map.png`` and ``dependence_map_simulators.png`` to ``out_dir`` and returns
-    the summary (``seconds``: wall time)."""
-    from ..config import load_config
-
-    started = time.perf_counter()
-    cfg = load_config(list(overrides))
-    p_max = float(max(cfg.grid.lengths_mm))
-    horizon = int(cfg.agent.horizon)
-    simulators = study_simulators(overrides) if simulators is None else simulators
-    paths = random_paths(
-        cfg.grid, cfg.scene.physics, horizon, p_max, n, seed, spread_deg, smooth=smooth
-    )
-    with PushScene(cfg.scene, cfg.sensors) as scene:
-        table = path_dependence_table(
-            scene, paths, p_max / horizon, cfg.reward.desired_rotation, simulators, grid=cfg.grid
-        )
-    summary = dependence_summary(table)
-    binned = dependence_map(table, grid_bins(cfg.grid))
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    table.to_csv(out_dir / "dependence_table.csv", index=False)
-    binned.to_csv(out_dir / "dependence_map.csv", index=False)
-    figure = plot_dependence_map(binned)
-    figure.savefig(out_dir / "dependence_map.png", dpi=120)
-    plt.close(figure)
-    figure = plot_beside_simulators(binned, list(simulators))
-    figure.savefig(out_dir / "dependence_map_simulators.png", dpi=100)
-    plt.close(figure)
-    summary["seconds"] = time.perf_counter() - started
-    summary.to_csv(out_dir / "dependence_summary.csv", index=False)
-    return summary

@@ -20,26 +20,21 @@ bit-identical), so the iterations need not grow as ``dt`` shrinks.
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from ..config import REPO_ROOT, ConfigError, GridConfig, load_config, variant_overrides
+from ..config import ConfigError, GridConfig, load_config, variant_overrides
 from ..density.grid import grid_pushes
 from ..scene import PushScene
 from ..study import HAPTIC
 
 QUANTITIES: tuple[str, ...] = ("r_stepV", *HAPTIC)
 """The compared quantities: ``r_stepV`` in deg, then the three pK in PDC counts."""
-
-COMPARISON_METRICS = REPO_ROOT / "results" / "metrics" / "comparison.json"
-"""The committed record holding the best continuous straight push (``continuous_straight``)."""
 
 TABLE_COLUMNS: tuple[str, ...] = (
     *("timestep_s", "solver_iterations", "ran", "not_run_reason", "mount_omega_dt"),
@@ -78,21 +73,6 @@ def timestep_pushes(
         for i in chosen
     ]
     return pushes + ([optimum] if optimum is not None else [])
-
-
-def recorded_optimum(length_mm: float, path: Path = COMPARISON_METRICS) -> TimestepPush | None:
-    """The committed best continuous straight push ``(theta, alpha)`` deg at ``length_mm``.
-
-    Read from ``transfer.continuous_straight`` in ``path`` (the comparison's record, searched
-    there at the grid's longest length, ``r_stepV`` 7.15 deg at 2 ms); None when the record or
-    the entry is missing.
-    """
-    if not path.is_file():
-        return None
-    best = json.loads(path.read_text()).get("transfer", {}).get("continuous_straight")
-    if not best:
-        return None
-    return TimestepPush("optimum", float(best["theta_deg"]), float(best["alpha_deg"]), length_mm)
 
 
 def scaled_iterations(iterations: int, timestep_s: float) -> Callable[[float], int]:
@@ -337,44 +317,11 @@ def chosen_timestep(
     return float(passing["timestep_s"].max()) if len(passing) else None
 
 
-def write_study(
-    out_dir: Path,
-    overrides: Sequence[str] = (),
-    timesteps_s: Sequence[float] = (0.004, 0.002, 0.001, 0.0005),
-    n_pushes: int = 32,
-    seed: int = 0,
-) -> pd.DataFrame:
-    """The measurement: ``n_pushes`` grid pushes and the recorded optimum (at the grid's
-    longest length) at each ``dt``, with the config's solver iterations and again with them
-    scaled (:func:`scaled_iterations`); writes ``timestep_table.csv``, ``timestep_errors.csv``
-    and ``timestep_summary.csv`` to ``out_dir`` and returns the summary.
-
-    The summary's ``solver_check_max_abs_deg`` is the largest ``|r_stepV|`` change the scaled
-    iterations make at that ``dt`` (deg); ``optimum_source`` says where the optimum came from.
-    """
-    cfg = load_config(list(overrides))
-    optimum = recorded_optimum(max(cfg.grid.lengths_mm))
-    pushes = timestep_pushes(cfg.grid, n_pushes, seed, optimum)
-    table = timestep_table(overrides, timesteps_s, pushes)
-    iterations = scaled_iterations(
-        cfg.scene.physics.solver_iterations, cfg.scene.physics.timestep_s
-    )
-    scaled = timestep_table(overrides, timesteps_s, pushes, iterations)
-    result = convergence(table)
-    summary = result.summary
+def solver_check(table: pd.DataFrame, scaled: pd.DataFrame) -> dict[float, float]:
+    """Per ``dt`` (s) that ran: the largest ``|r_stepV|`` change (deg) between ``table`` and
+    ``scaled``, the same pushes with other solver iterations (:func:`scaled_iterations`)."""
     checks = {}
     for dt, runs in scaled[scaled["ran"]].groupby("timestep_s"):
-        fixed = table[(table["timestep_s"] == dt)].set_index("push")["r_stepV"]
-        checks[dt] = float((runs.set_index("push")["r_stepV"] - fixed).abs().max())
-    summary["scaled_iterations"] = [iterations(dt) for dt in summary["timestep_s"]]
-    summary["solver_check_max_abs_deg"] = summary["timestep_s"].map(checks)
-    summary["optimum_source"] = (
-        f"{COMPARISON_METRICS.relative_to(REPO_ROOT)}: transfer.continuous_straight"
-        if optimum
-        else ""
-    )
-    out_dir.mkdir(parents=True, exist_ok=True)
-    table.to_csv(out_dir / "timestep_table.csv", index=False)
-    result.errors.to_csv(out_dir / "timestep_errors.csv", index=False)
-    summary.to_csv(out_dir / "timestep_summary.csv", index=False)
-    return summary
+        fixed = table[table["timestep_s"] == dt].set_index("push")["r_stepV"]
+        checks[float(dt)] = float((runs.set_index("push")["r_stepV"] - fixed).abs().max())
+    return checks
