@@ -48,6 +48,9 @@ COVERED_ELSEWHERE = {
     "make test": "this test suite (CI's .ci/run calls it)",
     ".venv/bin/pushpath sweep": "the 16-cell multirun; tests/readings/test_sweep.py runs a "
     "2x2 corner of the same multirun in a subprocess and checks it against in-process cells",
+    ".venv/bin/pushpath paths": "learning and searching in physics (about 25 min); "
+    "tests/pathstudy/test_command.py runs the same study on a tiny size twice (the rerun "
+    "runs no job) and the command's refusals",
     ".venv/bin/pushpath sensitivity": "the four-round sweep of about an hour; "
     "tests/sensitivity/test_job.py runs the same command on a tiny grid at the smoke profile, "
     "twice (the rerun must run no job)",

@@ -9,6 +9,8 @@ from pushpath.config import load_config
 from pushpath.pathstudy.learning import CMAES, arm_family, learn_in_physics
 from pushpath.scene import PushScene
 
+pytestmark = pytest.mark.slow  # each learner trains in physics and on the simulator: ~5 s
+
 NAC_SHORT = ["agent=nac", "agent.max_episodes=50"]
 
 

@@ -154,6 +154,7 @@ def test_scaled_iterations_keep_iterations_per_second():
     assert scaled_iterations(1, 0.001)(0.004) == 1
 
 
+@pytest.mark.slow
 def test_a_small_real_run_at_2_and_1_ms(smoke_cfg):
     pushes = [TimestepPush("grid", 30.0, 0.0, 4.0), TimestepPush("optimum", 45.0, 0.0, 8.0)]
     table = timestep_table(SMOKE, [0.002, 0.001], pushes, solver_iterations=20)

@@ -12,6 +12,8 @@ Progress: one line per finished job (jobs done of total, what it was, its second
 
 from __future__ import annotations
 
+import gzip
+import hashlib
 import json
 import time
 from collections.abc import Callable, Sequence
@@ -25,7 +27,13 @@ from joblib import Parallel, delayed
 from ..cache import PACKAGE, cached, library_versions
 from ..config import ConfigFamily, config_hash
 from ..density import load_dataset
-from ..files import tree_sha256, write_csv_atomic, write_json_atomic
+from ..files import (
+    file_sha256,
+    tree_sha256,
+    write_bytes_atomic,
+    write_csv_atomic,
+    write_json_atomic,
+)
 from ..locks import exclusive
 from ..metrics.optimum import single_thread
 from ..runs import COMMITTED_RESULTS, RUNS_DIR, cache_root, run_name
@@ -48,6 +56,25 @@ def output_folder(overrides: Sequence[str]) -> Path:
     return RUNS_DIR / RESULTS_NAME / run_name(list(overrides))
 
 
+JOB_SOURCES = (
+    *("pathstudy/task.py", "pathstudy/learning.py", "pathstudy/search.py"),
+    *("pathstudy/dependence.py", "pathstudy/timestep.py"),
+    *("agents", "baselines", "config", "density", "metrics", "readings", "scene"),
+    *("surrogate", "tasks", "transfer", "numerics.py", "study.py", "vocabulary.py"),
+)
+"""What the jobs compute with (a change misses the cache); not the tables' or the
+notebook's code, which reads the jobs' results."""
+
+
+def job_code_hash() -> str:
+    """sha256 over :data:`JOB_SOURCES`' Python files."""
+    parts = []
+    for name in JOB_SOURCES:
+        path = PACKAGE / name
+        parts.append(tree_sha256(path) if path.is_dir() else file_sha256(path))
+    return hashlib.sha256("".join(parts).encode()).hexdigest()
+
+
 def _inputs(config_overrides: Sequence[str], **more) -> dict:
     """What a job depends on (the module docstring)."""
     cfg = ConfigFamily(list(config_overrides)).cfg
@@ -55,7 +82,7 @@ def _inputs(config_overrides: Sequence[str], **more) -> dict:
     meta = Path(data_folder(cfg)) / "density_push.meta.json"
     return {
         "config": config_hash(cfg),
-        "code": tree_sha256(PACKAGE),
+        "code": job_code_hash(),
         "versions": library_versions(),
         "data": json.loads(meta.read_text()) if meta.is_file() else None,
         "simulator": json.loads(card.read_text()) if card.is_file() else None,
@@ -319,7 +346,7 @@ def write_tables(folder: Path, cfg, straight, learners, search_log) -> None:
     write_csv_atomic(folder / "tables" / "paths_learning.csv", arms, index=False)
     write_csv_atomic(folder / "tables" / "paths_search_best.csv", best, index=False)
     write_csv_atomic(folder / "data" / "paths_evaluations.csv", evaluations, index=False)
-    write_csv_atomic(folder / "data" / "paths_search_log.csv.gz", search_log, index=False)
+    write_gzip_csv(folder / "data" / "paths_search_log.csv.gz", search_log)
     straight_row = {k: v for k, v in straight.items() if not isinstance(v, dict)}
     write_csv_atomic(
         folder / "tables" / "paths_straight.csv", pd.DataFrame([straight_row]), index=False
@@ -328,6 +355,13 @@ def write_tables(folder: Path, cfg, straight, learners, search_log) -> None:
         folder / "metrics" / "paths.json",
         _json_safe(summary.headline(straight, arms, best, per_learner, search_log)),
     )
+
+
+def write_gzip_csv(path: Path, frame: pd.DataFrame) -> Path:
+    """``frame`` as gzip-compressed CSV, atomically; no name or time in the stream, so the
+    same table gives the same bytes."""
+    packed = gzip.compress(frame.to_csv(index=False).encode(), compresslevel=9, mtime=0)
+    return write_bytes_atomic(path, packed)
 
 
 def _json_safe(value):

@@ -5,6 +5,7 @@ canonical ``docs/results.md`` is, so the front page's numbers and the record can
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pandas as pd
@@ -121,7 +122,29 @@ def numbers_block(results: Path = COMMITTED_RESULTS) -> str:
         + ", ".join(f"{r.label} {r.learned:.0%}" for r in printed.itertuples())
         + "."
     )
+    lines += ["", paths_line(results)]
     return "\n".join(lines)
+
+
+def paths_line(results: Path = COMMITTED_RESULTS) -> str:
+    """One sentence of the path study's answer (``pushpath paths``, read by step 08)."""
+    path = results / "metrics" / "paths_in_physics.json"
+    if not path.is_file():
+        return "Paths in physics: not in this record (`pushpath paths`, then step 08)."
+    m = json.loads(path.read_text())
+    learning = read_record(results, "paths/tables/paths_learning.csv")
+    best_arm = learning.loc[learning["physics"].idxmax()]
+    return (
+        f"Paths in physics (`pushpath paths`): a random 12-step path's outcome differs from "
+        f"the straight push to its end point by {m['path_dependence_rmse_deg']:.2f} deg RMSE "
+        f"(AprilTag error {m['apriltag_mean_error_deg']:.2f} deg); a CMA-ES search of "
+        f"{m['search_episodes']} physics episodes found a best path "
+        f"{m['search_best_minus_straight_deg']:+.2f} deg from the best straight push "
+        f"({m['best_straight_r_stepV_deg']:.2f} deg); learning in physics, the best arm's "
+        f"median final path is {best_arm['physics']:.2f} deg ({best_arm['arm']}, "
+        f"{best_arm['condition']}, {int(best_arm['learned'])}/{int(best_arm['learners'])} "
+        "learned)."
+    )
 
 
 def render(readme: str, results: Path = COMMITTED_RESULTS) -> str:

@@ -206,6 +206,24 @@ def _robustness(results: Path) -> str:
     )
 
 
+def _paths(results: Path) -> str:
+    """Notebook 08's answers, from ``metrics/paths_in_physics.json`` and the path study's
+    record it read (``pushpath paths``)."""
+    from ..results import Results
+    from ..steps import paths
+
+    _metrics(results, f"{paths.METRICS_NAME}.json")  # MissingResults when step 08 did not run
+    try:
+        result = paths.load_written(Results(results, results))
+    except paths.MissingPathStudy as missing:
+        raise MissingResults(str(missing)) from None
+    return (
+        "Does the push path matter in the pybullet scene, and can RL find a better path "
+        "than a straight push? (`pushpath paths`, `paths/tables/`; notebook 08.)\n\n"
+        + paths.answers(result)
+    )
+
+
 def _data(results: Path) -> str:
     density = _metrics(results, "density_push.json")
     rbfn = _metrics(results, "rbfn.json")
@@ -241,6 +259,14 @@ SECTIONS: tuple[tuple[str, Callable[[Path], str], dict[str, str]], ...] = (
         },
     ),
     ("In physics", _transfer, {"comparison_straight_pushes.png": "Straight pushes in physics"}),
+    (
+        "Paths in physics",
+        _paths,
+        {
+            "paths_search.png": "CMA-ES path search in physics",
+            "paths_learning.png": "Learning in physics",
+        },
+    ),
     ("Across the open choices", _sweep, {}),
     ("How far it carries", _robustness, {"robustness_transfer_matrix.png": "Transfer matrix"}),
     ("Data and simulator", _data, {}),

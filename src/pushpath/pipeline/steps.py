@@ -194,6 +194,18 @@ STEPS: tuple[Step, ...] = (
         module="robustness",
         config_files=("scene", "arm", "surrogate"),
     ),
+    Step(
+        "08",
+        "08_paths_in_physics.ipynb",
+        config_sections=("scene",),
+        needs=("01",),
+        sources=(
+            *("steps/__init__.py", "steps/paths.py", "pathstudy"),
+            *("scene", "surrogate", "tasks"),  # imported by pathstudy; step 08 is cheap
+        ),
+        module="paths",
+        record_inputs=("paths/tables", "paths/data"),
+    ),
 )
 
 
