@@ -153,20 +153,20 @@ def plot_learning(result: PathsResult) -> plt.Figure:
     """Per arm and condition: each learner's final path in physics, trained in physics and
     trained on the simulator; and the median learning curve in physics."""
     fig, (left, right) = plt.subplots(1, 2, figsize=(14, 5), layout="constrained")
-    long = result.learners.melt(
-        id_vars=["arm", "condition", "seed"],
-        value_vars=["physics_path_in_physics", "simulator_path_in_physics"],
-        var_name="trained",
-        value_name="r_stepV",
-    )
-    long["trained"] = long["trained"].map(
-        {"physics_path_in_physics": "in physics", "simulator_path_in_physics": "on the simulator"}
-    )
-    long["arm, condition"] = [
-        f"{ARM_SHORT.get(a, a)}\n{CONDITION_LABELS[c]}"
-        for a, c in zip(long["arm"], long["condition"], strict=True)
-    ]
-    sns.stripplot(long, x="arm, condition", y="r_stepV", hue="trained", dodge=True, ax=left)
+    groups = result.learners.groupby(["arm", "condition"], sort=True)
+    jitter = np.random.default_rng(0)  # seeded: the figure's bytes are reproducible
+    for x, (_, group) in enumerate(groups):
+        for offset, column, colour, label in (
+            (-0.18, "physics_path_in_physics", "tab:blue", "trained in physics"),
+            (0.18, "simulator_path_in_physics", "tab:orange", "trained on the simulator"),
+        ):
+            values = group[column].to_numpy(float)
+            spread = jitter.uniform(-0.08, 0.08, len(values))
+            left.scatter(
+                x + offset + spread, values, s=14, color=colour, label=label if x == 0 else None
+            )
+    ticks = [f"{ARM_SHORT.get(a, a)}\n{CONDITION_LABELS[c]}" for a, c in groups.groups.keys()]
+    left.set_xticks(range(len(ticks)), ticks)
     _yardsticks(left, result)
     left.set_ylabel("final path's r_stepV in physics (deg)")
     left.set_xlabel("")
