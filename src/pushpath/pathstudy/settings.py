@@ -5,12 +5,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from hydra import compose, initialize_config_dir
 from hydra.core.config_store import ConfigStore
-from hydra.core.global_hydra import GlobalHydra
-from omegaconf import OmegaConf
 
-from ..config import CONF_DIR, ConfigError
+from ..app_settings import compose_settings
+from ..config import ConfigError
 from ..config.store import register
 
 APP_CONFIG = "pathstudy"
@@ -98,17 +96,4 @@ def load_settings(overrides: Sequence[str] = ()) -> Settings:
     """``conf/pathstudy.yaml``'s settings with ``settings.*`` overrides, validated."""
     register()
     ConfigStore.instance().store(name=f"{APP_CONFIG}_schema", node=PathStudyApp)
-    GlobalHydra.instance().clear()
-    try:
-        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-            cfg = compose(config_name=APP_CONFIG, overrides=list(overrides))
-        app: PathStudyApp = OmegaConf.to_object(cfg)
-    except Exception as error:  # Hydra's and OmegaConf's errors: one line naming the key
-        first = str(error).strip().splitlines()[0]
-        raise ConfigError(
-            f"invalid paths setting: {first} (fields: conf/pathstudy.yaml's settings)"
-        ) from None
-    finally:
-        GlobalHydra.instance().clear()
-    app.settings.check()
-    return app.settings
+    return compose_settings(APP_CONFIG, overrides, "paths")

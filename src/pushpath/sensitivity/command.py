@@ -22,18 +22,16 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import pandas as pd
-from hydra import compose, initialize_config_dir
-from hydra.core.global_hydra import GlobalHydra
-from omegaconf import OmegaConf
 
-from ..config import CONF_DIR, ConfigError, ConfigFamily
+from ..app_settings import compose_settings
+from ..config import ConfigError, ConfigFamily
 from ..files import write_json_atomic
 from ..locks import exclusive
 from ..readings.report import launcher_override
 from ..results import Results
 from . import plan as planning
 from . import plots, report
-from .app import APP_CONFIG, PLAN_NAME, SensitivityApp, done, register_app
+from .app import APP_CONFIG, PLAN_NAME, done, register_app
 from .plan import Job, Settings
 
 RESULTS_NAME = "sensitivity"
@@ -51,20 +49,7 @@ def split_overrides(overrides: Sequence[str]) -> tuple[list[str], list[str], lis
 def load_settings(overrides: Sequence[str] = ()) -> Settings:
     """``conf/sensitivity.yaml``'s settings with ``settings.*`` overrides, validated."""
     register_app()
-    GlobalHydra.instance().clear()
-    try:
-        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-            cfg = compose(config_name=APP_CONFIG, overrides=list(overrides))
-        app: SensitivityApp = OmegaConf.to_object(cfg)
-    except Exception as error:  # Hydra's and OmegaConf's errors: one line naming the key
-        first = str(error).strip().splitlines()[0]
-        raise ConfigError(
-            f"invalid sensitivity setting: {first} (fields: conf/sensitivity.yaml's settings)"
-        ) from None
-    finally:
-        GlobalHydra.instance().clear()
-    app.settings.check()
-    return app.settings
+    return compose_settings(APP_CONFIG, overrides, "sensitivity")
 
 
 def write_plan(folder: Path, settings: Settings, overrides: Sequence[str], jobs: list[Job]) -> Path:
