@@ -1,0 +1,85 @@
+"""The refinement's figures: the physics outcome against physics pushes spent, and the
+simulator's reward landscape near the peak before and after."""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+from .loop import BLIND, LOOP
+
+COLOURS = {LOOP: "tab:blue", BLIND: "tab:orange"}
+LABELS = {LOOP: "refinement loop", BLIND: "blind pushes"}
+MARKERS = ("o", "s", "^", "D")
+
+
+def outcome_figure(arms: pd.DataFrame, best_deg: float, gap_deg: float) -> plt.Figure:
+    """Each arm's median learned-path physics outcome (deg) and its bootstrap CI against the
+    extra physics pushes fitted, per design; the best straight push and the target as lines."""
+    fig, ax = plt.subplots(figsize=(6.8, 4.4))
+    names = list(dict.fromkeys(arms["arm"]))
+    for (design, arm), table in arms.groupby(["design", "arm"], sort=False):
+        table = table.sort_values("pushes_fitted")
+        median = table["outcome_median_deg"]
+        errors = np.vstack(
+            [median - table["outcome_ci_low_deg"], table["outcome_ci_high_deg"] - median]
+        )
+        shift = 0.4 if design == BLIND else -0.4  # the designs' points side by side
+        ax.errorbar(
+            table["pushes_fitted"] + shift,
+            median,
+            yerr=errors,
+            color=COLOURS.get(design, "grey"),
+            marker=MARKERS[names.index(arm) % len(MARKERS)],
+            ls="-" if design == LOOP else "--",
+            capsize=3,
+            label=f"{LABELS.get(design, design)}: {arm}",
+        )
+    ax.axhline(best_deg, color="k", lw=1, label=f"best straight push ({best_deg:.2f} deg)")
+    ax.axhline(best_deg - gap_deg, color="k", lw=1, ls=":", label=f"target (-{gap_deg:g} deg)")
+    ax.set_xlabel("extra physics pushes the simulator was fitted on")
+    ax.set_ylabel("learned paths' r_stepV in physics (deg)\nmedian and 95% bootstrap CI")
+    ax.set_title("Policies learned on the refined simulator, executed in physics")
+    ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    return fig
+
+
+def landscape_figure(
+    landscapes: pd.DataFrame,
+    panels: list[tuple[str, int, str]],
+    best: dict,
+    pushes: pd.DataFrame,
+) -> plt.Figure:
+    """The simulator's r_stepV (deg) over (theta, alpha) at P_max, one panel per
+    ``(design, round, title)`` on one colour scale; the physics optimum (star) and, on loop
+    panels, the loop's pushes up to that round (dots: ``pushes`` with ``round``)."""
+    chosen = [
+        landscapes[(landscapes["design"] == d) & (landscapes["round"] == k)] for d, k, _ in panels
+    ]
+    low = min(float(c["r_stepV"].min()) for c in chosen)
+    high = max(float(c["r_stepV"].max()) for c in chosen)
+    fig, axes = plt.subplots(
+        1, len(panels), figsize=(4.6 * len(panels), 4.0), squeeze=False, sharey=True
+    )
+    for ax, frame, (design, k, title) in zip(axes[0], chosen, panels, strict=True):
+        surface = frame.pivot(index="alpha_deg", columns="theta_deg", values="r_stepV")
+        image = ax.pcolormesh(
+            surface.columns, surface.index, surface.to_numpy(), vmin=low, vmax=high, cmap="viridis"
+        )
+        ax.contour(surface.columns, surface.index, surface.to_numpy(), colors="w", linewidths=0.5)
+        peak = frame.loc[frame["r_stepV"].idxmax()]
+        ax.plot(peak["theta_deg"], peak["alpha_deg"], "wx", ms=8, label="simulator's peak")
+        ax.plot(best["theta_deg"], best["alpha_deg"], "r*", ms=12, label="physics optimum")
+        if design == LOOP and k > 0:
+            used = pushes[(pushes["round"] >= 1) & (pushes["round"] <= k)]
+            ax.plot(used["theta_deg"], used["alpha_deg"], "k.", ms=3, label="loop pushes")
+        ax.set_xlim(surface.columns.min(), surface.columns.max())
+        ax.set_ylim(surface.index.min(), surface.index.max())
+        ax.set_title(f"{title}\npeak {peak['r_stepV']:.2f} deg", fontsize=9)
+        ax.set_xlabel("theta (deg)")
+    axes[0][0].set_ylabel("alpha (deg)")
+    axes[0][0].legend(fontsize=7, loc="lower left")
+    fig.colorbar(image, ax=axes[0].tolist(), label="predicted r_stepV at P_max (deg)")
+    return fig
