@@ -184,7 +184,8 @@ def write_outputs(
         (LOOP, last_loop, f"refinement loop, round {last_loop}"),
         (BLIND, last_blind, f"blind pushes, round {last_blind}"),
     ]
-    fig = figure.landscape_figure(landscapes, panels, best_dict, loop_frame)
+    pushes = {LOOP: loop_frame, BLIND: blind_frame}
+    fig = figure.landscape_figure(landscapes, panels, best_dict, pushes)
     results_out.figure(fig, "refinement_landscape")
     plt.close(fig)
 

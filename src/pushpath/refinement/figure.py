@@ -38,10 +38,11 @@ def outcome_figure(arms: pd.DataFrame, best_deg: float, gap_deg: float) -> plt.F
         )
     ax.axhline(best_deg, color="k", lw=1, label=f"best straight push ({best_deg:.2f} deg)")
     ax.axhline(best_deg - gap_deg, color="k", lw=1, ls=":", label=f"target (-{gap_deg:g} deg)")
+    ax.set_ylim(top=max(ax.get_ylim()[1], best_deg + 0.05))  # the best push's line shows
     ax.set_xlabel("extra physics pushes the simulator was fitted on")
     ax.set_ylabel("learned paths' r_stepV in physics (deg)\nmedian and 95% bootstrap CI")
     ax.set_title("Policies learned on the refined simulator, executed in physics")
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     return fig
 
@@ -50,11 +51,12 @@ def landscape_figure(
     landscapes: pd.DataFrame,
     panels: list[tuple[str, int, str]],
     best: dict,
-    pushes: pd.DataFrame,
+    pushes: dict[str, pd.DataFrame],
 ) -> plt.Figure:
     """The simulator's r_stepV (deg) over (theta, alpha) at P_max, one panel per
-    ``(design, round, title)`` on one colour scale; the physics optimum (star) and, on loop
-    panels, the loop's pushes up to that round (dots: ``pushes`` with ``round``)."""
+    ``(design, round, title)`` on one colour scale; the physics optimum (star), the
+    simulator's peak on the panel's grid (cross) and the design's extra pushes its simulator
+    was fitted on (dots: ``pushes[design]``, the data set with ``round``)."""
     chosen = [
         landscapes[(landscapes["design"] == d) & (landscapes["round"] == k)] for d, k, _ in panels
     ]
@@ -72,9 +74,10 @@ def landscape_figure(
         peak = frame.loc[frame["r_stepV"].idxmax()]
         ax.plot(peak["theta_deg"], peak["alpha_deg"], "wx", ms=8, label="simulator's peak")
         ax.plot(best["theta_deg"], best["alpha_deg"], "r*", ms=12, label="physics optimum")
-        if design == LOOP and k > 0:
-            used = pushes[(pushes["round"] >= 1) & (pushes["round"] <= k)]
-            ax.plot(used["theta_deg"], used["alpha_deg"], "k.", ms=3, label="loop pushes")
+        if design in pushes and k > 0:
+            frame_k = pushes[design]
+            used = frame_k[(frame_k["round"] >= 1) & (frame_k["round"] <= k)]
+            ax.plot(used["theta_deg"], used["alpha_deg"], "k.", ms=3, label="extra pushes")
         ax.set_xlim(surface.columns.min(), surface.columns.max())
         ax.set_ylim(surface.index.min(), surface.index.max())
         ax.set_title(f"{title}\npeak {peak['r_stepV']:.2f} deg", fontsize=9)
