@@ -13,8 +13,9 @@ settings:
   n_seeds: 5
   # decided here: up to 4 refits after round 0 (the grid's simulator)
   max_rounds: 4
-  # decided here: stop once a round's pooled median physics outcome beats the best earlier
-  # round's by less than 0.05 deg (a fifth of the AprilTag error's 0.23 deg)
+  # decided here: stop after a round in which no arm's median physics outcome beats that arm's
+  # best earlier round by 0.05 deg (a quarter of the AprilTag's mean error, 0.20 deg); per arm,
+  # since the arms end about 0.8 deg apart and a pooled median falls between them
   min_improvement_deg: 0.05
   # decided here: +-2.5 deg around the simulator's optimum at P_max (3 x 3 pushes): a sixth of
   # the grid's 15 deg, the scale of the learners' spread and of the optimum's miss (~2 deg)

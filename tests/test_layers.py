@@ -105,6 +105,7 @@ LAYERS = {
     "pushpath.metrics": ("pushpath.steps", "pushpath.pipeline"),
     "pushpath.surrogate": ("pushpath.steps", "pushpath.pipeline", "pushpath.agents"),
     "pushpath.pathstudy": ("pushpath.steps", "pushpath.pipeline"),
+    "pushpath.refinement": ("pushpath.steps", "pushpath.pipeline"),
 }
 """Area -> the areas it must not import (``pushpath.`` alone: anything outside itself)."""
 

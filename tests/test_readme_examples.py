@@ -18,6 +18,8 @@ from pathlib import Path
 
 import pytest
 
+from pushpath.pipeline import STEPS
+
 from .conftest import SMOKE_REPRODUCTION as BASE  # the run every pipeline example copies from
 
 REPO = Path(__file__).resolve().parents[1]
@@ -51,6 +53,8 @@ COVERED_ELSEWHERE = {
     ".venv/bin/pushpath paths": "learning and searching in physics (about 25 min); "
     "tests/pathstudy/test_command.py runs the same study on a tiny size twice (the rerun "
     "runs no job) and the command's refusals",
+    ".venv/bin/pushpath refine": "the refinement loop and its blind comparison (about 3 min); "
+    "tests/refinement/test_command.py runs the same on a tiny size for every simulator",
     ".venv/bin/pushpath sensitivity": "the four-round sweep of about an hour; "
     "tests/sensitivity/test_job.py runs the same command on a tiny grid at the smoke profile, "
     "twice (the rerun must run no job)",
@@ -87,7 +91,7 @@ def test_every_readme_command_has_a_test():
 def test_the_smoke_reproduction_runs_every_step(smoke_pipeline):
     folder, _ = smoke_pipeline
     assert sorted(p.name for p in (folder / "manifests").glob("0*.json")) == [
-        f"0{n}.json" for n in range(8)
+        f"{step.number}.json" for step in STEPS
     ]
 
 

@@ -202,6 +202,22 @@ def _paths(args: argparse.Namespace) -> int:
     return 0
 
 
+def _refine(args: argparse.Namespace) -> int:
+    import time
+
+    from .locks import Busy
+    from .refinement.command import run_refinement
+
+    start = time.perf_counter()
+    try:
+        folder = run_refinement(args.overrides)
+    except (ConfigError, RuntimeError, Busy) as error:
+        print(f"pushpath refine: {error}", file=sys.stderr)
+        return 2
+    print(f"pushpath refine: done in {time.perf_counter() - start:.0f} s; tables in {folder}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="pushpath", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -299,6 +315,19 @@ def build_parser() -> argparse.ArgumentParser:
         "(scene/object=bottle); with none, the canonical run that writes results/paths/",
     )
     paths.set_defaults(func=_paths)
+
+    refine = sub.add_parser(
+        "refine",
+        help="refine the simulator where the learners go, against as many pushes spent "
+        "blindly (conf/refinement.yaml)",
+    )
+    refine.add_argument(
+        "overrides",
+        nargs="*",
+        help="settings.<field>=... (conf/refinement.yaml) and config overrides for every round "
+        "(surrogate=gp); with none, the canonical run that writes results/refinement/",
+    )
+    refine.set_defaults(func=_refine)
 
     page = sub.add_parser(
         "results-page", help="regenerate docs/results.md (or a run's results.md) from its tables"

@@ -15,6 +15,14 @@ APP_CONFIG = "pathstudy"
 """``conf/pathstudy.yaml``."""
 PHYSICS_ARMS = ("nac_standard", "reinforce_tuned", "cmaes")
 """The arms that can learn in physics: the tuned comparison's two and the CMA-ES baseline."""
+ARM_LABELS = {
+    "nac_standard": "eNAC (table's step)",
+    "reinforce_tuned": "REINFORCE (tuned step)",
+    "cmaes": "CMA-ES (24-D sequence)",
+}
+"""Each arm as figures and text name it."""
+ARM_SHORT = {"nac_standard": "eNAC", "reinforce_tuned": "REINFORCE", "cmaes": "CMA-ES"}
+"""Each arm on a crowded axis."""
 
 
 @dataclass

@@ -14,7 +14,7 @@ from ..files import write_text_atomic
 from ..runs import COMMITTED_RESULTS, REPO_ROOT
 from ..sensitivity.report import LEARNER_LABELS
 from ..vocabulary import PRIMARY_CRITERION
-from .markdown import read_record
+from .markdown import MissingResults, read_record
 
 README = REPO_ROOT / "README.md"
 START = "<!-- numbers: generated from results/ by pushpath results-page; do not edit -->"
@@ -122,7 +122,7 @@ def numbers_block(results: Path = COMMITTED_RESULTS) -> str:
         + ", ".join(f"{r.label} {r.learned:.0%}" for r in printed.itertuples())
         + "."
     )
-    lines += ["", paths_line(results)]
+    lines += ["", paths_line(results), "", refinement_line(results)]
     return "\n".join(lines)
 
 
@@ -144,6 +144,36 @@ def paths_line(results: Path = COMMITTED_RESULTS) -> str:
         f"median final path is {best_arm['physics']:.2f} deg ({best_arm['arm']}, "
         f"{best_arm['condition']}, {int(best_arm['learned'])}/{int(best_arm['learners'])} "
         "learned)."
+    )
+
+
+def refinement_line(results: Path = COMMITTED_RESULTS) -> str:
+    """One sentence of the refinement loop's answer (``pushpath refine``)."""
+    try:
+        rounds = read_record(results, "refinement/tables/refinement_rounds.csv")
+        arms = read_record(results, "refinement/tables/refinement_arms.csv")
+    except MissingResults:
+        return "Refinement: not in this record (`pushpath refine`)."
+    loop = rounds[rounds.design == "loop"].sort_values("round")
+    first, last = loop.iloc[0], loop.iloc[-1]
+    pushes = int(last.pushes_fitted)
+
+    def best_gap(design: str) -> pd.Series:
+        rows = arms[(arms.design == design) & (arms.pushes_fitted == pushes)]
+        return rows.loc[rows.gap_to_best_deg.idxmax()]
+
+    loop_best, blind_best = best_gap("loop"), best_gap("blind")
+    target = json.loads((results / "refinement/metrics/refinement.json").read_text())
+    gap = float(target["target_gap_deg"])
+    return (
+        f"Refining the simulator where the learners go (`pushpath refine`): with {pushes} "
+        f"extra physics pushes its error at the physics optimum went from "
+        f"{first.error_at_physics_optimum_deg:+.2f} to {last.error_at_physics_optimum_deg:+.2f} "
+        f"deg; the best arm's learned paths end {loop_best.gap_to_best_deg:+.2f} deg from the "
+        f"best straight push in physics ({loop_best.arm}), against "
+        f"{blind_best.gap_to_best_deg:+.2f} deg with as many pushes spent blindly "
+        f"({blind_best.arm}; the target, within {gap:g} deg, is "
+        f"{'met' if loop_best.gap_to_best_deg >= -gap else 'not met'} by the loop)."
     )
 
 

@@ -7,6 +7,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from ..pathstudy.settings import ARM_LABELS
 from .loop import BLIND, LOOP
 
 COLOURS = {LOOP: "tab:blue", BLIND: "tab:orange"}
@@ -34,13 +35,13 @@ def outcome_figure(arms: pd.DataFrame, best_deg: float, gap_deg: float) -> plt.F
             marker=MARKERS[names.index(arm) % len(MARKERS)],
             ls="-" if design == LOOP else "--",
             capsize=3,
-            label=f"{LABELS.get(design, design)}: {arm}",
+            label=f"{LABELS.get(design, design)}: {ARM_LABELS.get(arm, arm)}",
         )
     ax.axhline(best_deg, color="k", lw=1, label=f"best straight push ({best_deg:.2f} deg)")
     ax.axhline(best_deg - gap_deg, color="k", lw=1, ls=":", label=f"target (-{gap_deg:g} deg)")
     ax.set_ylim(top=max(ax.get_ylim()[1], best_deg + 0.05))  # the best push's line shows
     ax.set_xlabel("extra physics pushes the simulator was fitted on")
-    ax.set_ylabel("learned paths' r_stepV in physics (deg)\nmedian and 95% bootstrap CI")
+    ax.set_ylabel("learned paths' r_stepV in physics (deg):\nmedian, 95% bootstrap CI")
     ax.set_title("Policies learned on the refined simulator, executed in physics")
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()

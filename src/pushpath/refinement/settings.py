@@ -5,12 +5,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from hydra import compose, initialize_config_dir
 from hydra.core.config_store import ConfigStore
-from hydra.core.global_hydra import GlobalHydra
-from omegaconf import OmegaConf
 
-from ..config import CONF_DIR, ConfigError
+from ..app_settings import compose_settings
+from ..config import ConfigError
 from ..config.store import register
 from ..pathstudy.settings import split_overrides
 from ..readings import ARMS
@@ -36,7 +34,8 @@ class Settings:
     max_rounds: int = 4
     """refits after round 0 (the grid's simulator): the round budget"""
     min_improvement_deg: float = 0.05
-    """a round that beats the best earlier median physics outcome by less stops the loop"""
+    """the loop stops after a round in which no arm's median physics outcome beats that arm's
+    best earlier one by this much (deg)"""
     neighbourhood_deg: float = 2.5
     """half-width (deg) of the 3 x 3 pushes at P_max around the simulator's optimum"""
     target_gap_deg: float = 0.1
@@ -92,17 +91,4 @@ def load_settings(overrides: Sequence[str] = ()) -> Settings:
     """``conf/refinement.yaml``'s settings with ``settings.*`` overrides, validated."""
     register()
     ConfigStore.instance().store(name=f"{APP_CONFIG}_schema", node=RefinementApp)
-    GlobalHydra.instance().clear()
-    try:
-        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-            cfg = compose(config_name=APP_CONFIG, overrides=list(overrides))
-        app: RefinementApp = OmegaConf.to_object(cfg)
-    except Exception as error:  # Hydra's and OmegaConf's errors: one line naming the key
-        first = str(error).strip().splitlines()[0]
-        raise ConfigError(
-            f"invalid refinement setting: {first} (fields: conf/refinement.yaml's settings)"
-        ) from None
-    finally:
-        GlobalHydra.instance().clear()
-    app.settings.check()
-    return app.settings
+    return compose_settings(APP_CONFIG, overrides, "refinement")

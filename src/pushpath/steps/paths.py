@@ -21,25 +21,16 @@ import seaborn as sns
 
 from ..config import ConfigFamily
 from ..pathstudy import dependence
+from ..pathstudy.settings import ARM_LABELS, ARM_SHORT
+from ..plotting import THEME
 from ..results import Results
 from ..runs import COMMITTED_RESULTS
 from ..vocabulary import CONDITION_LABELS
 
 RECORD = "paths"
 """The folder ``pushpath paths`` writes under ``results/``."""
-ARM_LABELS = {
-    "nac_standard": "eNAC (table's step)",
-    "reinforce_tuned": "REINFORCE (tuned step)",
-    "cmaes": "CMA-ES (24-D sequence)",
-}
-
-
 METRICS_NAME = "paths_in_physics"
 """``metrics/paths_in_physics.json``, which :func:`run` writes."""
-
-
-ARM_SHORT = {"nac_standard": "eNAC", "reinforce_tuned": "REINFORCE", "cmaes": "CMA-ES"}
-"""The arms on a crowded axis."""
 
 
 class MissingPathStudy(FileNotFoundError):
@@ -260,6 +251,7 @@ def load_written(out: Results) -> PathsResult:
 def figures(out: Results) -> dict[str, plt.Figure]:
     """Every figure of notebook 08, by file name, from the record and the yardsticks
     :func:`run` wrote (``metrics/paths_in_physics.json`` under ``out.root``)."""
+    sns.set_theme(**THEME)  # as notebooks 01 and 07: the layout does not depend on what ran before
     result = load_written(out)
     names = dependence.simulator_names(pd.read_csv(result.folder / "data" / "paths_dependence.csv"))
     return {
