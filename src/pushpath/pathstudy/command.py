@@ -353,7 +353,7 @@ def write_tables(folder: Path, cfg, straight, learners, search_log) -> None:
     )
     write_json_atomic(
         folder / "metrics" / "paths.json",
-        _json_safe(summary.headline(straight, arms, best, per_learner, search_log)),
+        json_safe(summary.headline(straight, arms, best, per_learner, search_log)),
     )
 
 
@@ -364,12 +364,15 @@ def write_gzip_csv(path: Path, frame: pd.DataFrame) -> Path:
     return write_bytes_atomic(path, packed)
 
 
-def _json_safe(value):
-    """``value`` with every non-finite float as None (JSON has no NaN)."""
+def json_safe(value):
+    """``value`` with every non-finite float as None (JSON has no NaN) and numpy integers as
+    ints, through dicts and lists."""
     if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
+        return {k: json_safe(v) for k, v in value.items()}
     if isinstance(value, list):
-        return [_json_safe(v) for v in value]
+        return [json_safe(v) for v in value]
     if isinstance(value, float | np.floating) and not np.isfinite(value):
         return None
+    if isinstance(value, np.integer):
+        return int(value)
     return value

@@ -20,7 +20,6 @@ from collections.abc import Sequence
 from dataclasses import asdict, replace
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 from joblib import Parallel, delayed
 
@@ -28,6 +27,7 @@ from ..config import ConfigError, ConfigFamily
 from ..density import load_dataset, save_dataset
 from ..files import write_csv_atomic, write_json_atomic
 from ..locks import exclusive
+from ..pathstudy.command import json_safe
 from ..results import Results
 from ..runs import COMMITTED_RESULTS, RUNS_DIR, run_name
 from ..surrogate import data_folder
@@ -167,7 +167,7 @@ def write_outputs(
     best_dict = asdict(best)
     write_json_atomic(
         folder / "metrics" / "refinement.json",
-        _json_safe(summary.headline(rounds, arms, best_dict, settings.target_gap_deg, stop)),
+        json_safe(summary.headline(rounds, arms, best_dict, settings.target_gap_deg, stop)),
     )
     import matplotlib
 
@@ -188,16 +188,3 @@ def write_outputs(
     fig = figure.landscape_figure(landscapes, panels, best_dict, pushes)
     results_out.figure(fig, "refinement_landscape")
     plt.close(fig)
-
-
-def _json_safe(value):
-    """``value`` with every non-finite float as None (JSON has no NaN)."""
-    if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_json_safe(v) for v in value]
-    if isinstance(value, float | np.floating) and not np.isfinite(value):
-        return None
-    if isinstance(value, np.integer):
-        return int(value)
-    return value
