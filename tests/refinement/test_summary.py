@@ -9,7 +9,8 @@ import pandas as pd
 import pytest
 
 from pushpath.config import load_config
-from pushpath.refinement.loop import BLIND, LOOP, RoundResult, arm_medians
+from pushpath.refinement.dataset import BLIND, LOOP
+from pushpath.refinement.loop import RoundResult, arm_medians
 from pushpath.refinement.summary import arms_table, rounds_table, stacked, target_reached
 
 METRICS = load_config(["metrics.bootstrap_resamples=200"]).metrics

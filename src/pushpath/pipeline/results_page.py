@@ -224,6 +224,23 @@ def _paths(results: Path) -> str:
     )
 
 
+def _refinement(results: Path) -> str:
+    """Notebook 09's answer, from the refinement record it read (``pushpath refine``)."""
+    from ..results import Results
+    from ..steps import refinement
+
+    _metrics(results, f"{refinement.METRICS_NAME}.json")  # MissingResults when 09 did not run
+    try:
+        result = refinement.load(Results(results, results))
+    except refinement.MissingRefinement as missing:
+        raise MissingResults(str(missing)) from None
+    return (
+        "The simulator refitted with physics pushes where the learners go, against as many "
+        "pushes spent blindly (`pushpath refine`, `refinement/tables/`; notebook 09).\n\n"
+        + refinement.answers(result)
+    )
+
+
 def _data(results: Path) -> str:
     density = _metrics(results, "density_push.json")
     rbfn = _metrics(results, "rbfn.json")
@@ -266,6 +283,11 @@ SECTIONS: tuple[tuple[str, Callable[[Path], str], dict[str, str]], ...] = (
             "paths_search.png": "CMA-ES path search in physics",
             "paths_learning.png": "Learning in physics",
         },
+    ),
+    (
+        "Refining the simulator where the learners go",
+        _refinement,
+        {"../refinement/figures/refinement_outcome.png": "Refinement loop against blind pushes"},
     ),
     ("Across the open choices", _sweep, {}),
     ("How far it carries", _robustness, {"robustness_transfer_matrix.png": "Transfer matrix"}),

@@ -200,11 +200,22 @@ STEPS: tuple[Step, ...] = (
         config_sections=("scene",),
         needs=("01",),
         sources=(
-            *("steps/__init__.py", "steps/paths.py", "pathstudy"),
+            *("steps/__init__.py", "steps/paths.py", "pathstudy", "app_settings.py"),
             *("scene", "surrogate", "tasks"),  # imported by pathstudy; step 08 is cheap
         ),
         module="paths",
         record_inputs=("paths/tables", "paths/data"),
+    ),
+    Step(
+        "09",
+        "09_refinement.ipynb",
+        config_sections=(),
+        sources=(
+            *("steps/__init__.py", "steps/refinement.py", "refinement", "pathstudy"),
+            *("app_settings.py", "density", "scene", "surrogate", "tasks"),  # imported; cheap
+        ),
+        module="refinement",
+        record_inputs=("refinement/tables", "refinement/data"),
     ),
 )
 

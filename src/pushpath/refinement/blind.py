@@ -26,7 +26,8 @@ from ..runs import cache_root
 from ..scene import PushScene
 from ..surrogate import data_folder
 from . import dataset
-from .loop import BLIND, round_inputs
+from .dataset import BLIND
+from .loop import round_inputs
 from .settings import Settings
 
 

@@ -33,8 +33,8 @@ from ..runs import COMMITTED_RESULTS, RUNS_DIR, run_name
 from ..surrogate import data_folder
 from . import figure, summary
 from .blind import blind_added, blind_rows
-from .dataset import grid_rounds
-from .loop import BLIND, LOOP, PhysicsOptimum, RoundResult, round_job, run_loop
+from .dataset import BLIND, LOOP, grid_rounds
+from .loop import PhysicsOptimum, RoundResult, round_job, run_loop
 from .settings import Settings, load_settings, split_overrides
 
 RESULTS_NAME = "refinement"
@@ -174,17 +174,6 @@ def write_outputs(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig = figure.outcome_figure(arms, best.r_stepV, settings.target_gap_deg)
-    results_out.figure(fig, "refinement_outcome")
-    plt.close(fig)
-    last_loop = int(rounds.loc[loop_rounds, "round"].max())
-    last_blind = int(rounds.loc[rounds["design"] == BLIND, "round"].max())
-    panels = [
-        (LOOP, 0, "grid only (round 0)"),
-        (LOOP, last_loop, f"refinement loop, round {last_loop}"),
-        (BLIND, last_blind, f"blind pushes, round {last_blind}"),
-    ]
-    pushes = {LOOP: loop_frame, BLIND: blind_frame}
-    fig = figure.landscape_figure(landscapes, panels, best_dict, pushes)
-    results_out.figure(fig, "refinement_landscape")
-    plt.close(fig)
+    for name, fig in figure.record_figures(folder).items():
+        results_out.figure(fig, name)
+        plt.close(fig)

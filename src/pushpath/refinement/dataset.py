@@ -19,6 +19,9 @@ import pandas as pd
 from ..density.dataset import result_row, to_csv_text
 from ..density.grid import GridPush
 
+LOOP, BLIND = "loop", "blind"
+"""The two designs: the refinement loop and the same pushes spent blindly."""
+
 ROUND = "round"
 SOURCE = "source"
 SOURCES = ("grid", "learned_end", "optimum", "neighbourhood", "blind")

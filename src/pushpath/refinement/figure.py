@@ -3,12 +3,17 @@ simulator's reward landscape near the peak before and after."""
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+import seaborn as sns
 
 from ..pathstudy.settings import ARM_LABELS
-from .loop import BLIND, LOOP
+from ..plotting import THEME
+from .dataset import BLIND, LOOP
 
 COLOURS = {LOOP: "tab:blue", BLIND: "tab:orange"}
 LABELS = {LOOP: "refinement loop", BLIND: "blind pushes"}
@@ -87,3 +92,29 @@ def landscape_figure(
     axes[0][0].legend(fontsize=7, loc="lower left")
     fig.colorbar(image, ax=axes[0].tolist(), label="predicted r_stepV at P_max (deg)")
     return fig
+
+
+def record_figures(folder: Path) -> dict[str, plt.Figure]:
+    """Both figures from a refinement record's files under ``folder`` (what
+    :func:`~.command.run_refinement` wrote): by file name."""
+    sns.set_theme(**THEME)  # the same layout from the command and from notebook 09
+    folder = Path(folder)
+    headline = json.loads((folder / "metrics" / "refinement.json").read_text())
+    best, gap = headline["best_straight"], float(headline["target_gap_deg"])
+    rounds = pd.read_csv(folder / "tables" / "refinement_rounds.csv")
+    arms = pd.read_csv(folder / "tables" / "refinement_arms.csv")
+    landscapes = pd.read_csv(folder / "data" / "refinement_landscape.csv.gz")
+    pushes = {
+        design: pd.read_csv(folder / "data" / f"refinement_{design}" / "density_push.csv")
+        for design in (LOOP, BLIND)
+    }
+    last = {d: int(rounds.loc[rounds["design"] == d, "round"].max()) for d in (LOOP, BLIND)}
+    panels = [
+        (LOOP, 0, "grid only (round 0)"),
+        (LOOP, last[LOOP], f"refinement loop, round {last[LOOP]}"),
+        (BLIND, last[BLIND], f"blind pushes, round {last[BLIND]}"),
+    ]
+    return {
+        "refinement_outcome": outcome_figure(arms, float(best["r_stepV"]), gap),
+        "refinement_landscape": landscape_figure(landscapes, panels, best, pushes),
+    }

@@ -39,11 +39,10 @@ from ..scene import PushScene
 from ..surrogate import data_folder, fit_simulator
 from ..transfer import cumulative_push
 from . import dataset, measure
+from .dataset import LOOP
 from .learning import execute_paths, learn_arms
 from .settings import Settings
 
-LOOP, BLIND = "loop", "blind"
-"""The two designs: the refinement loop and the same pushes spent blindly."""
 ROUND_SETTINGS = (
     "arms",
     "condition",
