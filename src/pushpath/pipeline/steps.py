@@ -209,7 +209,7 @@ STEPS: tuple[Step, ...] = (
     Step(
         "09",
         "09_refinement.ipynb",
-        config_sections=(),
+        config_sections=("profile",),  # the notebook prints the profile it ran under
         sources=(
             *("steps/__init__.py", "steps/refinement.py", "refinement", "pathstudy"),
             *("app_settings.py", "density", "scene", "surrogate", "tasks"),  # imported; cheap
