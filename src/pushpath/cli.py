@@ -186,36 +186,33 @@ def _sensitivity(args: argparse.Namespace) -> int:
     return 0
 
 
-def _paths(args: argparse.Namespace) -> int:
+def _own_command(name: str, run) -> int:
+    """Run a command that writes its own record (``run()`` returns its folder): exit 2 with
+    one line on a bad override or a busy folder, else one line with the time and folder."""
     import time
 
     from .locks import Busy
-    from .pathstudy.command import run_path_study
 
     start = time.perf_counter()
     try:
-        folder = run_path_study(args.overrides)
+        folder = run()
     except (ConfigError, RuntimeError, Busy) as error:
-        print(f"pushpath paths: {error}", file=sys.stderr)
+        print(f"pushpath {name}: {error}", file=sys.stderr)
         return 2
-    print(f"pushpath paths: done in {time.perf_counter() - start:.0f} s; tables in {folder}")
+    print(f"pushpath {name}: done in {time.perf_counter() - start:.0f} s; tables in {folder}")
     return 0
+
+
+def _paths(args: argparse.Namespace) -> int:
+    from .pathstudy.command import run_path_study
+
+    return _own_command("paths", lambda: run_path_study(args.overrides))
 
 
 def _refine(args: argparse.Namespace) -> int:
-    import time
-
-    from .locks import Busy
     from .refinement.command import run_refinement
 
-    start = time.perf_counter()
-    try:
-        folder = run_refinement(args.overrides)
-    except (ConfigError, RuntimeError, Busy) as error:
-        print(f"pushpath refine: {error}", file=sys.stderr)
-        return 2
-    print(f"pushpath refine: done in {time.perf_counter() - start:.0f} s; tables in {folder}")
-    return 0
+    return _own_command("refine", lambda: run_refinement(args.overrides))
 
 
 def build_parser() -> argparse.ArgumentParser:

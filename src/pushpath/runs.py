@@ -54,6 +54,14 @@ def run_name(overrides: Sequence[str], prefix: str = "") -> str:
     return "-".join(part for part in (prefix, slug, digest) if part)
 
 
+def command_folder(name: str, overrides: Sequence[str]) -> Path:
+    """Where a command of its own (``pushpath paths``, ``pushpath refine``) writes: the
+    canonical run (no overrides) ``results/<name>``, any other ``runs/<name>/<run name>``."""
+    if not overrides:
+        return COMMITTED_RESULTS / name
+    return RUNS_DIR / name / run_name(list(overrides))
+
+
 def _git_commit() -> str:
     try:
         return subprocess.run(

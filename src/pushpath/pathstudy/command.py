@@ -36,11 +36,11 @@ from ..files import (
 )
 from ..locks import exclusive
 from ..metrics.optimum import single_thread
-from ..runs import COMMITTED_RESULTS, RUNS_DIR, cache_root, run_name
+from ..runs import cache_root, command_folder
 from ..scene import PushScene
 from ..surrogate import data_folder, surrogate_folder
 from . import dependence, summary, timestep
-from .learning import learn_in_physics
+from .learning import arm_family, learn_in_physics
 from .search import search_paths
 from .settings import Settings, load_settings, split_overrides
 from .task import PhysicsPushTask
@@ -51,9 +51,7 @@ RESULTS_NAME = "paths"
 
 def output_folder(overrides: Sequence[str]) -> Path:
     """``results/paths`` for the canonical run (no overrides), else ``runs/paths/<name>``."""
-    if not overrides:
-        return COMMITTED_RESULTS / RESULTS_NAME
-    return RUNS_DIR / RESULTS_NAME / run_name(list(overrides))
+    return command_folder(RESULTS_NAME, overrides)
 
 
 JOB_SOURCES = (
@@ -274,8 +272,6 @@ def run_path_study(overrides: Sequence[str] = ()) -> Path:
     settings = load_settings(settings_overrides)
     family = ConfigFamily(config_overrides)  # a bad config override fails here
     for arm in settings.arms:  # every arm's config composes and validates before work
-        from .learning import arm_family
-
         arm_family(config_overrides, arm, family.cfg.seed)
     folder = output_folder(list(overrides))
     started = time.perf_counter()

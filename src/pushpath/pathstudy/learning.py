@@ -74,12 +74,10 @@ class LearnerInPhysics:
 
 def arm_family(overrides, arm: str, seed: int) -> ConfigFamily:
     """The config of one arm's learner ``seed`` (the arm's agent replaces the user's)."""
-    base = ConfigFamily(list(overrides))
     if arm == CMAES:
         return ConfigFamily([*overrides, f"seed={seed}", "n_seeds=1"])
-    arm_overrides = variant_overrides(
-        overrides, {"agent": ARMS[arm][0]}, selected_agent=base.cfg.agent.name
-    )
+    selected = ConfigFamily(list(overrides)).cfg.agent.name
+    arm_overrides = variant_overrides(overrides, {"agent": ARMS[arm][0]}, selected_agent=selected)
     return ConfigFamily([*arm_overrides, f"+arm={arm}", f"seed={seed}", "n_seeds=1"])
 
 

@@ -43,7 +43,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from ..scene import PushExecution, PushScene, direction, haptic_reward
+from ..scene import PushExecution, PushScene, direction, haptic_reward, pdc
 from ..surrogate.simulator import push_params as cumulative_push
 from ..surrogate.simulator import unit_directions
 from ..tasks.protocol import DTYPE
@@ -91,6 +91,7 @@ class PhysicsPushTask:
         self.max_scenes = int(max_scenes)
         self.scenes: list[PushScene] = []
         self.runs: list[PushExecution] = []
+        self._pk0: list[np.ndarray] = []
         self.lost_episodes = 0
         self.episodes = 0
         self._t = 0
@@ -107,6 +108,8 @@ class PhysicsPushTask:
             scene = PushScene(self.cfg.scene, self.cfg.sensors)
             self.scenes.append(scene)
             self.runs.append(PushExecution(scene))
+            # the settled grasp's pK, what every measure() reports as haptic_pdc_initial
+            self._pk0.append(pdc(scene.contacts0.tip_force_n, self.cfg.sensors))
 
     @property
     def lost_rows(self) -> np.ndarray:
@@ -147,10 +150,8 @@ class PhysicsPushTask:
         self._visual = np.zeros((rows, 3))
         self._valid = np.ones(rows, bool)
         self._frozen = np.zeros(rows, bool)
-        self._pk0 = []
         for row in range(rows):
-            run = self.runs[row].start()
-            self._pk0.append(run.measure(self.step_mm).haptic_pdc_initial)
+            self.runs[row].start()
             self._move_to(row, states[row].numpy())
         self._states = states.clone()
         self._rewards = torch.zeros(rows, 2, dtype=DTYPE)
@@ -190,7 +191,7 @@ class PhysicsPushTask:
         """Disconnect every scene's pybullet client."""
         for scene in self.scenes:
             scene.close()
-        self.scenes, self.runs = [], []
+        self.scenes, self.runs, self._pk0 = [], [], []
 
     def __enter__(self) -> PhysicsPushTask:
         return self

@@ -29,7 +29,7 @@ from ..files import write_csv_atomic, write_json_atomic
 from ..locks import exclusive
 from ..pathstudy.command import json_safe
 from ..results import Results
-from ..runs import COMMITTED_RESULTS, RUNS_DIR, run_name
+from ..runs import COMMITTED_RESULTS, command_folder
 from ..surrogate import data_folder
 from . import figure, summary
 from .blind import blind_added, blind_rows
@@ -46,9 +46,7 @@ OFFGRID_CSV = "robustness_offgrid_pushes.csv"
 def output_folder(overrides: Sequence[str]) -> Path:
     """``results/refinement`` for the canonical run (no overrides), else
     ``runs/refinement/<name>``."""
-    if not overrides:
-        return COMMITTED_RESULTS / RESULTS_NAME
-    return RUNS_DIR / RESULTS_NAME / run_name(list(overrides))
+    return command_folder(RESULTS_NAME, overrides)
 
 
 def physics_optimum(comparison_json: Path, p_max_mm: float) -> PhysicsOptimum:
