@@ -18,6 +18,9 @@ OVERRIDES ?=
 # FORCE=1 reruns every step; RUN=name writes to runs/name/.
 FORCE ?=
 RUN ?=
+# The tests run in pytest-xdist workers, one per core (TEST_WORKERS=0: in one process).
+TEST_WORKERS ?= auto
+PYTEST := $(BIN)/python -m pytest -n $(TEST_WORKERS) --dist loadgroup
 
 .PHONY: setup reproduce sweep sensitivity test test-fast check lint lock clean-venv
 
@@ -57,12 +60,12 @@ sensitivity: $(STAMP)
 test: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks notebooks
 	$(BIN)/ruff format --check src tests benchmarks notebooks
-	$(BIN)/python -m pytest
+	$(PYTEST)
 
 # The fast tier: every test not marked `slow` (notebooks, pybullet grids, long learning runs,
 # subprocess pipelines are). No ruff here (`make lint`). Exit 5 (nothing collected) fails too.
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -m "not slow"
+	$(PYTEST) -m "not slow"
 
 check: $(STAMP)
 	$(BIN)/pushpath check

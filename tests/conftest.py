@@ -83,6 +83,14 @@ SMOKE_REPRODUCTION = 'make reproduce OVERRIDES="profile=smoke"'
 """The README's smoke reproduction: every step of the pipeline at the smoke profile."""
 
 
+def pytest_collection_modifyitems(items):
+    """Under pytest-xdist (``make test`` runs ``-n auto --dist loadgroup``) every test of the
+    smoke reproduction goes to one worker, so the session fixture runs once, not per worker."""
+    for item in items:
+        if "smoke_pipeline" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.xdist_group("smoke_pipeline"))
+
+
 @pytest.fixture(scope="session")
 def smoke_pipeline() -> tuple[Path, str]:
     """``(run folder, its log)`` of :data:`SMOKE_REPRODUCTION`, run once per session as a

@@ -104,7 +104,10 @@ TINY = [
 @pytest.mark.slow
 def test_the_command_runs_every_round_and_a_rerun_does_no_job_again(tmp_path):
     env = {**os.environ, "PUSHPATH_RUNS": str(tmp_path)}
-    command = [sys.executable, "-m", "pushpath.cli", "sensitivity", *TINY, "--name", "tiny"]
+    # Hydra's basic launcher runs the jobs in this process, one after another: each of these
+    # tiny rounds costs less than a pool of workers starts in (the pool: test_app.py's)
+    serial = "hydra/launcher=basic"
+    command = [sys.executable, "-m", "pushpath.cli", "sensitivity", *TINY, serial, "--name", "tiny"]
     first = subprocess.run(command, env=env, capture_output=True, text=True, timeout=900)
     assert first.returncode == 0, first.stderr[-3000:]
     folder = tmp_path / "sensitivity" / "tiny"
