@@ -210,3 +210,12 @@ def test_learned_criterion_applies_to_the_ppo_log(learner):
     # R_init is the initial policy's expected return: the first rollout's mean is near it
     first = learner.log.loc[learner.log["update"] == 1, "return"]
     assert abs(first.mean() - refs["r_init"].iloc[0]) < 4 * first.std() / np.sqrt(len(first)) + 1
+
+
+def test_training_leaves_no_folder_in_the_temp_directory(train, tmp_path, monkeypatch):
+    import tempfile
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))  # SB3 logs under gettempdir()
+    assert tempfile.gettempdir() == str(tmp_path)
+    train(seed=3)
+    assert not list(tmp_path.iterdir())

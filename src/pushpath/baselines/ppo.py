@@ -52,6 +52,7 @@ import pandas as pd
 import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.logger import Logger
 from stable_baselines3.common.vec_env import VecNormalize
 
 from ..agents import LOG_COLUMNS
@@ -106,6 +107,8 @@ def make_ppo(env: VecNormalize, ppo_cfg, seed: int) -> PPO:
         device="cpu",
         verbose=0,
     )
+    # SB3's default logger makes an empty folder in the temp directory at every learn()
+    model.set_logger(Logger(folder=None, output_formats=[]))
     env.seed(seed * env.num_envs)  # copy i: seed * n + i at the first reset (module doc)
     return model
 
