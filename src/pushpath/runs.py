@@ -18,7 +18,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .config import REPO_ROOT
-from .config.paths import runs_dir
+from .config.paths import cache_dir, runs_dir
 from .files import write_json_atomic
 
 COMMITTED_RESULTS = REPO_ROOT / "results"
@@ -30,7 +30,7 @@ RUNS_DIR = runs_dir()
 def cache_root() -> Path:
     """This machine's caches (``$PUSHPATH_CACHE``, default ``.cache/``, ignored by git): the
     pipeline's skip cache, unfinished density grids, step 07's finished jobs."""
-    return Path(os.environ.get("PUSHPATH_CACHE", REPO_ROOT / ".cache"))
+    return cache_dir()
 
 
 LOCAL_CACHE = cache_root() / "pipeline"

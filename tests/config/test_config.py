@@ -64,9 +64,10 @@ def test_override_after_profile_wins():
 
 def test_composition_keeps_no_state_between_calls(monkeypatch):
     """Hydra's global state does not leak: a composition is unaffected by the ones before."""
-    from pushpath.config import loader
+    from pushpath.config import kept, loader
 
     monkeypatch.setattr(loader, "_composed", {})
+    monkeypatch.setenv(kept.SWITCH, "0")  # nor from the disk
 
     def composed(overrides):  # by Hydra itself each time, not from the loader's memo
         loader._composed.clear()

@@ -15,6 +15,7 @@ from hydra.errors import HydraException
 from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
+from . import kept
 from .fields import ConfigError, validate
 from .paths import CONF_DIR, require_conf_dir
 from .schema import PushPathConfig
@@ -32,10 +33,11 @@ def compose_config(
     """The composed, typed OmegaConf config (not yet range-checked).
 
     Hydra's composition costs about half a second, and a sweep or the robustness step
-    composes the same override lists again and again: a composition is remembered per
-    override list, state of ``conf_dir`` (every file's path, size and modification time,
-    so an edited YAML file is read afresh) and of Hydra's ConfigStore (a schema stored
-    anew or removed composes afresh), and each caller gets its own deep copy.
+    composes the same override lists again and again: a composition is kept on disk for
+    other processes (:mod:`.kept`) and remembered here per override list, state of
+    ``conf_dir`` (every file's path, size and modification time, so an edited YAML file is
+    read afresh) and of Hydra's ConfigStore (a schema stored anew or removed composes
+    afresh), and each caller gets its own deep copy.
     A failed composition is not remembered. Raises :class:`ConfigError` for a wrong type,
     unknown key or missing value.
     """
@@ -45,8 +47,19 @@ def compose_config(
     if key not in _composed:
         if len(_composed) >= COMPOSED_KEPT:
             del _composed[next(iter(_composed))]
-        _composed[key] = _compose(list(overrides), conf_dir)
+        _composed[key] = _kept_or_composed(list(overrides), conf_dir, *key[2:])
     return copy.deepcopy(_composed[key])
+
+
+def _kept_or_composed(overrides: list[str], conf_dir: Path, tree: tuple, store: tuple):
+    """The composition another process kept on disk (:mod:`.kept`), or Hydra's, then kept."""
+    name = kept.key(overrides, conf_dir, tree, store) if kept.enabled() else None
+    cfg = kept.load(name) if name else None
+    if cfg is None:
+        cfg = _compose(overrides, conf_dir)
+        if name:
+            kept.keep(name, cfg)
+    return cfg
 
 
 def _tree_state(conf_dir: Path) -> tuple:

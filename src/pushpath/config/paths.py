@@ -37,6 +37,11 @@ def runs_dir() -> Path:
     return Path(os.environ.get("PUSHPATH_RUNS", REPO_ROOT / "runs"))
 
 
+def cache_dir() -> Path:
+    """This machine's caches: ``$PUSHPATH_CACHE``, default ``<repo>/.cache`` (ignored by git)."""
+    return Path(os.environ.get("PUSHPATH_CACHE", REPO_ROOT / ".cache"))
+
+
 LAUNCHER_PID = "PUSHPATH_LAUNCHER_PID"
 """The environment variable holding the pid of the command that started a run."""
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from hydra.core.config_store import ConfigStore
+from hydra.core.plugins import Plugins
 from omegaconf import OmegaConf
 
 from .agent import AGENT_SCHEMAS
@@ -34,6 +35,7 @@ def register() -> None:
     OmegaConf.register_new_resolver("runs_root", lambda: str(runs_dir()), replace=True)
     OmegaConf.register_new_resolver("pid", launcher_pid, replace=True)
     OmegaConf.register_new_resolver("train_name", train_run_name, replace=True)
+    Plugins.instance()  # Hydra's launchers and sweepers store their configs when discovered
     store = ConfigStore.instance()
     for group, name, node in [(None, ROOT_SCHEMA, PushPathConfig), *schema_entries()]:
         if _stored.get((group, name)) is not node or _entry(group, name) is None:
