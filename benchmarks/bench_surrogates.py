@@ -7,8 +7,9 @@ of one ``step_rewards`` call at the learners' batch (10 seeds x 2 conditions) an
 CEM's population, and seconds of one REINFORCE cell
 (:func:`pushpath.readings.cell.run_cell`: 10 seeds x both conditions, with the CEM optima
 and the evaluations), each with its ratio to the RBFN's. ``gp_sklearn_predict``: the GP
-simulator evaluated through ``GaussianProcessRegressor.predict`` instead of
-:func:`~pushpath.surrogate.backends.gp_mean` (same numbers; before/after in one run).
+simulator evaluated model by model through ``GaussianProcessRegressor.predict`` instead of
+in one pass (:mod:`pushpath.surrogate.one_pass`; the same numbers to rounding; both paths'
+per-call times side by side: ``bench_one_pass.py``).
 One thread (as run_cell runs). Arguments: the kinds to run (default all). Last line: one
 JSON object.
 """
@@ -62,7 +63,12 @@ def bench(kind: str, frame, meta) -> dict:
     fit = time.perf_counter() - start
     if kind == "gp_sklearn_predict":
         simulator = SklearnPredict(
-            simulator.kind, simulator.models, simulator.low, simulator.high, simulator.pk_ref
+            simulator.kind,
+            simulator.models,
+            simulator.low,
+            simulator.high,
+            simulator.pk_ref,
+            one_pass=False,
         )
     task = RBFNPushTask.from_config(simulator, family.cfg)
     population = family.cfg.metrics.cem_population

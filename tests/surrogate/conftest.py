@@ -13,6 +13,14 @@ def frame():
 
 
 @pytest.fixture(scope="session")
+def coarse(frame):
+    """Every other grid point (30 deg): a small data set, so the GP fits in a second."""
+    angles = [-60.0, -30.0, 0.0, 30.0, 60.0]
+    keep = frame.theta_deg.isin(angles) & frame.alpha_deg.isin(angles)
+    return frame[keep].reset_index(drop=True)
+
+
+@pytest.fixture(scope="session")
 def smoke_rbfn():
     """A small search that can still resolve the known response (noise-free)."""
     from pushpath.config import load_config

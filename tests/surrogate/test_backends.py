@@ -38,15 +38,6 @@ def config(kind: str, *more: str):
 
 
 @pytest.fixture(scope="module")
-def coarse(frame):
-    """Every other grid point (30 deg): a small data set, so the GP fits in a second."""
-    keep = frame.theta_deg.isin([-60.0, -30.0, 0.0, 30.0, 60.0]) & frame.alpha_deg.isin(
-        [-60.0, -30.0, 0.0, 30.0, 60.0]
-    )
-    return frame[keep].reset_index(drop=True)
-
-
-@pytest.fixture(scope="module")
 def simulators(coarse):
     return {kind: fit_simulator(config(kind), coarse, PK_REF, "synthetic") for kind in KINDS}
 
@@ -97,8 +88,9 @@ def test_predictions_are_the_librarys_own(simulators, coarse, kind):
             )
             expected = model(z)
         expected = expected.reshape(len(z), -1)
-        assert np.array_equal(outcomes[:, column : column + width].numpy(), expected), name
+        assert np.array_equal(simulator.predict(name, states.numpy()), expected), name
         column += width
+    # the groups in one pass are these predictions to rounding: tests/surrogate/test_one_pass.py
     assert torch.equal(outcomes, torch.cat([simulator.visual(states), simulator.haptic(states)], 1))
 
 

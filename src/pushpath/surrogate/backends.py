@@ -4,12 +4,13 @@ Fitted as the RBFN is (:func:`~pushpath.surrogate.model.fit_surrogate`): on the 
 pushes plus the zero-push anchor rows, inputs ``[theta, alpha, P_l]`` normalised to
 [-1, 1] over the same ``low``/``high``, one regressor per approximator group (visual:
 roll, pitch, yaw; then pk1, pk2, pk4). Nothing is saved: they are refitted from the
-validated data set (deterministic, tested).
+validated data set (deterministic, tested). The simulator evaluates its groups in one pass
+per call (:mod:`.one_pass`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -21,6 +22,7 @@ from ..config.surrogate import register_surrogate_schema, unregister_surrogate_s
 from ..study import HAPTIC
 from .baselines import best_smoothing, fit_gp, fit_thin_plate, normaliser
 from .model import APPROXIMATORS, TrainingSet, simulator_card, training_set
+from .one_pass import OnePassGP, OnePassThinPlate, gp_output_scaling
 
 
 @dataclass
@@ -31,6 +33,10 @@ class RegressorSimulator:
     ``GaussianProcessRegressor`` for ``kind='gp'``, an ``RBFInterpolator`` for
     ``'thin_plate'``; :data:`REGRESSORS` says how each kind predicts). ``low``/``high``
     ``(3,)``: the trusted input range; ``pk_ref`` ``(3,)``: pK' (PDC).
+
+    :meth:`visual`, :meth:`haptic` and :meth:`outcomes` evaluate the groups in one pass
+    where the kind has one (:attr:`Regressor.one_pass`) and ``one_pass`` is true, else
+    model by model (:meth:`predict`; benchmarks/bench_one_pass.py compares the two).
     """
 
     kind: str
@@ -39,9 +45,12 @@ class RegressorSimulator:
     high: np.ndarray
     pk_ref: np.ndarray
     card: dict = field(default_factory=dict)
+    one_pass: bool = True
 
     def __post_init__(self) -> None:
         self._normalise = normaliser(self.low, self.high)
+        one_pass = REGRESSORS[self.kind].one_pass if self.one_pass else None
+        self._one_pass = None if one_pass is None else one_pass(self.models)
 
     def predict(self, name: str, x: np.ndarray) -> np.ndarray:
         """Approximator ``name``'s outputs ``(B, K)`` at push parameters ``x (B, 3)``:
@@ -51,6 +60,8 @@ class RegressorSimulator:
 
     def _torch(self, names, x: torch.Tensor) -> torch.Tensor:
         x = x.detach().numpy()
+        if self._one_pass is not None:
+            return torch.from_numpy(self._one_pass(self._normalise(x), names))
         return torch.from_numpy(np.hstack([self.predict(name, x) for name in names]))
 
     def visual(self, x: torch.Tensor) -> torch.Tensor:
@@ -74,7 +85,8 @@ def gp_mean(model, z: np.ndarray) -> np.ndarray:
     term is left out: between test and training points scikit-learn's ``WhiteKernel(X, Y)``
     is zero."""
     mean = model.kernel_.k1(z, model.X_train_) @ model.alpha_
-    return model._y_train_std * mean + model._y_train_mean
+    output_mean, output_std = gp_output_scaling(model)
+    return output_std * mean + output_mean
 
 
 @dataclass(frozen=True)
@@ -92,6 +104,10 @@ class Regressor:
     folds a choice by cross-validation uses) and what the simulator's card records of it."""
     predict: Callable[[object, np.ndarray], np.ndarray]
     """``predict(model, z (B, 3)) -> (B, K)`` at normalised inputs."""
+    one_pass: Callable[[dict], Callable[[np.ndarray, Sequence[str]], np.ndarray]] | None = None
+    """``one_pass(models)(z (B, 3), names) -> (B, sum of K)``: the groups ``names`` of the
+    fitted ``models`` (name -> model) at normalised inputs in one pass, equal to
+    :attr:`predict` per group to rounding; ``None``: model by model."""
 
 
 def stacked(data: TrainingSet, columns) -> tuple[np.ndarray, np.ndarray]:
@@ -125,8 +141,8 @@ def _fit_thin_plate(data, columns, surrogate_cfg, rbfn_cfg) -> tuple[object, dic
 
 
 REGRESSORS: dict[str, Regressor] = {
-    "gp": Regressor(_fit_gp, gp_mean),
-    "thin_plate": Regressor(_fit_thin_plate, lambda model, z: model(z)),
+    "gp": Regressor(_fit_gp, gp_mean, OnePassGP),
+    "thin_plate": Regressor(_fit_thin_plate, lambda model, z: model(z), OnePassThinPlate),
 }
 """Regressor simulator kind (``surrogate=<kind>``) -> how it is fitted and predicted; more
 by :func:`register_regressor`. The RBFN (``rbfn``) is the study's own, fitted and saved
