@@ -14,7 +14,8 @@ side): the largest absolute difference, the largest relative to the value and to
 column's largest value, whether the outputs are the same bits, and how many rows are not.
 
 ``exp_ns_per_element``: numpy's and torch's float64 ``exp`` in place on 4 x 256 x 486
-values (the GP's kernel values at 256 rows), the reason the GP's one pass uses torch's.
+values (the GP's kernel values at 256 rows): what the GP's one pass would gain from
+torch's, which is not bit-identical to the numpy ``exp`` scikit-learn uses.
 
 One thread, under the numerical pins. Run from the repo root:
 

@@ -8,8 +8,8 @@ CEM's population, and seconds of one REINFORCE cell
 (:func:`pushpath.readings.cell.run_cell`: 10 seeds x both conditions, with the CEM optima
 and the evaluations), each with its ratio to the RBFN's. ``gp_sklearn_predict``: the GP
 simulator evaluated model by model through ``GaussianProcessRegressor.predict`` instead of
-in one pass (:mod:`pushpath.surrogate.one_pass`; the same numbers to rounding; both paths'
-per-call times side by side: ``bench_one_pass.py``).
+in one pass (:mod:`pushpath.surrogate.one_pass`; the same bits; both paths' per-call times
+side by side: ``bench_one_pass.py``).
 One thread (as run_cell runs). Arguments: the kinds to run (default all). Last line: one
 JSON object.
 """

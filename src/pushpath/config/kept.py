@@ -8,8 +8,8 @@ composition is made of, so it is never stale (another input is another file):
 - the override list;
 - every file under the config folder (path and content);
 - every entry of Hydra's ConfigStore it can use (every group's, and the top-level ones
-  config.yaml or a group's file names): its path, its node as YAML, and the source file of every dataclass in
-  it (a schema edited in code is another key);
+  config.yaml or a group's file names): its path, its node as YAML, and the source file
+  of every dataclass in it (a schema edited in code is another key);
 - the code that composes (this package's files) and the versions of Python, Hydra and
   OmegaConf.
 

@@ -14,11 +14,10 @@ models repeat work that does not depend on the group:
   group has its own length scales, so its own distances (scipy's ``cdist``, as
   scikit-learn's RBF computes them). :class:`OnePassGP` skips the kernel objects' per-call
   copies and constant-filled matrices and takes the exponential of every group's
-  distances in one in-place torch ``exp``: numpy's float64 ``exp`` is 2-3 times slower per
-  element on this repo's AVX2 machine (benchmarks/bench_one_pass.py). Torch's differs from
-  numpy's by at most one unit in the last place, so the means equal scikit-learn's to
-  rounding, not bit for bit: within 1e-12 of the magnitude of their terms (tested; on the
-  committed data within 5e-15 of each output's largest value, bench_one_pass.py).
+  distances in one in-place numpy ``exp``, scikit-learn's own steps on the same numbers.
+  Torch's ``exp`` would be 2-3 times faster per element on this repo's AVX2 machine, but
+  it differs from numpy's by up to one unit in the last place, and the simulator's
+  outputs are kept bit for bit (benchmarks/bench_one_pass.py measures both).
 
 Library internals read here, and only here
 ------------------------------------------
@@ -42,7 +41,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import torch
 from scipy.interpolate import RBFInterpolator, _rbfinterp_pythran
 from scipy.spatial.distance import cdist
 from sklearn.gaussian_process import GaussianProcessRegressor
@@ -215,7 +213,7 @@ class OnePassGP:
     ``models``: group name -> ``GaussianProcessRegressor`` fitted by
     :func:`~.baselines.fit_gp` ``(3,) -> (K,)``. Each group's mean is scikit-learn's steps
     on its fitted terms (:class:`GPTerms`), its training inputs divided by its length
-    scales once here; the kernel's ``exp`` is torch's (see the module docstring).
+    scales once here; the kernel's ``exp`` is numpy's, as scikit-learn's.
     """
 
     def __init__(self, models: dict[str, GaussianProcessRegressor]) -> None:
@@ -228,14 +226,16 @@ class OnePassGP:
         """The means ``(B, sum of K)`` of groups ``names`` (in order) at normalised inputs
         ``z (B, 3)``."""
         groups = [(self.terms[name], self.scaled_train_inputs[name]) for name in names]
-        constants = torch.tensor([t.constant for t, _ in groups], dtype=torch.float64)
+        constants = np.array([t.constant for t, _ in groups])[:, None, None]
 
         def evaluate(block: np.ndarray) -> np.ndarray:
             # (G, b, N): each group's squared scaled distances, then its kernel values in place
             kernel = np.empty((len(groups), len(block), len(groups[0][1])))
             for values, (terms, train) in zip(kernel, groups, strict=True):
                 cdist(block / terms.length_scales, train, "sqeuclidean", out=values)
-            torch.from_numpy(kernel).mul_(-0.5).exp_().mul_(constants[:, None, None])
+            np.multiply(kernel, -0.5, out=kernel)
+            np.exp(kernel, out=kernel)
+            np.multiply(kernel, constants, out=kernel)  # the constant kernel's product
             means = [
                 t.output_std * (k @ t.weights) + t.output_mean
                 for (t, _), k in zip(groups, kernel, strict=True)
