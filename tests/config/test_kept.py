@@ -4,6 +4,7 @@ stale (an edited conf file or schema is another entry)."""
 from __future__ import annotations
 
 import dataclasses
+import os
 import shutil
 import subprocess
 import sys
@@ -98,6 +99,23 @@ def test_a_schema_made_at_run_time_is_never_kept(compositions):
         assert set(kept.folder().glob("*.pkl")) == before  # nothing kept while it is stored
     finally:
         store.repo["agent"].pop("made_toy.yaml")
+
+
+@pytest.mark.slow  # a Python subprocess
+def test_a_schema_of_a_script_without_a_file_is_composed_but_not_kept(tmp_path):
+    code = (
+        "import dataclasses, sys; from hydra.core.config_store import ConfigStore\n"
+        "from pushpath.config import NACConfig, compose_config, load_config\n"
+        "@dataclasses.dataclass\nclass ScriptNAC(NACConfig): pass\n"
+        "ConfigStore.instance().store(group='agent', name='script_toy',"
+        " node=ScriptNAC(**vars(load_config(['agent=nac']).agent)))\n"
+        "print(compose_config(['agent=script_toy']).agent.sigma)\n"
+    )
+    env = {**os.environ, "PUSHPATH_CACHE": str(tmp_path), kept.SWITCH: "1"}
+    done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert float(done.stdout.split()[-1]) == load_config(["agent=nac"]).agent.sigma
+    assert len(list((tmp_path / "compose").glob("*.pkl"))) == 1  # agent=nac's only
 
 
 def test_an_unreadable_entry_is_composed_again(compositions):

@@ -164,7 +164,7 @@ def _source_file(kind: type) -> str | None:
         return None
     try:
         source = inspect.getsourcefile(kind)
-    except TypeError:
+    except (TypeError, OSError):  # a built-in module's, or one of ``python -c``'s __main__
         return None
     return source if source and Path(source).is_file() else None
 
