@@ -12,6 +12,8 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 PAGES = [REPO / "README.md", *sorted((REPO / "docs").glob("*.md"))]
 LINK = re.compile(r"\[[^\]]*\]\(([^)\s]+)\)")
+OUTSIDE = "/".join(("..", "shared"))
+"""The folder beside the repo that held the design once; a clone does not have it."""
 
 
 def heading_anchors(page: Path) -> set[str]:
@@ -56,11 +58,11 @@ def test_the_readme_links_into_docs():
 
 def test_no_file_of_the_repo_points_to_the_design_outside_it():
     listed = subprocess.run(
-        ["git", "grep", "-l", "-I", "-F", "../shared"],
+        ["git", "grep", "-l", "-I", "-F", OUTSIDE],
         cwd=REPO,
         capture_output=True,
         text=True,
     )
     assert listed.returncode in (0, 1), listed.stderr  # 1: no match
-    offenders = [name for name in listed.stdout.split() if name != "tests/test_docs.py"]
-    assert not offenders, f"these cite ../shared, which a clone does not have: {offenders}"
+    offenders = listed.stdout.split()
+    assert not offenders, f"these cite {OUTSIDE}, which a clone does not have: {offenders}"
