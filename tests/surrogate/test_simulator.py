@@ -116,6 +116,16 @@ def test_the_reused_block_buffer_carries_nothing_between_calls(task):
     assert torch.equal(task.approximators(small), expected)
 
 
+def test_a_buffer_made_in_inference_mode_serves_calls_outside_it(task):
+    # the learners and the CEM run in inference mode; the simulator outlives them
+    fresh = FusedApproximators(task.surrogate)
+    states = random_states(task, 9, seed=5)
+    with torch.inference_mode():
+        inside = fresh(states)  # the thread's first call makes its block buffer
+    outside = fresh(states)
+    assert not outside.is_inference() and torch.equal(outside, inside)
+
+
 def test_haptic_reward_is_near_zero_at_the_initial_grasp(task):
     rewards = task.step_rewards(torch.zeros(1, 3, dtype=torch.float64))
     assert abs(float(rewards[0, 0])) < 0.1 and abs(float(rewards[0, 1])) < 1.0

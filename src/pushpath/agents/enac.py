@@ -156,6 +156,7 @@ def apply_update(
     raise ValueError(f"agent.update={rule!r}: expected 'standard', 'scale_free' or 'literal'")
 
 
+@torch.inference_mode()  # nothing here is differentiated: skip autograd's bookkeeping
 def train_enac(
     task: BatchedTask,
     cfg: NACConfig,

@@ -73,6 +73,7 @@ def snapshot_fields(snapshots: Snapshots) -> dict:
     }
 
 
+@torch.inference_mode()  # nothing here is differentiated: skip autograd's bookkeeping
 def evaluation_frame(result, task: BatchedTask) -> pd.DataFrame:
     """The evaluations of a :class:`~.learners.TrainingResult` trained with ``eval_every``
     (columns :data:`EVALUATION_COLUMNS`).

@@ -57,6 +57,7 @@ def reinforce_gradient(
     return (returns - baseline.unsqueeze(1)).unsqueeze(-1) * eligibility
 
 
+@torch.inference_mode()  # nothing here is differentiated: skip autograd's bookkeeping
 def train_reinforce(
     task: BatchedTask,
     cfg: AgentConfig,

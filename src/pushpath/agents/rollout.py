@@ -114,6 +114,7 @@ def rollout(
     )
 
 
+@torch.inference_mode()  # nothing here is differentiated: skip autograd's bookkeeping
 def evaluate(
     task: BatchedTask,
     policy: GaussianPolicy,

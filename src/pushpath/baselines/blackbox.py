@@ -140,6 +140,7 @@ def initial_distribution_return(
     return float(study_return.total(step_rewards).mean())
 
 
+@torch.inference_mode()  # nothing here is differentiated: skip autograd's bookkeeping
 def train_cmaes(
     task: BatchedTask,
     rewards: Mapping[str, Any] | Sequence[Any],

@@ -114,6 +114,7 @@ def open_loop_rollout(
     return torch.stack(states, 1), torch.stack(rewards, dim=1)
 
 
+@torch.inference_mode()  # nothing here is differentiated: skip autograd's bookkeeping
 def noisy_sequence_return(
     task: BatchedTask,
     actions: torch.Tensor,
@@ -137,6 +138,7 @@ def noisy_sequence_return(
     return float(returns.mean())
 
 
+@torch.inference_mode()  # nothing here is differentiated: skip autograd's bookkeeping
 def cem_optimum(
     task: BatchedTask,
     reward_weights: Sequence[float] | torch.Tensor,
@@ -206,6 +208,7 @@ def _cem(task: BatchedTask, k: torch.Tensor, gamma: float, end_factor: float, cf
     )
 
 
+@torch.inference_mode()  # nothing here is differentiated: skip autograd's bookkeeping
 def straight_push_returns(
     task: BatchedTask,
     directions: torch.Tensor,
@@ -225,6 +228,7 @@ def straight_push_returns(
     return returns
 
 
+@torch.inference_mode()  # nothing here is differentiated: skip autograd's bookkeeping
 def visual_outcome_optimum(task: BatchedTask, cfg) -> Optimum:
     """CEM's best open-loop sequence for the task outcome alone, r_stepV(x_H) (deg).
 

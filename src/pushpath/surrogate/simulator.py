@@ -123,7 +123,8 @@ class FusedApproximators:
     def _block_buffer(self) -> torch.Tensor:
         buffer = getattr(self._local, "buffer", None)
         if buffer is None:
-            buffer = torch.empty(BLOCK_ROWS, self.weights.shape[0], dtype=torch.float64)
+            with torch.inference_mode(False):  # a normal tensor: written in and out of that mode
+                buffer = torch.empty(BLOCK_ROWS, self.weights.shape[0], dtype=torch.float64)
             self._local.buffer = buffer
         return buffer
 
