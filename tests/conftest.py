@@ -79,6 +79,43 @@ def isolated_run_folders(tmp_path_factory, monkeypatch):
     return root
 
 
+COMPOSE_CACHE = "pushpath-compose"
+"""pytest's cache folder (under ``.pytest_cache/d/``) of the compositions the tests keep."""
+COMPOSE_KEPT = 2000
+"""How many kept compositions (about 26 kB each) the shared folder holds at most."""
+COMPOSE_DAYS = 14
+"""Kept compositions older than this many days are removed."""
+
+
+@pytest.hookimpl(trylast=True)  # after the cache plugin made config.cache
+def pytest_configure(config):
+    """Every xdist worker, its subprocesses and later runs share the compositions one of them
+    kept (:mod:`pushpath.config.kept`): the session's ``.cache/compose`` is a link to pytest's
+    cache folder :data:`COMPOSE_CACHE`. An entry is keyed by everything a composition is made
+    of, so a shared entry is never stale; without pytest's cache each session keeps its own."""
+    cache = getattr(config, "cache", None)
+    if cache is None:
+        return
+    shared = cache.mkdir(COMPOSE_CACHE)
+    if not hasattr(config, "workerinput"):  # the controller (or a run without xdist) prunes
+        prune_compositions(shared)
+    link = SESSION_ROOT / ".cache" / "compose"
+    link.parent.mkdir(parents=True, exist_ok=True)
+    if not link.exists():
+        link.symlink_to(shared, target_is_directory=True)
+
+
+def prune_compositions(folder: Path, keep: int = COMPOSE_KEPT, days: float = COMPOSE_DAYS):
+    """Remove the entries older than ``days`` and all but the newest ``keep``."""
+    import time
+
+    entries = sorted(folder.glob("*.pkl"), key=lambda p: p.stat().st_mtime, reverse=True)
+    oldest = time.time() - days * 86400
+    for i, entry in enumerate(entries):
+        if i >= keep or entry.stat().st_mtime < oldest:
+            entry.unlink(missing_ok=True)
+
+
 SMOKE_REPRODUCTION = 'make reproduce OVERRIDES="profile=smoke"'
 """The README's smoke reproduction: every step of the pipeline at the smoke profile."""
 
