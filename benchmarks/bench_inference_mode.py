@@ -5,10 +5,11 @@ REINFORCE and eNAC (their full budgets, the study's tables) and one CEM ceiling
 simulator: the fitted one in ``results/surrogate`` (else one fitted on the synthetic grid).
 Each is timed as the code runs it (``@torch.inference_mode()``) and through
 ``__wrapped__`` (the same function in the default mode, where every op does autograd's
-bookkeeping though nothing is differentiated), side by side in interleaved rounds (median
-seconds). The learners at a step-07 reading's batch (10 seeds x 2 conditions) and at the
-comparison's (30 x 2). ``same_bits``: whether both modes gave the same parameters (learners)
-or actions and return (CEM).
+bookkeeping though nothing is differentiated; the CEM's last step, its noisy evaluation,
+stays in inference mode, so its ratio is slightly understated), side by side in
+interleaved rounds (median seconds). The learners at a step-07 reading's batch (10 seeds x
+2 conditions) and at the comparison's (30 x 2). ``same_bits``: whether both modes gave the
+same parameters (learners) or actions and return (CEM).
 
 One thread, under the numerical pins. Run from the repo root:
 

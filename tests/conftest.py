@@ -5,7 +5,8 @@ built once per session here.
 The session moves ``runs/`` and every cache (``$PUSHPATH_RUNS``, ``$PUSHPATH_CACHE``) to a
 temporary folder before ``pushpath`` is imported, so processes the tests start (notebook
 kernels, workers, Hydra jobs) inherit it too; :func:`working_tree_untouched` fails the
-session if a test left a file in the checkout anyway.
+session if a test left a file in the checkout anyway. The one cache kept between sessions
+is the compositions' (:func:`pytest_configure`), in pytest's own cache folder.
 """
 
 from __future__ import annotations
@@ -96,24 +97,37 @@ def pytest_configure(config):
     cache = getattr(config, "cache", None)
     if cache is None:
         return
-    shared = cache.mkdir(COMPOSE_CACHE)
-    if not hasattr(config, "workerinput"):  # the controller (or a run without xdist) prunes
-        prune_compositions(shared)
-    link = SESSION_ROOT / ".cache" / "compose"
-    link.parent.mkdir(parents=True, exist_ok=True)
-    if not link.exists():
-        link.symlink_to(shared, target_is_directory=True)
+    try:
+        shared = cache.mkdir(COMPOSE_CACHE)
+        if not hasattr(config, "workerinput"):  # the controller (or a run without xdist) prunes
+            prune_compositions(shared)
+        link = SESSION_ROOT / ".cache" / "compose"
+        link.parent.mkdir(parents=True, exist_ok=True)
+        if not link.exists():
+            link.symlink_to(shared, target_is_directory=True)
+    except OSError:  # a read-only checkout: the session keeps its own, as pytest's cache warns
+        return
 
 
 def prune_compositions(folder: Path, keep: int = COMPOSE_KEPT, days: float = COMPOSE_DAYS):
-    """Remove the entries older than ``days`` and all but the newest ``keep``."""
+    """Remove the entries older than ``days`` (last written) and all but the newest ``keep``,
+    and the partial files of writers killed over an hour ago."""
     import time
 
-    entries = sorted(folder.glob("*.pkl"), key=lambda p: p.stat().st_mtime, reverse=True)
-    oldest = time.time() - days * 86400
+    now = time.time()
+    written = {}
+    for path in folder.glob("*.p*"):
+        try:
+            written[path] = path.stat().st_mtime
+        except FileNotFoundError:  # another session pruned it
+            continue
+    entries = sorted((p for p in written if p.suffix == ".pkl"), key=written.get, reverse=True)
     for i, entry in enumerate(entries):
-        if i >= keep or entry.stat().st_mtime < oldest:
+        if i >= keep or written[entry] < now - days * 86400:
             entry.unlink(missing_ok=True)
+    for partial in (p for p in written if p.suffix == ".partial"):
+        if written[partial] < now - 3600:
+            partial.unlink(missing_ok=True)
 
 
 SMOKE_REPRODUCTION = 'make reproduce OVERRIDES="profile=smoke"'

@@ -3,7 +3,7 @@ loaded, not recomputed, while its inputs are the same (step 03's fit, step 07's 
 
 The inputs name everything the result depends on (data hashes, config hashes, the package's
 code, :func:`library_versions`), so an entry is never stale: another input is another file.
-Entries live under :func:`pushpath.runs.cache_root` (``.cache/``, ignored by git).
+Entries live under :func:`pushpath.config.paths.cache_dir` (``.cache/``, ignored by git).
 """
 
 from __future__ import annotations

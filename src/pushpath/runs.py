@@ -25,14 +25,7 @@ COMMITTED_RESULTS = REPO_ROOT / "results"
 RUNS_DIR = runs_dir()
 """Users' own runs, one folder each (ignored by git; ``$PUSHPATH_RUNS`` moves it)."""
 
-
-def cache_root() -> Path:
-    """This machine's caches (``$PUSHPATH_CACHE``, default ``.cache/``, ignored by git): the
-    pipeline's skip cache, unfinished density grids, step 07's finished jobs."""
-    return cache_dir()
-
-
-LOCAL_CACHE = cache_root() / "pipeline"
+LOCAL_CACHE = cache_dir() / "pipeline"
 """This machine's skip cache for the canonical run (ignored by git)."""
 RUN_FILE = "run.json"
 RESERVED = ("train", "figures", "sweep")

@@ -8,8 +8,9 @@ import pandas as pd
 import pytest
 
 from pushpath.cli import main
+from pushpath.config.paths import cache_dir
 from pushpath.pathstudy.command import output_folder, run_path_study
-from pushpath.runs import COMMITTED_RESULTS, cache_root
+from pushpath.runs import COMMITTED_RESULTS
 
 TINY = [
     "settings.arms=[nac_standard,cmaes]",
@@ -62,10 +63,10 @@ def test_a_tiny_study_writes_every_table_and_reuses_its_jobs():
     assert sorted(learning["arm"]) == ["cmaes", "nac_standard"]
     timestep = pd.read_csv(folder / "tables" / "paths_timestep.csv")
     assert timestep["ran"].tolist() == [False, True, True]  # 4 ms: the mount bound refuses it
-    kept = sorted(p.name for p in (cache_root() / "pathstudy").iterdir())
+    kept = sorted(p.name for p in (cache_dir() / "pathstudy").iterdir())
     before = (folder / "tables" / "paths_learners.csv").read_bytes()
     run_path_study(TINY)  # every job is kept: nothing recomputed, the same tables
-    assert sorted(p.name for p in (cache_root() / "pathstudy").iterdir()) == kept
+    assert sorted(p.name for p in (cache_dir() / "pathstudy").iterdir()) == kept
     assert (folder / "tables" / "paths_learners.csv").read_bytes() == before
 
 

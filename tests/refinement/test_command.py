@@ -9,10 +9,11 @@ import pandas as pd
 import pytest
 
 from pushpath.config import ConfigError, load_config
+from pushpath.config.paths import cache_dir
 from pushpath.density import load_dataset
 from pushpath.refinement.command import output_folder, physics_optimum, run_refinement
 from pushpath.refinement.settings import split_overrides
-from pushpath.runs import COMMITTED_RESULTS, cache_root
+from pushpath.runs import COMMITTED_RESULTS
 
 TINY = [
     "settings.arms=[nac_standard]",
@@ -61,7 +62,7 @@ def test_a_bad_setting_or_config_stops_before_any_round():
         run_refinement(["settings.n_seeds=0"])
     with pytest.raises(ConfigError, match="agent.learning_rate"):
         run_refinement(["agent.learning_rate=-1"])
-    assert not (cache_root() / "refinement").exists()
+    assert not (cache_dir() / "refinement").exists()
 
 
 @pytest.mark.slow
@@ -112,7 +113,7 @@ def test_a_tiny_refinement_writes_its_record_and_reuses_its_rounds(surrogate):
     assert len(paths[paths["design"] == "loop"]) == 2 * 2  # two seeds, rounds 0 and 1
     assert len(paths[paths["design"] == "blind"]) == 2 * 2
     before = (folder / "tables" / "refinement_rounds.csv").read_bytes()
-    kept = sorted(p.name for p in (cache_root() / "refinement").iterdir())
+    kept = sorted(p.name for p in (cache_dir() / "refinement").iterdir())
     run_refinement(overrides)  # every round is kept: nothing recomputed, the same tables
-    assert sorted(p.name for p in (cache_root() / "refinement").iterdir()) == kept
+    assert sorted(p.name for p in (cache_dir() / "refinement").iterdir()) == kept
     assert (folder / "tables" / "refinement_rounds.csv").read_bytes() == before

@@ -130,7 +130,9 @@ class Learners:
 
 @dataclass
 class TrainingResult:
-    """A finished batch: the tidy per-episode log and the parameters."""
+    """A finished batch: the tidy per-episode log and the parameters (inference tensors:
+    the trainers run in torch's inference mode; clone one to update it in place or to
+    differentiate through it)."""
 
     agent: str
     learners: Learners

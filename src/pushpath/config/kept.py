@@ -29,10 +29,10 @@ from pathlib import Path
 
 import hydra
 import omegaconf
-from hydra.core.config_store import ConfigStore
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
 from .paths import cache_dir
+from .store import store_entries
 
 SWITCH = "PUSHPATH_COMPOSE_CACHE"
 """Set to 0 to compose every config afresh (in each process)."""
@@ -128,19 +128,12 @@ def _store_digest(conf_text: str) -> str | None:
     """The path, YAML and dataclass sources of every ConfigStore entry a composition of the
     config folder can use: every group's, and the top-level ones config.yaml or a group's
     file names (the others are other apps' primary configs, stored when their module is
-    imported); None if a
-    dataclass has no source file."""
+    imported); None if a dataclass has no source file."""
     digest = hashlib.sha256()
-    entries, folders = [], [("", ConfigStore.instance().repo)]
-    while folders:
-        prefix, entries_here = folders.pop()
-        for name, value in entries_here.items():
-            if isinstance(value, dict):
-                folders.append((f"{prefix}{name}/", value))
-            elif prefix or name.removesuffix(".yaml") in conf_text:
-                entries.append((f"{prefix}{name}", value))
     sources: set[str] = set()
-    for path, entry in sorted(entries, key=lambda item: item[0]):
+    for path, entry in store_entries():
+        if "/" not in path and path.removesuffix(".yaml") not in conf_text:
+            continue  # another app's primary config
         node = entry.node
         digest.update(f"{path}|{entry.package}|{OmegaConf.to_yaml(node)}".encode())
         for kind in sorted(_dataclasses(node), key=lambda k: (k.__module__, k.__qualname__)):

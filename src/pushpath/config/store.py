@@ -53,9 +53,9 @@ def _entry(group: str | None, name: str):
     return folder.get(f"{name}.yaml")
 
 
-def store_state() -> tuple:
-    """The identity of every entry in Hydra's ConfigStore (path, object id): it changes when
-    an entry is stored anew or removed, as when a user registers an agent's schema."""
+def store_entries() -> list[tuple[str, object]]:
+    """Every entry of Hydra's ConfigStore as ``(path, entry)``, the path ``group/name.yaml``
+    (``name.yaml`` at the top level), sorted by path."""
     entries, folders = [], [("", ConfigStore.instance().repo)]
     while folders:
         path, folder = folders.pop()
@@ -63,5 +63,11 @@ def store_state() -> tuple:
             if isinstance(value, dict):
                 folders.append((f"{path}{key}/", value))
             else:
-                entries.append((f"{path}{key}", id(value)))
-    return tuple(sorted(entries))
+                entries.append((f"{path}{key}", value))
+    return sorted(entries, key=lambda item: item[0])
+
+
+def store_state() -> tuple:
+    """The identity of every entry in Hydra's ConfigStore (path, object id): it changes when
+    an entry is stored anew or removed, as when a user registers an agent's schema."""
+    return tuple((path, id(entry)) for path, entry in store_entries())

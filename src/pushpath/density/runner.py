@@ -19,10 +19,10 @@ from pathlib import Path
 
 import pandas as pd
 
+from ..config.paths import cache_dir
 from ..files import tree_sha256
 from ..locks import exclusive
 from ..progress import Bar
-from ..runs import cache_root
 from .dataset import dataset_config_hash, result_row
 from .grid import GridPush, grid_pushes
 
@@ -32,7 +32,7 @@ _worker_scene = None
 def partial_path_for(cfg) -> Path:
     """Where an unfinished run keeps its pushes (``$PUSHPATH_CACHE`` or .cache/), per config
     and per scene/density code, so rows made by other code never mix in."""
-    root = cache_root()
+    root = cache_dir()
     package = Path(__file__).resolve().parents[1]
     code = tree_sha256(package / "scene") + tree_sha256(package / "density")
     key = hashlib.sha256((dataset_config_hash(cfg) + code).encode()).hexdigest()[:16]

@@ -60,7 +60,8 @@ def single_thread() -> Iterator[None]:
 
 @dataclass(frozen=True)
 class Optimum:
-    """The best open-loop sequence CEM found, and how it got there."""
+    """The best open-loop sequence CEM found, and how it got there (inference tensors:
+    clone one to update it in place or to differentiate through it)."""
 
     actions: torch.Tensor  # (H, A) the best sequence, within the action box (rad on push tasks)
     states: torch.Tensor  # (H+1, S) its noise-free path x_0 .. x_H from the nominal start

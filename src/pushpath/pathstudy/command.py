@@ -26,6 +26,7 @@ from joblib import Parallel, delayed
 
 from ..cache import PACKAGE, cached, library_versions
 from ..config import ConfigFamily, config_hash
+from ..config.paths import cache_dir
 from ..density import load_dataset
 from ..files import (
     file_sha256,
@@ -36,7 +37,7 @@ from ..files import (
 )
 from ..locks import exclusive
 from ..metrics.optimum import single_thread
-from ..runs import cache_root, command_folder
+from ..runs import command_folder
 from ..scene import PushScene
 from ..surrogate import data_folder, surrogate_folder
 from . import dependence, summary, timestep
@@ -95,7 +96,7 @@ def _kept(name: str, inputs: dict, compute: Callable[[], object]) -> object:
         with single_thread():
             return compute()
 
-    return cached(cache_root() / "pathstudy", name, inputs, on_one_thread)
+    return cached(cache_dir() / "pathstudy", name, inputs, on_one_thread)
 
 
 def straight_job(config_overrides: Sequence[str]) -> dict:

@@ -21,8 +21,8 @@ import pandas as pd
 
 from ..cache import cached
 from ..config import ConfigFamily
+from ..config.paths import cache_dir
 from ..density import load_dataset
-from ..runs import cache_root
 from ..scene import PushScene
 from ..surrogate import data_folder
 from . import dataset
@@ -64,7 +64,7 @@ def blind_rows(config_overrides: Sequence[str], settings: Settings, n: int) -> p
         seed=settings.blind_seed,
         lengths=settings.blind_lengths,
     )
-    return cached(cache_root() / "refinement", f"{BLIND}-pushes-{n}", inputs, compute)
+    return cached(cache_dir() / "refinement", f"{BLIND}-pushes-{n}", inputs, compute)
 
 
 def blind_added(rows: pd.DataFrame, counts: Sequence[int], count: int) -> pd.DataFrame:

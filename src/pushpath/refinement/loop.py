@@ -30,11 +30,11 @@ import pandas as pd
 
 from ..cache import PACKAGE, cached, library_versions
 from ..config import ConfigFamily, config_hash
+from ..config.paths import cache_dir
 from ..density import load_dataset
 from ..density.dataset import pk_reference
 from ..files import tree_sha256
 from ..metrics.optimum import single_thread
-from ..runs import cache_root
 from ..scene import PushScene
 from ..surrogate import data_folder, fit_simulator
 from ..transfer import cumulative_push
@@ -133,7 +133,7 @@ def round_job(
         best=asdict(best),
         offgrid=dataset.content_sha256(offgrid),
     )
-    return cached(cache_root() / "refinement", f"{design}-{round_index}", inputs, compute)
+    return cached(cache_dir() / "refinement", f"{design}-{round_index}", inputs, compute)
 
 
 def measure_round(

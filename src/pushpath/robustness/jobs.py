@@ -24,6 +24,7 @@ import torch
 from ..cache import PACKAGE, library_versions
 from ..cache import cached as kept
 from ..config import ConfigError, ConfigFamily, config_hash, variant_overrides
+from ..config.paths import cache_dir
 from ..density import load_dataset, run_grid
 from ..density.dataset import pk_reference, result_row
 from ..density.grid import GridPush
@@ -31,7 +32,6 @@ from ..files import tree_sha256
 from ..metrics.transfer import VISUAL
 from ..readings import ARMS
 from ..readings.cell import run_cell
-from ..runs import cache_root
 from ..scene import PushScene
 from ..surrogate import fit_simulator, load_simulator
 from ..transfer import best_continuous_straight_push, learned_directions
@@ -73,7 +73,7 @@ def run_cache(overrides: Sequence[str]) -> Path:
     """The cache folder of one step run: per user overrides and package code, under
     ``$PUSHPATH_CACHE/robustness`` (default ``.cache/robustness``). The step removes it when
     it has written its results."""
-    root = cache_root() / "robustness"
+    root = cache_dir() / "robustness"
     key = json.dumps(list(overrides)) + tree_sha256(PACKAGE)
     return root / hashlib.sha256(key.encode()).hexdigest()[:16]
 

@@ -19,13 +19,13 @@ import torch
 
 from ..cache import PACKAGE, cached, library_versions
 from ..config import ConfigFamily, config_hash
+from ..config.paths import cache_dir
 from ..density import load_dataset
 from ..density.grid import axis_values
 from ..files import tree_sha256
 from ..metrics.optimum import open_loop_rollout, visual_outcome_optimum
 from ..plotting import direction_maps, parity
 from ..results import Results
-from ..runs import cache_root
 from ..surrogate import RBFNPushTask, fit_surrogate
 from ..surrogate.model import FitReport, Surrogate
 from ..surrogate.report import compare_regressors, reward_landscape, surface
@@ -226,7 +226,7 @@ def fit_and_compare(
         "code": tree_sha256(PACKAGE),
         "versions": library_versions(),
     }
-    return cached(cache_root() / "surrogate", "fit", inputs, compute)
+    return cached(cache_dir() / "surrogate", "fit", inputs, compute)
 
 
 def run(family: ConfigFamily, out: Results) -> RBFNResult:
