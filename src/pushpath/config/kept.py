@@ -56,8 +56,7 @@ def key(overrides: list[str], conf_dir: Path, tree_state: tuple, store_state: tu
     ``tree_state``/``store_state``: the loader's cheap identities of the config folder and of
     the ConfigStore; their content digests are worked out once per identity and process.
     """
-    tree = _memo(("tree", tree_state), lambda: _tree_digest(conf_dir, tree_state))
-    named = _memo(("named", tree_state), lambda: _conf_text(conf_dir, tree_state))
+    tree, named = _memo(("tree", tree_state), lambda: _read_tree(conf_dir, tree_state))
     store = _memo(("store", store_state, tree), lambda: _store_digest(named))
     code = _memo(("code",), _code_digest)
     if store is None:
@@ -100,12 +99,19 @@ def _memo(identity: tuple, compute):
     return _digests[identity]
 
 
-def _tree_digest(conf_dir: Path, tree_state: tuple) -> str:
-    digest = hashlib.sha256()
-    for path, _, _ in tree_state:
-        digest.update(str(Path(path).relative_to(conf_dir)).encode())
-        digest.update(hashlib.sha256(Path(path).read_bytes()).digest())
-    return digest.hexdigest()
+def _read_tree(conf_dir: Path, tree_state: tuple) -> tuple[str, str]:
+    """Each file under the config folder read once: the digest of every file (path and
+    content), and the text of those a composition of ``config`` reads (config.yaml and the
+    groups', not the other apps' primary configs beside it)."""
+    digest, used = hashlib.sha256(), []
+    for name, _, _ in tree_state:
+        path = Path(name)
+        content = path.read_bytes()
+        digest.update(str(path.relative_to(conf_dir)).encode())
+        digest.update(hashlib.sha256(content).digest())
+        if path.parent != conf_dir or path.name == "config.yaml":
+            used.append(content.decode(errors="replace"))
+    return digest.hexdigest(), "\n".join(used)
 
 
 def _code_digest() -> str:
@@ -114,14 +120,6 @@ def _code_digest() -> str:
         digest.update(path.name.encode())
         digest.update(hashlib.sha256(path.read_bytes()).digest())
     return digest.hexdigest()
-
-
-def _conf_text(conf_dir: Path, tree_state: tuple) -> str:
-    """The text of the files a composition of ``config`` reads: config.yaml and the groups'
-    (not the other apps' primary configs beside it)."""
-    paths = [Path(path) for path, _, _ in tree_state]
-    used = [p for p in paths if p.parent != conf_dir or p.name == "config.yaml"]
-    return "\n".join(p.read_text(errors="replace") for p in used)
 
 
 def _store_digest(conf_text: str) -> str | None:
