@@ -16,6 +16,7 @@ from omegaconf import OmegaConf
 from pushpath.config import NACConfig, kept, load_config, loader
 
 OVERRIDES = ["agent=nac", "profile=smoke", "agent.sigma=0.3"]
+GROUPS = ["agent=nac", "profile=smoke"]  # what Hydra composes: the value applies to that
 
 
 @pytest.fixture
@@ -35,16 +36,14 @@ def compositions(tmp_path, monkeypatch):
     return made
 
 
-def test_a_kept_composition_is_hydras_own(compositions, monkeypatch):
+def test_a_kept_composition_is_hydras_own(compositions):
     first = loader.compose_config(OVERRIDES)
-    assert compositions == [OVERRIDES] and len(list(kept.folder().glob("*.pkl"))) == 1
+    assert compositions == [GROUPS] and len(list(kept.folder().glob("*.pkl"))) == 1
     loader._composed.clear()  # as in a new process: only the disk has it
     again = loader.compose_config(OVERRIDES)
-    assert compositions == [OVERRIDES]  # read, not composed
-    monkeypatch.setenv(kept.SWITCH, "0")
-    loader._composed.clear()
-    fresh = loader.compose_config(OVERRIDES)
-    assert compositions == [OVERRIDES, OVERRIDES]
+    assert compositions == [GROUPS]  # read, not composed
+    fresh = loader._compose(OVERRIDES, loader.CONF_DIR)  # Hydra's, of the whole list
+    assert compositions == [GROUPS, OVERRIDES]
     for cfg in (first, again):
         assert OmegaConf.to_yaml(cfg) == OmegaConf.to_yaml(fresh)
         assert OmegaConf.get_type(cfg.agent) is OmegaConf.get_type(fresh.agent) is NACConfig

@@ -17,14 +17,16 @@ from omegaconf.errors import OmegaConfBaseException
 
 from . import kept
 from .fields import ConfigError, validate
+from .overrides import composition_layers
 from .paths import CONF_DIR, require_conf_dir
 from .schema import PushPathConfig
-from .store import register, schema_entries, store_state
+from .store import register, schema_entries, store_entries, store_state
 
 COMPOSED_KEPT = 256
 """How many compositions :func:`compose_config` remembers (the oldest is dropped first)."""
 
 _composed: dict[tuple, DictConfig] = {}
+_groups: dict[tuple, set[str]] = {}
 
 
 def compose_config(
@@ -33,11 +35,13 @@ def compose_config(
     """The composed, typed OmegaConf config (not yet range-checked).
 
     Hydra's composition costs about half a second, and a sweep or the robustness step
-    composes the same override lists again and again: a composition is kept on disk for
-    other processes (:mod:`.kept`) and remembered here per override list, state of
-    ``conf_dir`` (every file's path, size and modification time, so an edited YAML file is
-    read afresh) and of Hydra's ConfigStore (a schema stored anew or removed composes
-    afresh), and each caller gets its own deep copy.
+    composes the same override lists again and again, or lists that differ only in values.
+    So Hydra composes a list's group overrides only (:func:`~.overrides.composition_layers`)
+    and its value overrides are applied to that, as Hydra applies them; a composition is
+    kept on disk for other processes (:mod:`.kept`) and remembered here per override list,
+    state of ``conf_dir`` (every file's path, size and modification time, so an edited YAML
+    file is read afresh) and of Hydra's ConfigStore (a schema stored anew or removed
+    composes afresh), and each caller gets its own deep copy.
     A failed composition is not remembered. Raises :class:`ConfigError` for a wrong type,
     unknown key or missing value.
     """
@@ -45,10 +49,54 @@ def compose_config(
     register()
     key = (tuple(overrides), str(conf_dir.resolve()), _tree_state(conf_dir), store_state())
     if key not in _composed:
-        if len(_composed) >= COMPOSED_KEPT:
-            del _composed[next(iter(_composed))]
-        _composed[key] = _kept_or_composed(list(overrides), conf_dir, *key[2:])
+        cfg = _layered(list(overrides), conf_dir, *key[2:])
+        missing = sorted(OmegaConf.missing_keys(cfg))
+        if missing:
+            raise ConfigError(f"config values missing: {', '.join(missing)} (set them in conf/)")
+        _remember(key, cfg)
     return copy.deepcopy(_composed[key])
+
+
+def _remember(key: tuple, cfg: DictConfig) -> None:
+    if len(_composed) >= COMPOSED_KEPT:
+        del _composed[next(iter(_composed))]
+    _composed[key] = cfg
+
+
+def _layered(overrides: list[str], conf_dir: Path, tree: tuple, store: tuple) -> DictConfig:
+    """Hydra's composition of the group overrides (remembered) with the value overrides
+    applied as Hydra applies them (``OmegaConf.update`` with merging, the root in struct
+    mode); a list that cannot be split, or whose values do not apply, is composed whole by
+    Hydra (whose error then names what is wrong)."""
+    layers = composition_layers(overrides, _group_names(conf_dir, tree, store))
+    if layers is not None:
+        groups, values = layers
+        base_key = (("groups", *groups), str(conf_dir.resolve()), tree, store)
+        try:
+            if base_key not in _composed:
+                _remember(base_key, _kept_or_composed(groups, conf_dir, tree, store))
+            cfg = copy.deepcopy(_composed[base_key])
+            for override in values:
+                OmegaConf.update(cfg, override.key_or_group, override.value(), merge=True)
+            return cfg
+        except (ConfigError, OmegaConfBaseException):
+            pass
+    return _kept_or_composed(overrides, conf_dir, tree, store)
+
+
+def _group_names(conf_dir: Path, tree: tuple, store: tuple) -> set[str]:
+    """Every config group Hydra can find: each folder under ``conf_dir`` and of the
+    ConfigStore, with the folders holding it (``scene`` and ``scene/support``)."""
+    key = (str(conf_dir), tree, store)
+    if key not in _groups:
+        folders = [str(Path(name).parent.relative_to(conf_dir)) for name, _, _ in tree]
+        folders += [path.rpartition("/")[0] for path, _ in store_entries()]
+        names = set()
+        for folder in folders:
+            parts = [] if folder in ("", ".") else folder.split("/")
+            names.update("/".join(parts[: n + 1]) for n in range(len(parts)))
+        _groups[key] = names
+    return _groups[key]
 
 
 def _kept_or_composed(overrides: list[str], conf_dir: Path, tree: tuple, store: tuple):
@@ -75,11 +123,7 @@ def _compose(overrides: list[str], conf_dir: Path) -> DictConfig:
     GlobalHydra.instance().clear()
     try:
         with initialize_config_dir(config_dir=str(conf_dir), version_base="1.3"):
-            cfg = compose(config_name="config", overrides=overrides)
-        missing = sorted(OmegaConf.missing_keys(cfg))
-        if missing:
-            raise ConfigError(f"config values missing: {', '.join(missing)} (set them in conf/)")
-        return cfg
+            return compose(config_name="config", overrides=overrides)
     except (HydraException, OmegaConfBaseException) as error:
         raise ConfigError(_explain(error, overrides)) from None
     finally:

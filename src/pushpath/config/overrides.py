@@ -6,6 +6,7 @@ import itertools
 import shutil
 
 from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.core.override_parser.types import Override
 from hydra.errors import HydraException
 
 from .fields import ConfigError
@@ -43,6 +44,53 @@ def _choices(override) -> list[str]:
         f"{override.input_line}: an interval sweep has no list of jobs "
         "(fix: list the values, a,b,c, or use range(start,stop,step))"
     )
+
+
+def composition_layers(
+    overrides: list[str], groups: set[str]
+) -> tuple[list[str], list[Override]] | None:
+    """Hydra's own split of a composition's overrides, or None when an override is not plain.
+
+    Hydra composes the files that the group overrides select (``agent=nac``, ``+arm=x``), then
+    applies the value overrides (``agent.sigma=0.3``) to that config, in order. So a list's
+    composition is the composition of its group overrides with its value overrides applied,
+    and lists that differ only in values share one Hydra composition.
+
+    Returns ``(group_overrides, value_overrides)``: the group choices sorted by group (Hydra
+    keeps them in a mapping: order does not matter), then the appends in their order; the
+    value overrides parsed, in their order. None (compose the whole list with Hydra) for a
+    deletion, a package, a sweep, a dict value, a group chosen twice, Hydra's own ``hydra``
+    keys, or a line Hydra's parser rejects. ``groups``: every config group's name
+    (``scene/support``), as Hydra's ``group_exists`` would find it.
+    """
+    try:
+        parsed = OverridesParser.create().parse_overrides(list(overrides))
+    except Exception:  # Hydra's OverrideParseException: its own composition says why
+        return None
+    choices: dict[str, str] = {}
+    appends: list[str] = []
+    values: list[Override] = []
+    for override in parsed:
+        key = override.key_or_group
+        if (
+            override.is_delete()
+            or override.is_sweep_override()
+            or override.package is not None
+            or key.startswith("hydra")
+            or isinstance(override.value(), dict)
+        ):
+            return None
+        if key not in groups:
+            if override.is_add() or override.is_force_add():
+                return None  # Hydra checks an append against the composed config
+            values.append(override)
+        elif override.is_add():
+            appends.append(override.input_line)
+        elif override.is_force_add() or key in choices:
+            return None
+        else:
+            choices[key] = override.input_line
+    return [choices[key] for key in sorted(choices)] + appends, values
 
 
 LAUNCHER_COMMANDS = {"slurm": "srun", "submitit_slurm": "srun"}
