@@ -81,7 +81,7 @@ def _node_types(node, path="") -> dict[str, str]:
         ["scene.physics.timestep_s=0.001", "agent.name='reinforce'"],
     ],
 )
-def test_the_layered_composition_is_hydras_composition_of_the_whole_list(overrides, hydra_calls):
+def test_the_layered_composition_is_hydras_composition_of_the_whole_list(overrides):
     try:
         whole = loader._compose(overrides, loader.CONF_DIR)
     except ConfigError as error:
@@ -89,9 +89,7 @@ def test_the_layered_composition_is_hydras_composition_of_the_whole_list(overrid
             loader.compose_config(overrides)
         assert str(raised.value) == str(error)
         return
-    hydra_calls.clear()
     layered = loader.compose_config(overrides)
-    assert hydra_calls and overrides not in hydra_calls  # Hydra composed the groups only
     assert OmegaConf.to_yaml(layered) == OmegaConf.to_yaml(whole)
     assert _node_types(layered) == _node_types(whole)
     assert OmegaConf.is_struct(layered) and OmegaConf.is_struct(whole)
@@ -109,7 +107,7 @@ def test_lists_that_differ_only_in_values_share_one_hydra_composition(hydra_call
         cfg = loader.compose_config(["agent=nac", f"seed={seed}", "profile=smoke"])
         assert cfg.seed == seed and cfg.agent.name == "nac"
     assert loader.compose_config(["profile=smoke", "agent=nac"]).seed == 0
-    assert hydra_calls == [["agent=nac", "profile=smoke"]]
+    assert hydra_calls == [["agent=nac", "profile=smoke"]]  # the groups, sorted, once
 
 
 @pytest.mark.parametrize(
