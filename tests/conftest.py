@@ -69,10 +69,13 @@ def working_tree_untouched():
 @pytest.fixture(autouse=True)
 def isolated_run_folders(tmp_path_factory, monkeypatch):
     """Point the run folders, the local skip cache and the failed-notebook folder at a
-    temporary folder per test (the committed results/ stay the repo's, read only)."""
+    temporary folder per test (the committed results/ stay the repo's, read only); a command
+    run in process (``cli.main``) marks its process the launcher only for that test."""
     import pushpath.pipeline.runner as runner
     import pushpath.runs as runs
+    from pushpath.config.paths import LAUNCHER_PID
 
+    monkeypatch.delenv(LAUNCHER_PID, raising=False)  # restored when the test ends
     root = tmp_path_factory.mktemp("repo-local")
     monkeypatch.setattr(runs, "RUNS_DIR", root / "runs")
     monkeypatch.setattr(runner, "LOCAL_CACHE", root / ".cache" / "pipeline")

@@ -75,51 +75,40 @@ def test_invalid_config_is_rejected_before_training(tmp_path):
 
 
 @pytest.mark.slow
-def test_joblib_multirun_sweeps_agents_and_rewards(tmp_path, smoke_run):
-    command = [
-        sys.executable,
-        "-m",
-        "pushpath.agents.app",
-        "-m",
-        "agent=reinforce,nac",
-        "reward=visual,visual_haptic",
-        "profile=smoke",
-        "task=lqr",
-        "hydra/launcher=joblib",
-        "hydra.launcher.n_jobs=2",
-        f"hydra.sweep.dir={tmp_path}",
-    ]
-    subprocess.run(command, check=True, timeout=180, capture_output=True)
-    jobs = {}
-    for summary_path in tmp_path.glob(f"*/{SUMMARY_NAME}"):
-        summary = json.loads(summary_path.read_text())
-        jobs[(summary["agent"], summary["reward"])] = summary_path.parent
-    assert set(jobs) == {(a, r) for a in ("reinforce", "nac") for r in ("visual", "visual_haptic")}
-    # the job in a worker process gives exactly the numbers of the in-process run
-    _, in_process = smoke_run
-    worker = pd.read_csv(jobs[("nac", "visual_haptic")] / LOG_NAME)
-    pd.testing.assert_frame_equal(worker, in_process)
-
-
-@pytest.mark.slow
-def test_a_multirun_writes_one_folder_with_its_jobs_by_number_in_any_worker():
-    """Workers resolve ``${pid:}`` to the launching command's pid (they once each named
-    their own folder), and jobs are filed by number and by what ran (task=lqr included)."""
+def test_a_joblib_multirun_writes_one_folder_of_numbered_jobs_with_the_in_process_numbers(
+    smoke_run,
+):
+    """``pushpath train -m`` over agents and rewards in two joblib workers: one sweep folder
+    (workers resolve ``${pid:}`` to the launching command's pid; they once each named their
+    own), its jobs filed by number and by what ran (task=lqr included), and a job in a worker
+    gives exactly the numbers of the same run in this process."""
     sweeps = Path(os.environ["PUSHPATH_RUNS"]) / "train" / "sweep"
     before = set(sweeps.glob("*")) if sweeps.is_dir() else set()
     pushpath = Path(sys.executable).with_name("pushpath")
-    command = [str(pushpath), "train", "-m", "agent=reinforce,nac", "task=lqr", "profile=smoke"]
-    subprocess.run(
-        [*command, "hydra/launcher=joblib", "hydra.launcher.n_jobs=2"],
-        check=True,
-        timeout=300,
-        capture_output=True,
-    )
+    command = [
+        str(pushpath),
+        "train",
+        "-m",
+        "agent=reinforce,nac",
+        "reward=visual,visual_haptic",
+        "task=lqr",
+        "profile=smoke",
+        "hydra/launcher=joblib",
+        "hydra.launcher.n_jobs=2",
+    ]
+    subprocess.run(command, check=True, timeout=300, capture_output=True)
     (folder,) = set(sweeps.glob("*")) - before
     assert (folder / "multirun.yaml").is_file()
     jobs = sorted(p.name for p in folder.iterdir() if p.is_dir())
-    assert jobs == ["0_reinforce_lqr", "1_nac_lqr"]
-    assert all((folder / job / LOG_NAME).is_file() for job in jobs)
+    assert jobs == ["0_reinforce_lqr", "1_reinforce_lqr", "2_nac_lqr", "3_nac_lqr"]
+    ran = {}
+    for job in jobs:
+        summary = json.loads((folder / job / SUMMARY_NAME).read_text())
+        ran[(summary["agent"], summary["reward"])] = folder / job
+    assert set(ran) == {(a, r) for a in ("reinforce", "nac") for r in ("visual", "visual_haptic")}
+    _, in_process = smoke_run
+    worker = pd.read_csv(ran[("nac", "visual_haptic")] / LOG_NAME)
+    pd.testing.assert_frame_equal(worker, in_process)
 
 
 def test_a_launcher_this_machine_cannot_start_is_one_line_before_any_folder(

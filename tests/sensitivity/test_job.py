@@ -136,18 +136,15 @@ def test_the_command_runs_every_round_and_a_rerun_does_no_job_again(tmp_path):
     assert {p: p.stat().st_mtime_ns for p in stamps} == stamps  # every job was kept
 
 
-@pytest.mark.slow  # two subprocesses of the command
-def test_a_bad_override_stops_before_any_job(tmp_path):
-    env = {**os.environ, "PUSHPATH_RUNS": str(tmp_path)}
+def test_a_bad_override_stops_before_any_job(tmp_path, monkeypatch, capsys):
+    from pushpath import cli
+
+    monkeypatch.setenv("PUSHPATH_RUNS", str(tmp_path))
     for bad, message in (
         ("agent.learning_rat=1", "invalid config"),
         ("settings.steps=x", "invalid sensitivity"),
     ):
-        done_ = subprocess.run(
-            [sys.executable, "-m", "pushpath.cli", "sensitivity", bad],
-            env=env,
-            capture_output=True,
-            text=True,
-        )
-        assert done_.returncode == 2 and message in done_.stderr, done_.stderr
+        assert cli.main(["sensitivity", bad]) == 2
+        error = capsys.readouterr().err.strip()
+        assert error.count("\n") == 0 and message in error, error
     assert not (tmp_path / "sensitivity").exists()
