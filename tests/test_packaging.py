@@ -134,3 +134,21 @@ def test_a_wheel_in_a_fresh_venv_imports_and_composes_the_config_outside_a_check
     assert printed.returncode == 0, printed.stderr
     config = yaml.safe_load(printed.stdout)
     assert config["agent"]["learning_rate"] == 0.5 and config["report"]["curve_window"] == 25
+
+
+@pytest.mark.slow  # a fresh interpreter: this one has imported everything
+def test_a_process_that_fits_no_regressor_does_not_import_scikit_learn():
+    """The steps, the training app and the simulator package import scikit-learn only where a
+    GP is fitted or the RBFN cross-validated (it costs every notebook kernel and worker about
+    0.3 s of start-up otherwise); a fit still finds it."""
+    steps = ", ".join(f"pushpath.steps.{name}" for name in ("learning", "comparison", "robustness"))
+    code = (
+        f"import sys, pushpath.surrogate, pushpath.agents.app, {steps}\n"
+        "assert 'sklearn' not in sys.modules, 'sklearn imported'\n"
+        "from pushpath.surrogate.crossval import folds\n"
+        "import numpy as np\n"
+        "assert len(folds(np.arange(12.0).reshape(4, 3), 2, 0)) == 2\n"
+        "assert 'sklearn' in sys.modules\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]

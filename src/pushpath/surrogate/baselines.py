@@ -9,16 +9,17 @@ from __future__ import annotations
 
 import functools
 import warnings
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
-from scipy.interpolate import RBFInterpolator
-from sklearn.exceptions import ConvergenceWarning
-from sklearn.gaussian_process import GaussianProcessRegressor
-from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
 
 from .crossval import Predictor, out_of_fold, scores
 from .model import with_anchors
+
+if TYPE_CHECKING:  # imported where used: a process that never fits one skips them (~0.7 s)
+    from scipy.interpolate import RBFInterpolator
+    from sklearn.gaussian_process import GaussianProcessRegressor
 
 
 def normalised(x: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
@@ -34,12 +35,18 @@ def normaliser(low: np.ndarray, high: np.ndarray):
 
 def fit_thin_plate(z: np.ndarray, y: np.ndarray, smoothing: float) -> RBFInterpolator:
     """scipy's thin-plate ``RBFInterpolator`` of ``y (N, K)`` at normalised inputs ``z (N, 3)``."""
+    from scipy.interpolate import RBFInterpolator
+
     return RBFInterpolator(z, y, smoothing=smoothing, kernel="thin_plate_spline")
 
 
 def fit_gp(z: np.ndarray, y: np.ndarray, gp_cfg) -> GaussianProcessRegressor:
     """scikit-learn's GP (``gp_cfg``: conf/surrogate/gp.yaml) fitted by likelihood to
     ``y (N, K)`` at normalised inputs ``z (N, 3)``: constant x anisotropic RBF + white noise."""
+    from sklearn.exceptions import ConvergenceWarning
+    from sklearn.gaussian_process import GaussianProcessRegressor
+    from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
+
     kernel = ConstantKernel(gp_cfg.constant_value) * RBF(
         length_scale=list(gp_cfg.length_scales)
     ) + WhiteKernel(gp_cfg.noise_level)

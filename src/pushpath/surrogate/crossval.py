@@ -11,7 +11,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
-from sklearn.model_selection import GroupKFold
 
 from .grid_fit import candidate_grid, closed_form_held_out
 from .rbfn import RBFNHyper, finetune, fit_rbfn
@@ -28,6 +27,8 @@ def push_groups(x: np.ndarray) -> np.ndarray:
 
 def folds(x: np.ndarray, n_folds: int, seed: int) -> list[tuple[np.ndarray, np.ndarray]]:
     """(train, test) index pairs of a seeded, push-grouped k-fold split."""
+    from sklearn.model_selection import GroupKFold  # here: a process that never fits skips it
+
     splitter = GroupKFold(n_splits=n_folds, shuffle=True, random_state=seed)
     return list(splitter.split(x, groups=push_groups(x)))
 

@@ -39,12 +39,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.interpolate import RBFInterpolator, _rbfinterp_pythran
 from scipy.spatial.distance import cdist
-from sklearn.gaussian_process import GaussianProcessRegressor
-from sklearn.gaussian_process.kernels import RBF, ConstantKernel, Product, Sum, WhiteKernel
+
+if TYPE_CHECKING:  # imported where used: a process that never fits nor loads one skips them
+    from scipy.interpolate import RBFInterpolator
+    from sklearn.gaussian_process import GaussianProcessRegressor
 
 GP_BLOCK_ROWS = 1024
 """Query rows per GP block: bounds the kernel values (4 groups x 1024 rows x ~500 training
@@ -114,6 +116,8 @@ def thin_plate_terms(model: RBFInterpolator) -> ThinPlateTerms:
 def thin_plate_matrix(z: np.ndarray, terms: ThinPlateTerms) -> np.ndarray:
     """scipy's evaluation matrix ``(B, P + R)`` of query points ``z (B, 3)``: the kernel of
     each training point, then each monomial; the interpolant is it times the coefficients."""
+    from scipy.interpolate import _rbfinterp_pythran
+
     return _rbfinterp_pythran._build_evaluation_coefficients(
         z, terms.points, terms.kernel, terms.epsilon, terms.powers, terms.shift, terms.scale
     )
@@ -145,6 +149,8 @@ def gp_output_scaling(model: GaussianProcessRegressor) -> tuple[np.ndarray, np.n
 
 def gp_terms(model: GaussianProcessRegressor) -> GPTerms:
     """The mean's terms of a GP fitted by :func:`~.baselines.fit_gp`; other kernels raise."""
+    from sklearn.gaussian_process.kernels import RBF, ConstantKernel, Product, Sum, WhiteKernel
+
     kernel = model.kernel_
     try:
         parts = (kernel, kernel.k1, kernel.k1.k1, kernel.k1.k2, kernel.k2)
