@@ -20,20 +20,11 @@ GROUPS = ["agent=nac", "profile=smoke"]  # what Hydra composes: the value applie
 
 
 @pytest.fixture
-def compositions(tmp_path, monkeypatch):
+def compositions(hydra_compositions, tmp_path, monkeypatch):
     """Hydra's compositions counted; the disk cache in ``tmp_path``, the memo empty."""
     monkeypatch.setenv("PUSHPATH_CACHE", str(tmp_path))
     monkeypatch.setenv(kept.SWITCH, "1")
-    monkeypatch.setattr(loader, "_composed", {})
-    made = []
-    compose = loader._compose
-
-    def counted(overrides, conf_dir):
-        made.append(list(overrides))
-        return compose(overrides, conf_dir)
-
-    monkeypatch.setattr(loader, "_compose", counted)
-    return made
+    return hydra_compositions
 
 
 def test_a_kept_composition_is_hydras_own(compositions):

@@ -39,19 +39,10 @@ def test_a_list_that_is_not_plain_is_left_whole(overrides):
 
 
 @pytest.fixture
-def hydra_calls(monkeypatch):
+def hydra_calls(hydra_compositions, monkeypatch):
     """The override lists Hydra composes (no memo, no disk)."""
-    monkeypatch.setattr(loader, "_composed", {})
     monkeypatch.setenv(kept.SWITCH, "0")
-    made = []
-    compose = loader._compose
-
-    def counted(overrides, conf_dir):
-        made.append(list(overrides))
-        return compose(overrides, conf_dir)
-
-    monkeypatch.setattr(loader, "_compose", counted)
-    return made
+    return hydra_compositions
 
 
 def _node_types(node, path="") -> dict[str, str]:
