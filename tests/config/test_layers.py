@@ -4,11 +4,16 @@ one Hydra composition for lists that differ only in values."""
 
 from __future__ import annotations
 
+import shutil
+
 import pytest
+from hydra import initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
 from pushpath.config import ConfigError, kept, loader
 from pushpath.config.overrides import composition_layers
+from pushpath.config.store import register, store_state
 
 GROUPS = {"agent", "reward", "profile", "scene", "scene/support", "arm"}
 
@@ -72,7 +77,9 @@ def _node_types(node, path="") -> dict[str, str]:
         ["scene.physics.timestep_s=0.001", "agent.name='reinforce'"],
     ],
 )
-def test_the_layered_composition_is_hydras_composition_of_the_whole_list(overrides):
+def test_the_layered_composition_is_hydras_composition_of_the_whole_list(
+    overrides, hydra_compositions
+):
     try:
         whole = loader._compose(overrides, loader.CONF_DIR)
     except ConfigError as error:
@@ -80,17 +87,44 @@ def test_the_layered_composition_is_hydras_composition_of_the_whole_list(overrid
             loader.compose_config(overrides)
         assert str(raised.value) == str(error)
         return
+    hydra_compositions.clear()
     layered = loader.compose_config(overrides)
+    assert overrides not in hydra_compositions  # layered (the groups from Hydra or the disk)
     assert OmegaConf.to_yaml(layered) == OmegaConf.to_yaml(whole)
     assert _node_types(layered) == _node_types(whole)
     assert OmegaConf.is_struct(layered) and OmegaConf.is_struct(whole)
-    try:
-        validated = loader.to_validated(whole)
-    except ConfigError as error:  # a value out of range: the same error either way
-        with pytest.raises(ConfigError, match=str(error)[:40]):
-            loader.to_validated(layered)
-    else:
-        assert loader.to_validated(layered) == validated
+    assert loader.to_validated(layered) == loader.to_validated(whole)
+
+
+def test_the_groups_are_hydras_own(tmp_path):
+    """Every group Hydra lists for the config tree (its own hydra/* apart) and no other, an
+    empty folder and a linked one included."""
+    conf = tmp_path / "conf"
+    shutil.copytree(loader.CONF_DIR, conf)
+    (conf / "empty_group").mkdir()
+    (tmp_path / "elsewhere").mkdir()
+    (tmp_path / "elsewhere" / "a.yaml").write_text("x: 1\n")
+    (conf / "linked_group").symlink_to(tmp_path / "elsewhere", target_is_directory=True)
+    register()
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(conf), version_base="1.3"):
+        listing = GlobalHydra.instance().config_loader()
+
+        def listed(parent: str) -> set[str]:
+            names = {f"{parent}/{g}" if parent else g for g in listing.list_groups(parent)}
+            return names.union(*(listed(name) for name in names))
+
+        hydras = {g for g in listed("") if not g.startswith("hydra")}
+    GlobalHydra.instance().clear()
+    ours = loader._group_names(conf, loader._tree_state(conf), store_state())
+    assert {g for g in ours if not g.startswith("hydra")} == hydras
+    assert {"empty_group", "linked_group", "scene/support", "agent"} <= ours
+
+
+def test_a_group_composition_is_never_taken_for_a_list_of_the_same_strings():
+    loader.compose_config(["agent=nac", "seed=1"])  # remembers agent=nac's composition
+    with pytest.raises(ConfigError):
+        loader.compose_config(["groups", "agent=nac"])
 
 
 def test_lists_that_differ_only_in_values_share_one_hydra_composition(hydra_calls):

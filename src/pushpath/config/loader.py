@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import hashlib
+import os
 import re
 from pathlib import Path
 from typing import Any
@@ -23,7 +24,8 @@ from .schema import PushPathConfig
 from .store import register, schema_entries, store_entries, store_state
 
 COMPOSED_KEPT = 256
-"""How many compositions :func:`compose_config` remembers (the oldest is dropped first)."""
+"""How many compositions :func:`compose_config` remembers, the group overrides' ones
+included (the least recently used is dropped first)."""
 
 _composed: dict[tuple, DictConfig] = {}
 _groups: dict[tuple, set[str]] = {}
@@ -48,13 +50,22 @@ def compose_config(
     conf_dir = require_conf_dir(conf_dir)
     register()
     key = (tuple(overrides), str(conf_dir.resolve()), _tree_state(conf_dir), store_state())
-    if key not in _composed:
+    cfg = _recalled(key)
+    if cfg is None:
         cfg = _layered(list(overrides), conf_dir, *key[2:])
         missing = sorted(OmegaConf.missing_keys(cfg))
         if missing:
             raise ConfigError(f"config values missing: {', '.join(missing)} (set them in conf/)")
         _remember(key, cfg)
-    return copy.deepcopy(_composed[key])
+    return copy.deepcopy(cfg)
+
+
+def _recalled(key: tuple) -> DictConfig | None:
+    """The remembered composition of ``key`` (now the most recently used), or None."""
+    cfg = _composed.pop(key, None)
+    if cfg is not None:
+        _composed[key] = cfg
+    return cfg
 
 
 def _remember(key: tuple, cfg: DictConfig) -> None:
@@ -71,11 +82,14 @@ def _layered(overrides: list[str], conf_dir: Path, tree: tuple, store: tuple) ->
     layers = composition_layers(overrides, _group_names(conf_dir, tree, store))
     if layers is not None:
         groups, values = layers
-        base_key = (("groups", *groups), str(conf_dir.resolve()), tree, store)
+        # a tuple inside: never the key of an override list (a tuple of strings)
+        base_key = (("groups", tuple(groups)), str(conf_dir.resolve()), tree, store)
         try:
-            if base_key not in _composed:
-                _remember(base_key, _kept_or_composed(groups, conf_dir, tree, store))
-            cfg = copy.deepcopy(_composed[base_key])
+            base = _recalled(base_key)
+            if base is None:
+                base = _kept_or_composed(groups, conf_dir, tree, store)
+                _remember(base_key, base)
+            cfg = copy.deepcopy(base)
             for override in values:
                 OmegaConf.update(cfg, override.key_or_group, override.value(), merge=True)
             return cfg
@@ -85,11 +99,16 @@ def _layered(overrides: list[str], conf_dir: Path, tree: tuple, store: tuple) ->
 
 
 def _group_names(conf_dir: Path, tree: tuple, store: tuple) -> set[str]:
-    """Every config group Hydra can find: each folder under ``conf_dir`` and of the
-    ConfigStore, with the folders holding it (``scene`` and ``scene/support``)."""
+    """Every config group Hydra can find: each folder under ``conf_dir`` (linked or empty
+    ones included) and of the ConfigStore, with the folders holding it (``scene`` and
+    ``scene/support``). Groups of a ``hydra.searchpath`` entry are not seen (this tree has
+    none): a choice of one would be taken for a value."""
     key = (str(conf_dir), tree, store)
     if key not in _groups:
-        folders = [str(Path(name).parent.relative_to(conf_dir)) for name, _, _ in tree]
+        folders = [
+            str(Path(root).relative_to(conf_dir))
+            for root, _, _ in os.walk(conf_dir, followlinks=True)
+        ]
         folders += [path.rpartition("/")[0] for path, _ in store_entries()]
         names = set()
         for folder in folders:
