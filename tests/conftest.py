@@ -138,11 +138,20 @@ SMOKE_REPRODUCTION = 'make reproduce OVERRIDES="profile=smoke"'
 
 
 def pytest_collection_modifyitems(items):
-    """Under pytest-xdist (``make test`` runs ``-n auto --dist loadgroup``) every test of the
-    smoke reproduction goes to one worker, so the session fixture runs once, not per worker."""
+    """Under pytest-xdist (``make test`` runs ``-n auto --dist loadgroup``) a fixture is built
+    once per worker that needs it: every test of the smoke reproduction goes to one worker, so
+    the session fixture runs once, and the tests of a module that share a module-scoped
+    fixture go to one worker, so it is built once."""
     for item in items:
         if "smoke_pipeline" in getattr(item, "fixturenames", ()):
             item.add_marker(pytest.mark.xdist_group("smoke_pipeline"))
+        elif _uses_a_module_fixture(item):
+            item.add_marker(pytest.mark.xdist_group(f"module {item.module.__name__}"))
+
+
+def _uses_a_module_fixture(item) -> bool:
+    definitions = getattr(getattr(item, "_fixtureinfo", None), "name2fixturedefs", {})
+    return any(defs[-1].scope == "module" for defs in definitions.values() if defs)
 
 
 @pytest.fixture(scope="session")

@@ -11,10 +11,7 @@ import pytest
 
 from pushpath.pipeline.steps import SHARED_SOURCES, STEPS
 
-pytestmark = [
-    pytest.mark.slow,  # a Python subprocess
-    pytest.mark.xdist_group("step_sources"),  # one worker: its module fixture is built once
-]
+pytestmark = pytest.mark.slow  # a Python subprocess
 
 PACKAGE = Path(__import__("pushpath").__file__).parent
 NOT_RESULTS = ("pipeline/", "registration.py", "runs.py", "cli.py")

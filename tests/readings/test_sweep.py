@@ -25,8 +25,6 @@ from pushpath.readings.report import (
     verdict_table,
 )
 
-pytestmark = pytest.mark.xdist_group("readings_sweep")  # one worker: `multirun` is built once
-
 CORNER = {"+arm": ["nac_standard", "reinforce_tuned"], "lobe": ["main", "minor"]}
 BASE = ["profile=smoke"]
 

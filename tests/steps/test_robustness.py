@@ -15,10 +15,7 @@ from pushpath.surrogate import fit_surrogate
 
 from .conftest import TINY_GRID
 
-pytestmark = [
-    pytest.mark.slow,  # pybullet pushes of the tiny grid and its variants
-    pytest.mark.xdist_group("steps_robustness"),  # one worker: its module fixture is built once
-]
+pytestmark = pytest.mark.slow  # pybullet pushes of the tiny grid and its variants
 
 TINY = [*TINY_GRID, "robustness.n_seeds=2", "robustness.objects=[box,remote]"]
 VERDICTS = {"supported", "not reproduced", "inconclusive", "not testable"}
