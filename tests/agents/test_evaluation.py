@@ -8,11 +8,13 @@ import torch
 
 from pushpath.agents import (
     EVALUATION_COLUMNS,
+    evaluate,
     evaluation_frame,
     mean_path,
     train_enac,
     train_reinforce,
 )
+from pushpath.agents.reinforce import reinforce_policy
 
 from .conftest import agent_config
 
@@ -58,3 +60,40 @@ def test_a_result_without_snapshots_names_the_fix(task, learners):
     result = train_reinforce(task, agent_config("reinforce", max_episodes=5), learners)
     with pytest.raises(ValueError, match="eval_every"):
         evaluation_frame(result, task)
+
+
+class RowCounter:
+    """``task`` with the rows of every step counted."""
+
+    def __init__(self, task):
+        self.task, self.rows = task, 0
+
+    def __getattr__(self, name):
+        return getattr(self.task, name)
+
+    def step(self, states, actions):
+        self.rows += len(states)
+        return self.task.step(states, actions)
+
+
+def test_learners_with_the_same_parameters_share_their_monte_carlo_episodes(task, learners):
+    """R_init's Monte Carlo runs each distinct parameter vector once (eNAC's learners all start
+    at 0), and every learner's value is the one it gets evaluated alone."""
+    policy = reinforce_policy(task, agent_config("reinforce"))
+    distinct = torch.stack(
+        [policy.initial_params(torch.Generator().manual_seed(s)) for s in (1, 2)]
+    )
+    params = distinct[[0, 1, 0, 0]]  # four learners, two parameter vectors
+    k, gamma, end, episodes = learners.reward_weights, 0.9, learners.end_factor, 50
+    counted = RowCounter(task)
+    values = evaluate(counted, policy, params, k, gamma, end, episodes, seed=3)
+    assert counted.rows == 2 * episodes * task.horizon
+    for i in range(4):
+        alone = evaluate(task, policy, params[i : i + 1], k[i : i + 1], gamma, end, episodes, 3)
+        torch.testing.assert_close(values[i : i + 1], alone, rtol=1e-15, atol=0)
+    # -0.0 is not 0.0 here: a path through atan2 can tell them apart
+    signed = torch.zeros(2, policy.n_params, dtype=torch.float64)
+    signed[1, 0] = -0.0
+    counted.rows = 0
+    evaluate(counted, policy, signed, k[:2], gamma, end, episodes, seed=3)
+    assert counted.rows == 2 * episodes * task.horizon

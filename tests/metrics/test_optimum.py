@@ -5,10 +5,17 @@ from __future__ import annotations
 import dataclasses
 import itertools
 
+import pandas as pd
 import pytest
 import torch
 
-from pushpath.metrics import cem_optimum, sequence_returns, straight_push_returns
+from pushpath.metrics import (
+    cem_optimum,
+    sequence_returns,
+    straight_push_returns,
+    study_returns,
+    visual_outcome_optimum,
+)
 
 GAMMA, END = 0.8, 10.0
 NORMALISED_TOLERANCE = 0.01  # CEM's gap to the optimum, as a fraction of R_opt - R(straight push)
@@ -75,3 +82,69 @@ def test_cem_beats_or_equals_the_best_straight_push_on_the_synthetic_surrogate(
     final = optimum.states[-1]
     assert float(final[2]) == pytest.approx(rbfn_task.p_max_mm, rel=1e-2)  # pushes all the way
     assert torch.isfinite(torch.tensor(optimum.expected_return))
+
+
+class CountingTask:
+    """``task`` with every row its reward model is asked for counted."""
+
+    def __init__(self, task):
+        self.task, self.rows = task, 0
+
+    def __getattr__(self, name):
+        return getattr(self.task, name)
+
+    def step(self, states, actions):
+        next_states = self.task.advance(states, actions)
+        return next_states, self.step_rewards(next_states)
+
+    def step_rewards(self, states):
+        self.rows += len(states)
+        return self.task.step_rewards(states)
+
+
+@pytest.mark.parametrize("task_name", ["lqr", "rbfn_task"])
+def test_returns_of_the_task_outcome_alone_ask_the_reward_model_at_the_last_state_only(
+    request, task_name
+):
+    """k = 0: the return is end_factor r_stepV(x_H), the same numbers as the full rollout's,
+    with the reward model asked for N rows, not N H."""
+    task = request.getfixturevalue(task_name)
+    generator = torch.Generator().manual_seed(5)
+    n = 64
+    actions = torch.randn(n, task.horizon, task.action_dim, generator=generator)
+    actions = actions.to(torch.float64) * task.action_high
+    noise = torch.randn(n, task.state_dim, generator=generator, dtype=torch.float64)
+    zero = torch.zeros(2, dtype=torch.float64)
+    full, _, rewards = sequence_returns(task, actions, zero, GAMMA, END, noise)
+    counted = CountingTask(task)
+    fast = study_returns(counted, actions, zero, GAMMA, END, noise)
+    assert counted.rows == n
+    torch.testing.assert_close(fast, full, rtol=1e-15, atol=0)
+    torch.testing.assert_close(fast, END * rewards[:, -1, 0], rtol=1e-15, atol=0)
+    # k != 0: every step's reward counts, so every step is asked
+    counted.rows = 0
+    weighted = study_returns(counted, actions, torch.tensor(K["visual"]), GAMMA, END, noise)
+    assert counted.rows == n * task.horizon
+    expected, _, _ = sequence_returns(task, actions, torch.tensor(K["visual"]), GAMMA, END, noise)
+    torch.testing.assert_close(weighted, expected, rtol=1e-15, atol=0)
+
+
+def test_the_task_outcome_optimum_is_the_one_the_full_rollouts_find(rbfn_task, cfg):
+    """visual_outcome_optimum's shortcut changes no number of its search (same history, same
+    best sequence as CEM on a task without ``advance``)."""
+
+    class WithoutAdvance:
+        def __init__(self, task):
+            self.task = task
+
+        def __getattr__(self, name):
+            if name == "advance":
+                raise AttributeError(name)
+            return getattr(self.task, name)
+
+    small = dataclasses.replace(cfg.metrics, cem_iterations=15, cem_population=48)
+    fast = visual_outcome_optimum(rbfn_task, small)
+    full = visual_outcome_optimum(WithoutAdvance(rbfn_task), small)
+    torch.testing.assert_close(fast.actions, full.actions, rtol=1e-15, atol=0)
+    pd.testing.assert_frame_equal(fast.history, full.history, rtol=1e-15)
+    assert fast.expected_return == pytest.approx(full.expected_return, rel=1e-15)

@@ -128,16 +128,25 @@ def evaluate(
     """Monte Carlo mean return ``(L,)`` of the stochastic policies ``params (L, P)``.
 
     Every learner sees the same ``episodes`` noise draws (common random numbers), so a
-    learner's value does not depend on which or how many learners are evaluated with it.
+    learner's value does not depend on which or how many learners are evaluated with it,
+    and learners with the same parameters (eNAC's all start at 0; a seed's REINFORCE
+    learners share their start under both conditions) share their episodes: they are run
+    once and only the return is taken per learner.
     """
     generator = torch.Generator().manual_seed(seed)
-    n = params.shape[0]
     initial = torch.randn(episodes, task.state_dim, generator=generator, dtype=DTYPE)
     actions = torch.randn(episodes, task.horizon, task.action_dim, generator=generator, dtype=DTYPE)
+    # rows of the same bits, not merely equal values: -0.0 and 0.0 can push apart (atan2)
+    as_bits = params.contiguous().view(torch.int64)
+    bits, of_learner = torch.unique(as_bits, dim=0, return_inverse=True)
+    n = len(bits)
     initial = initial.expand(n, *initial.shape)
     actions = actions.expand(n, *actions.shape)
-    result = rollout(task, policy, params, initial, actions, reward_weights, gamma, end_factor)
-    return result.returns.mean(dim=1)
+    k = reward_weights[:1].expand(n, 2)  # any: only the step rewards are kept
+    once = rollout(task, policy, bits.view(DTYPE), initial, actions, k, gamma, end_factor)
+    step_rewards = once.step_rewards[of_learner]  # (L, E, H, 2)
+    study_return = StudyReturn(reward_weights[:, None, :], gamma, end_factor)  # k (L, 1, 2)
+    return study_return.total(step_rewards).mean(dim=1)
 
 
 def mean_path(task: BatchedTask, policy: GaussianPolicy, params: torch.Tensor) -> Episodes:

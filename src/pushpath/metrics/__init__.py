@@ -45,6 +45,7 @@ from .optimum import (
     open_loop_rollout,
     sequence_returns,
     straight_push_returns,
+    study_returns,
     visual_outcome_optimum,
 )
 from .paired import pair_by_seed, pair_order, paired_median_difference_ci, sign_test
@@ -119,6 +120,7 @@ __all__ = [
     "sequence_returns",
     "sign_test",
     "straight_push_returns",
+    "study_returns",
     "visual_outcome_optimum",
     "trailing_mean",
     "Verdict",

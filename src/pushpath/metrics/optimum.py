@@ -96,6 +96,35 @@ def sequence_returns(
     return returns, states, step_rewards
 
 
+def study_returns(
+    task: BatchedTask,
+    actions: torch.Tensor,
+    reward_weights: torch.Tensor,
+    gamma: float,
+    end_factor: float,
+    initial_noise: torch.Tensor | None = None,
+) -> torch.Tensor:
+    """Returns ``(N,)`` of sequences, the same numbers as :func:`sequence_returns`.
+
+    With ``k = 0`` the return is ``end_factor r_stepV(x_H)``: on a task with ``advance``
+    (:mod:`pushpath.tasks.protocol`) the states come from its kinematics and the reward model
+    is asked at ``x_H`` only, H times less work. The other step rewards enter as zeros,
+    which is what ``0 * r`` contributes (finite rewards: the states are clipped).
+    """
+    k = torch.as_tensor(reward_weights, dtype=DTYPE)
+    advance = getattr(task, "advance", None)
+    if k.any() or advance is None:
+        return sequence_returns(task, actions, k, gamma, end_factor, initial_noise)[0]
+    if initial_noise is None:
+        initial_noise = torch.zeros(actions.shape[0], task.state_dim, dtype=DTYPE)
+    state = task.reset(initial_noise)
+    for t in range(task.horizon):
+        state = advance(state, actions[:, t])
+    step_rewards = torch.zeros(actions.shape[0], task.horizon, 2, dtype=DTYPE)
+    step_rewards[:, -1] = task.step_rewards(state)
+    return StudyReturn(k.expand(actions.shape[0], 2), gamma, end_factor).total(step_rewards)
+
+
 def open_loop_rollout(
     task: BatchedTask, actions: torch.Tensor, initial_noise: torch.Tensor | None = None
 ) -> tuple[torch.Tensor, torch.Tensor]:
@@ -135,8 +164,7 @@ def noisy_sequence_return(
     initial = torch.randn(episodes, task.state_dim, generator=generator, dtype=DTYPE)
     eps = torch.randn(episodes, *actions.shape, generator=generator, dtype=DTYPE)
     noisy = actions.to(DTYPE).unsqueeze(0) + action_sigma * eps
-    returns, _, _ = sequence_returns(task, noisy, reward_weights, gamma, end_factor, initial)
-    return float(returns.mean())
+    return float(study_returns(task, noisy, reward_weights, gamma, end_factor, initial).mean())
 
 
 @torch.inference_mode()  # nothing here is differentiated: skip autograd's bookkeeping
@@ -174,7 +202,7 @@ def _cem(task: BatchedTask, k: torch.Tensor, gamma: float, end_factor: float, cf
         eps = torch.randn(n, h, a, generator=generator, dtype=DTYPE)
         samples = torch.maximum(torch.minimum(mean + std * eps, high), low)
         samples[0] = mean  # the mean is a candidate: the best never gets worse
-        returns, _, _ = sequence_returns(task, samples, k, gamma, end_factor)
+        returns = study_returns(task, samples, k, gamma, end_factor)
         elite_returns, elite_index = torch.topk(returns, n_elite)
         elites = samples[elite_index]
         if elite_returns[0] > best_return:

@@ -223,15 +223,20 @@ class RBFNPushTask:
         haptic = -(outputs[:, 3:] - self.pk_ref).norm(dim=-1)
         return torch.stack([visual, haptic], dim=-1)
 
-    def step(
-        self, states: torch.Tensor, actions: torch.Tensor
-    ) -> tuple[torch.Tensor, torch.Tensor]:
-        """Advance by ``P_max / H`` along ``d(actions)`` (rad; clipped to the measured range)."""
+    def advance(self, states: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+        """Next states ``(B, 3)``: ``P_max / H`` further along ``d(actions)`` (rad; clipped to
+        the measured range). Kinematics only: the simulator is not asked."""
         actions = torch.maximum(torch.minimum(actions, self.action_high), self.action_low)
         theta, alpha = torch.deg2rad(states[:, 0]), torch.deg2rad(states[:, 1])
         displacement = states[:, 2:3] * unit_directions(theta, alpha)
         displacement = displacement + self.step_mm * unit_directions(actions[:, 0], actions[:, 1])
-        next_states = self.clip_state(push_params(displacement))
+        return self.clip_state(push_params(displacement))
+
+    def step(
+        self, states: torch.Tensor, actions: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """:meth:`advance`, and the step rewards of the next states."""
+        next_states = self.advance(states, actions)
         return next_states, self.step_rewards(next_states)
 
 

@@ -112,12 +112,16 @@ class LinearQuadraticTask:
         haptic = -((states @ self.haptic_weight) * states) @ ones
         return torch.stack([visual, haptic], dim=-1)
 
+    def advance(self, states: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+        """Next states ``(B, S)`` (the actions clipped to the box)."""
+        actions = torch.clamp(actions, self.action_low, self.action_high)
+        return states @ self.dynamics.T + actions @ self.control.T
+
     def step(
         self, states: torch.Tensor, actions: torch.Tensor
     ) -> tuple[torch.Tensor, torch.Tensor]:
         """Next states ``(B, S)`` and step rewards ``(B, 2)`` of the next states."""
-        actions = torch.clamp(actions, self.action_low, self.action_high)
-        next_states = states @ self.dynamics.T + actions @ self.control.T
+        next_states = self.advance(states, actions)
         return next_states, self.step_rewards(next_states)
 
 

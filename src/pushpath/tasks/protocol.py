@@ -19,6 +19,12 @@ step       states ``(B, S)``,              next states ``(B, S)``,
                                            ``[r_stepV(x'), r_stepH(x')]``
 =========  ==============================  =====================================
 
+Optional, together: ``advance(states, actions)``, the next states alone, and
+``step_rewards(states)``, the step rewards ``(B, 2)`` of states, for a task whose next state
+does not depend on its reward model (the push tasks: the fingertip's kinematics; the
+linear-quadratic task). Where only ``r_stepV(x_H)`` counts, a caller then asks the reward
+model at ``x_H`` only (:func:`pushpath.metrics.optimum.study_returns`).
+
 Attributes: ``state_dim`` (S), ``action_dim`` (A), ``horizon`` (H steps per
 episode), ``state_low`` / ``state_high`` ``(S,)`` (the bounds a policy uses to
 normalise its input), ``action_low`` / ``action_high`` ``(A,)`` (actions are
