@@ -38,6 +38,7 @@ from ..config.evolution import EvolutionConfig
 from ..config.scene import SceneConfig
 from ..config.sensors import SensorsConfig
 from ..study import HAPTIC
+from .geometry import point_velocity
 from .haptics import pdc
 from .push import PushScene, check_push_input, push
 from .result import PushResult
@@ -212,7 +213,7 @@ def trace_push(
             set_d = (s2.setpoint - s.preload_setpoint["s2"]) * 1e3
             tip_d = (s2.tip() - s.tip0["s2"]) * 1e3
             lin, ang = s.object_velocity()
-            v = lin + np.cross(ang, s2.tip() - pos)
+            v = point_velocity(lin, ang, s2.tip() - pos)
             a = s2.finger.approach
             v_t = v - a * float(np.dot(v, a))
             contact_speed = float(np.linalg.norm(v_t) * 1e3)

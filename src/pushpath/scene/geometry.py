@@ -23,6 +23,18 @@ def direction(theta_deg: float, alpha_deg: float) -> np.ndarray:
     return np.array([math.cos(a) * math.cos(t), math.cos(a) * math.sin(t), -math.sin(a)])
 
 
+def point_velocity(linear, angular, offset) -> np.ndarray:
+    """Velocity ``v + w x r`` (3,) of a rigid body's point at ``offset`` ``r`` (3,) from its
+    centre, for the body's linear ``v`` and angular ``w`` velocity (3 each).
+
+    The cross product is np.cross's arithmetic (the same bits) written out: on 3-vectors
+    np.cross costs about 25 us in overhead, and the hybrid support asks every step."""
+    (wx, wy, wz), (rx, ry, rz) = angular, offset
+    return np.asarray(linear, float) + np.array(
+        [wy * rz - wz * ry, wz * rx - wx * rz, wx * ry - wy * rx]
+    )
+
+
 def directions(theta_deg: np.ndarray, alpha_deg: np.ndarray) -> np.ndarray:
     """:func:`direction` of each (theta, alpha) pair (deg, shape (n,)): shape (n, 3)."""
     pairs = zip(np.asarray(theta_deg, float), np.asarray(alpha_deg, float), strict=True)

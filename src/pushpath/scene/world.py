@@ -29,6 +29,7 @@ from ..config.sensors import SensorsConfig
 from ..study import FINGERS
 from . import bodies
 from .diagnostics import capture_c_stdout
+from .geometry import point_velocity
 from .mounts import CartesianMount
 from .vision import TagCamera
 
@@ -218,8 +219,7 @@ class GraspWorld:
         """P2 = -S_O2: move s2's set-point with minus the object's tangential velocity there."""
         pos, orn = p.getBasePositionAndOrientation(self.object, physicsClientId=self.cid)
         lin, ang = p.getBaseVelocity(self.object, physicsClientId=self.cid)
-        r = s2.tip() - np.array(pos)
-        v = np.array(lin) + np.cross(np.array(ang), r)
+        v = point_velocity(lin, ang, s2.tip() - np.array(pos))
         a = s2.finger.approach
         v_t = v - a * float(np.dot(v, a))
         s2.setpoint = s2.setpoint - self.hybrid_gain * v_t * self.dt
