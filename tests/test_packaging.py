@@ -152,3 +152,20 @@ def test_a_process_that_fits_no_regressor_does_not_import_scikit_learn():
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr[-2000:]
+
+
+@pytest.mark.slow  # a fresh interpreter: this one has imported everything
+def test_a_worker_that_trains_or_pushes_does_not_import_matplotlib():
+    """The modules whose functions run in worker processes (step 07's jobs, a cell's training,
+    a density grid, the learning steps' extra runs) compute without loading matplotlib or
+    seaborn (about 0.7 s of every worker's start-up); the figures still find them."""
+    workers = "pushpath.robustness.jobs, pushpath.readings.cell, pushpath.density.runner"
+    code = (
+        f"import sys, pushpath.agents.curves, {workers}\n"
+        "loaded = [m for m in ('matplotlib', 'seaborn') if m in sys.modules]\n"
+        "assert not loaded, f'{loaded} imported'\n"
+        "from pushpath.agents.plots import plot_curves\n"
+        "assert 'matplotlib.pyplot' in sys.modules\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]

@@ -16,14 +16,13 @@ from pushpath.agents.curves import (
     first_and_last,
     mean_curves,
     path_frame,
-    plot_curves,
-    plot_paths,
     policy_diagnostics,
     smoothed,
     summarise,
     t_interval,
     train_reporting_divergence,
 )
+from pushpath.agents.plots import plot_curves, plot_paths
 
 from .conftest import agent_config
 
@@ -171,7 +170,7 @@ def test_figures_draw(task, learners):
 
 
 def test_figure_words_name_conditions_and_fields_without_underscores():
-    from pushpath.agents.curves import facet_title, words
+    from pushpath.agents.plots import facet_title, words
 
     assert words("visual_haptic") == "visual-haptic" and words("scale_free") == "scale free"
     assert words(0.0005) == "0.0005"

@@ -30,12 +30,11 @@ from ..agents.curves import (
     first_and_last,
     mean_curves,
     path_frame,
-    plot_curves,
-    plot_paths,
     policy_diagnostics,
     summarise,
     train_reporting_divergence,
 )
+from ..agents.plots import plot_curves, plot_paths
 from ..agents.registry import agent_spec
 from ..config import AgentConfig, ConfigError, ConfigFamily, ReportConfig
 from ..jobs import start_jobs
