@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+import os
+import shutil
+import subprocess
+import sys
 import threading
 import time
 
 import pytest
 
-from pushpath.pipeline.schedule import run_by_needs
+from pushpath.pipeline.kernel import with_environment
+from pushpath.pipeline.schedule import NICENESS_OFF_PATH, critical_path, niceness, run_by_needs
 from pushpath.pipeline.steps import Step
 
 
@@ -77,3 +82,43 @@ def test_steps_that_need_a_step_outside_the_plan_run_and_zero_slots_are_refused(
     assert run_by_needs(steps(("04", ("03",))), Recorder({}), 2) == ["outcome 04"]
     with pytest.raises(ValueError, match="at least 1"):
         run_by_needs(PLAN, Recorder({}), 0)
+
+
+def test_the_critical_path_is_the_longest_chain_of_needs_and_only_it_runs_at_full_priority():
+    # the pipeline's shape: 02 -> 03 -> 07 (the longest chain), 01 -> 08 and 06 beside it
+    plan = steps(
+        ("01", ()),
+        ("02", ()),
+        ("03", ("02",)),
+        ("06", ("02", "03")),
+        ("07", ("02", "03")),
+        ("08", ("01",)),
+    )
+    seconds = {"01": 110, "02": 20, "03": 35, "06": 220, "07": 590, "08": 15}
+    expected = lambda step: float(seconds[step.number])  # noqa: E731
+    assert critical_path(plan, expected) == {"02", "03", "07"}
+    nice = niceness(plan, expected)
+    assert {n for n, v in nice.items() if v == 0} == {"02", "03", "07"}
+    assert {nice[n] for n in ("01", "06", "08")} == {NICENESS_OFF_PATH}
+    # a longer physics chain takes the path over; chains that tie are both on it
+    seconds.update({"01": 600, "08": 100})
+    assert critical_path(plan, expected) == {"01", "08"}
+    seconds.update({"01": 545, "08": 100})
+    assert critical_path(plan, expected) == {"01", "08", "02", "03", "07"}
+    # no expected times (a first run): no path, every step at the usual priority
+    assert critical_path(plan, lambda step: 0.0) == set()
+    assert set(niceness(plan, lambda step: 0.0).values()) == {0}
+
+
+def test_a_kernel_started_off_the_critical_path_runs_niced():
+    manager = with_environment({}, niceness=7)()
+    command = manager.format_kernel_cmd()
+    assert command[:3] == [shutil.which("nice"), "-n", "7"]
+    done = subprocess.run(
+        [*command[:3], sys.executable, "-c", "import os; print(os.nice(0))"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert int(done.stdout) == os.nice(0) + 7
+    assert with_environment({})().format_kernel_cmd()[0] != shutil.which("nice")

@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import shutil
 import signal
 from pathlib import Path
 
@@ -30,15 +31,24 @@ RUNNING: set[EncryptedKernelManager] = set()
 :func:`interrupt_kernels`."""
 
 
-def with_environment(env: dict[str, str]) -> type[EncryptedKernelManager]:
+def with_environment(env: dict[str, str], niceness: int = 0) -> type[EncryptedKernelManager]:
     """:class:`EncryptedKernelManager` whose kernels start with ``env`` over this process's
     environment: one step's settings reach its own kernel, not through ``os.environ``, which
-    steps running at once share. Its kernels are in :data:`RUNNING` while they run."""
+    steps running at once share. Its kernels are in :data:`RUNNING` while they run.
+
+    ``niceness > 0``: the kernel starts under ``nice`` (the worker processes it starts
+    inherit it), so that steps running at the same time share the cores unequally; where
+    there is no ``nice`` command it starts at the usual priority."""
+    nice = shutil.which("nice") if niceness > 0 else None
 
     class StepKernelManager(EncryptedKernelManager):
         async def _async_pre_start_kernel(self, **kw):
             kw["env"] = {**(kw.get("env") or os.environ), **env}
             return await super()._async_pre_start_kernel(**kw)
+
+        def format_kernel_cmd(self, extra_arguments=None) -> list[str]:
+            command = super().format_kernel_cmd(extra_arguments)
+            return [nice, "-n", str(niceness), *command] if nice else command
 
         async def _async_post_start_kernel(self, **kw) -> None:
             await super()._async_post_start_kernel(**kw)

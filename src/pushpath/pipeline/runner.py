@@ -31,7 +31,7 @@ from .heartbeat import heartbeat, pid_alive
 from .kernel import interrupt_kernels, with_environment
 from .manifest import MANIFEST_DIR, Manifest, read_manifest
 from .results_page import write_results_page
-from .schedule import default_slots, run_by_needs
+from .schedule import default_slots, niceness, run_by_needs
 from .steps import STEPS, Step, with_needs
 
 KERNEL_NAME = "pushpath"
@@ -78,6 +78,7 @@ def _execute(
     results_dir: Path,
     failed_dir: Path,
     progress: Path,
+    niceness: int = 0,
 ) -> None:
     import papermill
     from papermill.exceptions import PapermillExecutionError
@@ -94,7 +95,7 @@ def _execute(
                 "inputs_dir": str(results_dir),
             },
             kernel_name=KERNEL_NAME,
-            kernel_manager_class=with_environment({STATUS_ENV: str(progress)}),
+            kernel_manager_class=with_environment({STATUS_ENV: str(progress)}, niceness),
             cwd=str(notebooks_dir),
             progress_bar=sys.stderr.isatty(),
             log_output=False,
@@ -285,17 +286,20 @@ def _reproduce(plan: list[Step], run: _Run, slots: int) -> list[StepOutcome]:
         )
         return last.wall_s if last else 0.0
 
+    nice = niceness(plan, expected_s)  # the critical path first
+
     def run_one(step: Step) -> StepOutcome:
-        return _step(step, heads[step.number], run)
+        return _step(step, heads[step.number], run, nice[step.number])
 
     outcomes = run_by_needs(plan, run_one, slots, expected_s, run.log, interrupt_kernels)
     write_results_page(results_dir, run.target.results_page)
     return outcomes
 
 
-def _step(step: Step, head: str, run: _Run) -> StepOutcome:
+def _step(step: Step, head: str, run: _Run, niceness: int = 0) -> StepOutcome:
     """One step: skipped when unchanged here, copied from the reference when its inputs
-    equal the reference's, else run; its manifest written."""
+    equal the reference's, else run (its processes at CPU ``niceness``); its manifest
+    written."""
     overrides, cfg, target, log = run.overrides, run.cfg, run.target, run.log
     force, notebooks_dir = run.force, run.notebooks_dir
     results_dir = target.results_dir
@@ -320,10 +324,12 @@ def _step(step: Step, head: str, run: _Run) -> StepOutcome:
         wall_s, status = reused.wall_s, "copied"
         log(f"{head}: same inputs as in {target.reference}, copied from there")
     else:
-        log(f"{head}: running ...")
+        priority = " (off the critical path: lower CPU priority)" if niceness else ""
+        log(f"{head}: running{priority} ...")
         progress = target.cache_dir / "progress" / step.number
         with heartbeat(head, progress, log):
-            outputs, status = _run_step(step, overrides, notebooks_dir, target, progress), "ran"
+            outputs = _run_step(step, overrides, notebooks_dir, target, progress, niceness)
+            status = "ran"
         wall_s = time.perf_counter() - start
     for relative in set(previous.outputs if previous else ()) - set(outputs):
         (results_dir / relative).unlink(missing_ok=True)  # no longer written by the step
@@ -345,7 +351,12 @@ def _step(step: Step, head: str, run: _Run) -> StepOutcome:
 
 
 def _run_step(
-    step: Step, overrides: list[str], notebooks_dir: Path, target: Target, progress: Path
+    step: Step,
+    overrides: list[str],
+    notebooks_dir: Path,
+    target: Target,
+    progress: Path,
+    niceness: int = 0,
 ):
     """Execute the step's notebook into staging (its kernel's progress bars write to
     ``progress``), then promote its outputs; staging is removed whatever happens (a
@@ -354,7 +365,10 @@ def _run_step(
     staging = results_dir / STAGING_DIR / f"{step.number}-{os.getpid()}"
     shutil.rmtree(staging, ignore_errors=True)
     try:
-        _execute(step, overrides, notebooks_dir, staging, results_dir, target.failed_dir, progress)
+        failed_dir = target.failed_dir
+        _execute(
+            step, overrides, notebooks_dir, staging, results_dir, failed_dir, progress, niceness
+        )
         return _promote(staging, results_dir)
     finally:
         shutil.rmtree(staging, ignore_errors=True)

@@ -89,3 +89,39 @@ def _run(pool, plan, run_one, slots, rank, log) -> dict[str, object]:
     if error is not None:
         raise error
     return finished
+
+
+NICENESS_OFF_PATH = 10
+"""The CPU niceness of a step off the critical path (0 on it): the machine serves the chain
+that decides the pipeline's end first, and the other steps take the cores it leaves idle."""
+
+
+def critical_path(plan: Sequence[Step], expected_s: Callable[[Step], float]) -> set[str]:
+    """The numbers of the steps on the longest chain of needs in ``plan`` by ``expected_s``
+    (all of the chains that tie). Empty when no step has an expected time."""
+    by_number = {step.number: step for step in plan}
+    needed_by = {n: [s.number for s in plan if n in s.needs] for n in by_number}
+    head: dict[str, float] = {}  # longest chain ending with the step, the step included
+    tail: dict[str, float] = {}  # longest chain starting with it
+
+    def head_of(n: str) -> float:
+        if n not in head:
+            needs = [m for m in by_number[n].needs if m in by_number]
+            head[n] = expected_s(by_number[n]) + max(map(head_of, needs), default=0.0)
+        return head[n]
+
+    def tail_of(n: str) -> float:
+        if n not in tail:
+            tail[n] = expected_s(by_number[n]) + max(map(tail_of, needed_by[n]), default=0.0)
+        return tail[n]
+
+    through = {n: head_of(n) + tail_of(n) - expected_s(by_number[n]) for n in by_number}
+    longest = max(through.values(), default=0.0)
+    return {n for n, t in through.items() if longest > 0.0 and t >= longest * (1 - 1e-9)}
+
+
+def niceness(plan: Sequence[Step], expected_s: Callable[[Step], float]) -> dict[str, int]:
+    """Each step's CPU niceness: 0 on the critical path, :data:`NICENESS_OFF_PATH` off it
+    (every step 0 when none has an expected time)."""
+    on_path = critical_path(plan, expected_s)
+    return {s.number: 0 if not on_path or s.number in on_path else NICENESS_OFF_PATH for s in plan}
