@@ -46,7 +46,8 @@ SMOKE_FORM = {
 """README command -> the commands this test runs for it (``{smoke}``: the smoke run)."""
 
 COVERED_ELSEWHERE = {
-    "make reproduce": "the canonical run itself (27 min); its smoke form is the base run here",
+    "make reproduce": "the canonical run itself (docs/reproducing.md times it); its smoke form is "
+    "the base run here",
     "make test": "this test suite (CI's .ci/run calls it)",
     ".venv/bin/pushpath sweep": "the 16-cell multirun; tests/readings/test_sweep.py runs a "
     "2x2 corner of the same multirun in a subprocess and checks it against in-process cells",
