@@ -150,8 +150,7 @@ def test_a_process_that_fits_no_regressor_does_not_import_scikit_learn():
         "assert len(folds(np.arange(12.0).reshape(4, 3), 2, 0)) == 2\n"
         "assert 'sklearn' in sys.modules\n"
     )
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert done.returncode == 0, done.stderr[-2000:]
+    in_a_fresh_interpreter(code)
 
 
 @pytest.mark.slow  # a fresh interpreter: this one has imported everything
@@ -167,5 +166,10 @@ def test_a_worker_that_trains_or_pushes_does_not_import_matplotlib():
         "from pushpath.agents.plots import plot_curves\n"
         "assert 'matplotlib.pyplot' in sys.modules\n"
     )
+    in_a_fresh_interpreter(code)
+
+
+def in_a_fresh_interpreter(code: str) -> None:
+    """Run ``code`` in a new Python process of this venv; fail with its error output."""
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr[-2000:]

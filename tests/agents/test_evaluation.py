@@ -16,6 +16,7 @@ from pushpath.agents import (
 )
 from pushpath.agents.reinforce import reinforce_policy
 
+from ..counting import RewardRowCounter
 from .conftest import agent_config
 
 TRAIN = {"reinforce": train_reinforce, "nac": train_enac}
@@ -62,20 +63,6 @@ def test_a_result_without_snapshots_names_the_fix(task, learners):
         evaluation_frame(result, task)
 
 
-class RowCounter:
-    """``task`` with the rows of every step counted."""
-
-    def __init__(self, task):
-        self.task, self.rows = task, 0
-
-    def __getattr__(self, name):
-        return getattr(self.task, name)
-
-    def step(self, states, actions):
-        self.rows += len(states)
-        return self.task.step(states, actions)
-
-
 def test_learners_with_the_same_parameters_share_their_monte_carlo_episodes(task, learners):
     """R_init's Monte Carlo runs each distinct parameter vector once (eNAC's learners all start
     at 0), and every learner's value is the one it gets evaluated alone."""
@@ -85,7 +72,7 @@ def test_learners_with_the_same_parameters_share_their_monte_carlo_episodes(task
     )
     params = distinct[[0, 1, 0, 0]]  # four learners, two parameter vectors
     k, gamma, end, episodes = learners.reward_weights, 0.9, learners.end_factor, 50
-    counted = RowCounter(task)
+    counted = RewardRowCounter(task)
     values = evaluate(counted, policy, params, k, gamma, end, episodes, seed=3)
     assert counted.rows == 2 * episodes * task.horizon
     for i in range(4):

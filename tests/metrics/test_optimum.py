@@ -17,6 +17,8 @@ from pushpath.metrics import (
     visual_outcome_optimum,
 )
 
+from ..counting import RewardRowCounter
+
 GAMMA, END = 0.8, 10.0
 NORMALISED_TOLERANCE = 0.01  # CEM's gap to the optimum, as a fraction of R_opt - R(straight push)
 K = {"visual": [1.0, 0.0], "visual_haptic": [1.0, 0.01]}
@@ -84,24 +86,6 @@ def test_cem_beats_or_equals_the_best_straight_push_on_the_synthetic_surrogate(
     assert torch.isfinite(torch.tensor(optimum.expected_return))
 
 
-class CountingTask:
-    """``task`` with every row its reward model is asked for counted."""
-
-    def __init__(self, task):
-        self.task, self.rows = task, 0
-
-    def __getattr__(self, name):
-        return getattr(self.task, name)
-
-    def step(self, states, actions):
-        next_states = self.task.advance(states, actions)
-        return next_states, self.step_rewards(next_states)
-
-    def step_rewards(self, states):
-        self.rows += len(states)
-        return self.task.step_rewards(states)
-
-
 @pytest.mark.parametrize("task_name", ["lqr", "rbfn_task"])
 def test_returns_of_the_task_outcome_alone_ask_the_reward_model_at_the_last_state_only(
     request, task_name
@@ -116,7 +100,7 @@ def test_returns_of_the_task_outcome_alone_ask_the_reward_model_at_the_last_stat
     noise = torch.randn(n, task.state_dim, generator=generator, dtype=torch.float64)
     zero = torch.zeros(2, dtype=torch.float64)
     full, _, rewards = sequence_returns(task, actions, zero, GAMMA, END, noise)
-    counted = CountingTask(task)
+    counted = RewardRowCounter(task)
     fast = study_returns(counted, actions, zero, GAMMA, END, noise)
     assert counted.rows == n
     torch.testing.assert_close(fast, full, rtol=1e-15, atol=0)
