@@ -15,6 +15,7 @@ from pushpath.agents import (
     train_reinforce,
 )
 from pushpath.agents.reinforce import reinforce_policy
+from pushpath.agents.rollout import rollout
 
 from ..counting import RewardRowCounter
 from .conftest import agent_config
@@ -78,6 +79,16 @@ def test_learners_with_the_same_parameters_share_their_monte_carlo_episodes(task
     for i in range(4):
         alone = evaluate(task, policy, params[i : i + 1], k[i : i + 1], gamma, end, episodes, 3)
         torch.testing.assert_close(values[i : i + 1], alone, rtol=1e-15, atol=0)
+    # the same numbers as one rollout per learner, on the common noise
+    generator = torch.Generator().manual_seed(3)
+    initial = torch.randn(episodes, task.state_dim, generator=generator, dtype=torch.float64)
+    noise = torch.randn(
+        episodes, task.horizon, task.action_dim, generator=generator, dtype=torch.float64
+    )
+    each = rollout(
+        task, policy, params, initial.expand(4, -1, -1), noise.expand(4, -1, -1, -1), k, gamma, end
+    )
+    torch.testing.assert_close(values, each.returns.mean(dim=1), rtol=1e-15, atol=0)
     # -0.0 is not 0.0 here: a path through atan2 can tell them apart
     signed = torch.zeros(2, policy.n_params, dtype=torch.float64)
     signed[1, 0] = -0.0

@@ -120,5 +120,5 @@ def test_a_kernel_started_off_the_critical_path_runs_niced():
         text=True,
         check=True,
     )
-    assert int(done.stdout) == os.nice(0) + 7
+    assert int(done.stdout) == min(19, os.nice(0) + 7)  # 19: the lowest priority
     assert with_environment({})().format_kernel_cmd()[0] != shutil.which("nice")

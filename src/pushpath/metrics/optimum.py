@@ -106,14 +106,15 @@ def study_returns(
 ) -> torch.Tensor:
     """Returns ``(N,)`` of sequences, the same numbers as :func:`sequence_returns`.
 
-    With ``k = 0`` the return is ``end_factor r_stepV(x_H)``: on a task with ``advance``
-    (:mod:`pushpath.tasks.protocol`) the states come from its kinematics and the reward model
-    is asked at ``x_H`` only, H times less work. The other step rewards enter as zeros,
-    which is what ``0 * r`` contributes (finite rewards: the states are clipped).
+    With ``k = 0`` the return is ``end_factor r_stepV(x_H)``: on a task with ``advance`` and
+    ``step_rewards`` (:mod:`pushpath.tasks.protocol`) the states come from its kinematics and
+    the reward model is asked at ``x_H`` only, H times less work. The other step rewards
+    enter as zeros, which is what ``0 * r`` contributes where they are finite (a state that
+    is not carries on to ``x_H``, whose reward then is not either).
     """
     k = torch.as_tensor(reward_weights, dtype=DTYPE)
     advance = getattr(task, "advance", None)
-    if k.any() or advance is None:
+    if k.any() or advance is None or not hasattr(task, "step_rewards"):
         return sequence_returns(task, actions, k, gamma, end_factor, initial_noise)[0]
     if initial_noise is None:
         initial_noise = torch.zeros(actions.shape[0], task.state_dim, dtype=DTYPE)

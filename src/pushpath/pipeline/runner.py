@@ -280,13 +280,14 @@ def _reproduce(plan: list[Step], run: _Run, slots: int) -> list[StepOutcome]:
         run.log(f"writing to {results_dir} (the committed results/ are not touched)")
     heads = {step.number: f"[{i}/{len(plan)}] {step.name}" for i, step in enumerate(plan, 1)}
 
-    def expected_s(step: Step) -> float:  # the last run's wall time here, else the record's
-        last = read_manifest(results_dir, step.number) or read_manifest(
-            COMMITTED_RESULTS, step.number
-        )
-        return last.wall_s if last else 0.0
+    expected = {step.number: _last_wall_s(step, results_dir) for step in plan}
 
-    nice = niceness(plan, expected_s)  # the critical path first
+    def expected_s(step: Step) -> float:
+        return expected[step.number]
+
+    # the critical path first, where steps share the cores and there is a `nice` to run
+    shared = slots > 1 and shutil.which("nice") is not None
+    nice = niceness(plan, expected_s) if shared else dict.fromkeys(expected, 0)
 
     def run_one(step: Step) -> StepOutcome:
         return _step(step, heads[step.number], run, nice[step.number])
@@ -294,6 +295,12 @@ def _reproduce(plan: list[Step], run: _Run, slots: int) -> list[StepOutcome]:
     outcomes = run_by_needs(plan, run_one, slots, expected_s, run.log, interrupt_kernels)
     write_results_page(results_dir, run.target.results_page)
     return outcomes
+
+
+def _last_wall_s(step: Step, results_dir: Path) -> float:
+    """The step's wall time in its last run here, else in the record's (0: never run)."""
+    last = read_manifest(results_dir, step.number) or read_manifest(COMMITTED_RESULTS, step.number)
+    return last.wall_s if last else 0.0
 
 
 def _step(step: Step, head: str, run: _Run, niceness: int = 0) -> StepOutcome:
