@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import multiprocessing
 import os
+from concurrent.futures.process import BrokenProcessPool
 
+import pytest
 from joblib import delayed
 
-from pushpath.jobs import start_jobs
+from pushpath.jobs import n_workers, run_jobs, start_jobs, start_method
 
 
 def square_and_pid(x: int) -> tuple[int, int]:
@@ -44,3 +47,63 @@ def test_named_results_are_the_same_in_this_process_or_workers():
     assert {name: value for name, (value, _) in waited.items()} == {"b": 9, "a": 4, "c": 25}
     assert os.getpid() not in {pid for _, pid in waited.values()}
     assert there() is waited  # waiting again gives the same results
+
+
+def apply(function, value):
+    return function(value), os.getpid()
+
+
+def sleep_then(seconds: float, value):
+    import time
+
+    time.sleep(seconds)
+    return value
+
+
+def fail(message: str):
+    raise ValueError(message)
+
+
+def die():
+    os._exit(3)
+
+
+def test_results_come_in_the_calls_order_whatever_finishes_first():
+    calls = [delayed(sleep_then)(s, i) for i, s in enumerate([0.3, 0.0, 0.1])]
+    assert list(run_jobs(calls, 2)) == [0, 1, 2]
+    assert list(run_jobs(calls, 1)) == [0, 1, 2]
+    assert list(run_jobs([], 2)) == []
+
+
+def test_forked_workers_take_the_inputs_from_memory_unpickled():
+    # a lambda cannot be pickled: only a fork of this process can run it
+    assert start_method() == "fork"
+    [(value, pid)] = run_jobs([delayed(apply)(lambda x: x + 1, 2)], 2)
+    assert (value, pid != os.getpid()) == (3, True)
+
+
+def test_spawned_workers_run_the_pickled_calls():
+    results = list(run_jobs([delayed(square_and_pid)(x) for x in (2, 3)], 2, method="spawn"))
+    assert [value for value, _ in results] == [4, 9]
+    assert os.getpid() not in {pid for _, pid in results}
+
+
+def test_an_error_in_a_job_reaches_the_caller_and_a_dead_worker_stops_the_jobs():
+    with pytest.raises(ValueError, match="bad push"):
+        list(run_jobs([delayed(sleep_then)(0.0, 1), delayed(fail)("bad push")], 2))
+    with pytest.raises(BrokenProcessPool):  # not a wait for a result that never comes
+        list(run_jobs([delayed(die)(), delayed(sleep_then)(0.0, 1)], 2))
+
+
+def test_leaving_early_ends_the_running_workers():
+    before = set(multiprocessing.active_children())
+    results = run_jobs([delayed(sleep_then)(0.0, 0), delayed(sleep_then)(600.0, 1)], 2)
+    workers = set(multiprocessing.active_children()) - before
+    assert len(workers) == 2 and next(results) == 0
+    results.close()  # as an error or Ctrl-C in the caller would
+    assert not any(worker.is_alive() for worker in workers)
+
+
+def test_workers_are_one_per_core_at_most_one_per_job():
+    assert n_workers(-1, 100) == n_workers(0, 100) == (os.cpu_count() or 1)
+    assert n_workers(8, 3) == 3 and n_workers(2, 1) == 1

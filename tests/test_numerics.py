@@ -11,6 +11,7 @@ import joblib
 import pytest
 
 from pushpath import numerics
+from pushpath.jobs import run_jobs
 from pushpath.numerics import THREAD_VARIABLES, apply_pins, in_force, pins
 
 AVX2 = frozenset({"sse4_2", "avx", "avx2", "fma"})
@@ -79,11 +80,10 @@ def _worker_state() -> dict:
     return in_force()
 
 
-@pytest.mark.slow  # a worker process
-def test_a_worker_process_runs_pinned():
-    (state,) = joblib.Parallel(n_jobs=2, backend="loky")(
-        joblib.delayed(_worker_state)() for _ in range(1)
-    )
+@pytest.mark.slow  # worker processes
+@pytest.mark.parametrize("method", ["fork", "spawn"])
+def test_a_worker_process_runs_pinned(method):
+    (state,) = run_jobs([joblib.delayed(_worker_state)()], 2, method=method)
     assert _pinned_part(state) == _expected()
 
 

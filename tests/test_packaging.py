@@ -157,7 +157,8 @@ def test_a_process_that_fits_no_regressor_does_not_import_scikit_learn():
 def test_a_worker_that_trains_or_pushes_does_not_import_matplotlib():
     """The modules whose functions run in worker processes (step 07's jobs, a cell's training,
     a density grid, the learning steps' extra runs) compute without loading matplotlib or
-    seaborn (about 0.7 s of every worker's start-up); the figures still find them."""
+    seaborn (about 0.7 s of a spawned worker's start-up, where workers cannot be forked);
+    the figures still find them."""
     workers = "pushpath.robustness.jobs, pushpath.readings.cell, pushpath.density.runner"
     code = (
         f"import sys, pushpath.agents.curves, {workers}\n"

@@ -34,7 +34,6 @@ SMOKE_FORM = {
     ".venv/bin/pushpath reproduce --only 04 reward.visual_unit=rad": [
         "pushpath reproduce --only 04 reward.visual_unit=rad profile=smoke --reference {smoke}"
     ],
-    ".venv/bin/pushpath figures": ["pushpath figures"],
     ".venv/bin/pushpath config agent=nac": ["pushpath config agent=nac"],
     ".venv/bin/pushpath train agent=nac reward=visual_haptic n_seeds=30": [
         "pushpath train agent=nac reward=visual_haptic n_seeds=30 profile=smoke"
@@ -49,6 +48,8 @@ COVERED_ELSEWHERE = {
     "make reproduce": "the canonical run itself (docs/reproducing.md times it); its smoke form is "
     "the base run here",
     "make test": "this test suite (CI's .ci/run calls it)",
+    ".venv/bin/pushpath figures": "tests/pipeline/test_notebooks.py runs it on the smoke run "
+    "(--results) and compares every figure byte for byte with the one its notebook drew",
     ".venv/bin/pushpath sweep": "the 16-cell multirun; tests/readings/test_sweep.py runs a "
     "2x2 corner of the same multirun in a subprocess and checks it against in-process cells",
     ".venv/bin/pushpath paths": "learning and searching in physics (about 25 min); "

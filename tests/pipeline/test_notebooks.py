@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import ast
 import json
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -87,17 +91,22 @@ def test_parameters_notebook_reports_smoke_changes(smoke_results):
 
 
 @pytest.mark.slow
-def test_figures_redraw_from_the_data_byte_for_byte(smoke_results, tmp_path):
-    """``pushpath figures`` in this process draws what the notebooks' kernels drew: the
-    figures are a reproducible function of the data files (seeded jitter, no timestamps)."""
-    from pushpath.figures import redraw
-
+def test_the_figures_command_redraws_what_the_kernels_drew_byte_for_byte(smoke_results, tmp_path):
+    """The README's ``pushpath figures``, as a user types it, on the smoke run: the figures
+    are a reproducible function of the data files (seeded jitter, no timestamps)."""
     results, _ = smoke_results
-    written = redraw(results, tmp_path, log=lambda _: None)
-    drawn = {p.stem for p in (results / "figures").glob("*.png")}
-    assert set(written) == drawn
-    for name, path in written.items():
-        assert path.read_bytes() == (results / "figures" / f"{name}.png").read_bytes(), name
+    bin_dir = Path(sys.executable).parent
+    command = ["pushpath", "figures", "--results", str(results), "--out", str(tmp_path)]
+    env = dict(os.environ, PATH=f"{bin_dir}{os.pathsep}{os.environ['PATH']}")
+    done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, done.stderr[-3000:]
+    drawn = {p.name for p in (results / "figures").glob("*.png")}
+    written = {p.name for p in (tmp_path / "figures").glob("*.png")}
+    assert written == drawn and f"{len(drawn)} figures from {results}" in done.stdout
+    for name in sorted(written):
+        assert (tmp_path / "figures" / name).read_bytes() == (
+            results / "figures" / name
+        ).read_bytes(), name
 
 
 @pytest.mark.slow

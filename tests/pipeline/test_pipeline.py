@@ -208,6 +208,20 @@ def test_scalar_keys_and_step_overrides_are_fingerprinted(project):
     assert _statuses(reproduce(["n_seeds=3"], **run)) == ["skipped"]
 
 
+def test_a_field_of_a_section_is_fingerprinted_alone():
+    from pushpath.config import compose_config
+    from pushpath.pipeline.fingerprint import config_prints
+    from pushpath.pipeline.steps import step_by_number
+
+    rbfn = step_by_number("03")  # of the agent, it reads the return's gamma and horizon
+    prints = config_prints(rbfn, compose_config([]))
+    assert prints == config_prints(rbfn, compose_config(["agent=nac", "agent.sigma=0.3"]))
+    for changed in ("agent.gamma=0.9", "agent.horizon=5"):
+        assert prints != config_prints(rbfn, compose_config([changed])), changed
+    with pytest.raises(PipelineError, match="'agent.gamm'"):
+        config_prints(Step("03", "n", config_sections=("agent.gamm",)), compose_config([]))
+
+
 @pytest.mark.slow
 def test_outputs_a_step_no_longer_writes_are_removed(project):
     (project["notebooks_dir"] / "00_table.ipynb").unlink()

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from joblib import Parallel, delayed
+from joblib import delayed
 
 from ..cache import PACKAGE, cached, library_versions
 from ..config import ConfigFamily, config_hash
@@ -35,6 +35,7 @@ from ..files import (
     write_csv_atomic,
     write_json_atomic,
 )
+from ..jobs import run_jobs as jobs_in_workers
 from ..locks import exclusive
 from ..metrics.optimum import single_thread
 from ..runs import command_folder
@@ -252,8 +253,7 @@ def run_jobs(jobs: dict[str, tuple], n_workers: int, done_so_far: int, total: in
     names = list(jobs)
     calls = [delayed(_timed)(name, function, args) for name, (function, args) in jobs.items()]
     results = {}
-    parallel = Parallel(n_jobs=n_workers or -1, return_as="generator_unordered")
-    for name, result, seconds in parallel(calls):
+    for name, result, seconds in jobs_in_workers(calls, n_workers or -1, ordered=False):
         results[name] = result
         done_so_far += 1
         print(f"pushpath paths: {done_so_far}/{total} jobs done ({name}, {seconds:.0f} s)")

@@ -35,11 +35,21 @@ def source_hash(step: Step, root: Path = SOURCE_DIR) -> str:
 
 
 def _config_hash(cfg, key: str) -> str:
-    """Hash of the top-level ``key``: a section as is, a scalar (``n_seeds``) as ``{key: v}``."""
+    """Hash of ``key`` (top level, or dotted: ``agent.gamma``): a section as is, a scalar
+    (``n_seeds``) as ``{key: v}``."""
     from ..config import config_hash
 
-    value = cfg[key]
+    parent, _, leaf = key.rpartition(".")
+    section = OmegaConf.select(cfg, parent) if parent else cfg
+    if not OmegaConf.is_config(section) or leaf not in section:
+        raise PipelineError(f"a step reads config key {key!r}, which the config does not have")
+    value = section[leaf]
     return config_hash(value if OmegaConf.is_config(value) else OmegaConf.create({key: value}))
+
+
+def config_prints(step: Step, cfg) -> dict[str, str]:
+    """The hash of every config key the step reads (:attr:`Step.config_sections`)."""
+    return {key: _config_hash(cfg, key) for key in step.config_sections}
 
 
 def fingerprint(step: Step, cfg, notebooks_dir: Path, results_dir: Path) -> dict:
@@ -57,7 +67,7 @@ def fingerprint(step: Step, cfg, notebooks_dir: Path, results_dir: Path) -> dict
         inputs.update(manifest.data_outputs())
     prints = {
         "notebook": file_sha256(notebooks_dir / step.notebook),
-        "config": {key: _config_hash(cfg, key) for key in step.config_sections},
+        "config": config_prints(step, cfg),
         "source": source_hash(step),
         "inputs": inputs,
     }

@@ -14,8 +14,8 @@ class Step:
     notebook: str
     """File name under notebooks/."""
     config_sections: tuple[str, ...]
-    """Top-level config keys whose values the notebook reads (a change reruns it): sections
-    (``agent``) or scalars (``n_seeds``)."""
+    """Config keys whose values the notebook reads (a change reruns it): sections
+    (``agent``), scalars (``n_seeds``) or single fields of a section (``agent.gamma``)."""
     needs: tuple[str, ...] = ()
     """Numbers of the steps whose outputs this one reads."""
     agent: str | None = None
@@ -108,7 +108,17 @@ STEPS: tuple[Step, ...] = (
     Step(
         "03",
         "03_rbfn_regression.ipynb",
-        config_sections=("rbfn", "reward", "agent", "grid", "metrics", "seed"),
+        # of the agent, only the return's discount and horizon (an agent's step size or
+        # exploration does not refit the simulator)
+        config_sections=(
+            "rbfn",
+            "reward",
+            "agent.gamma",
+            "agent.horizon",
+            "grid",
+            "metrics",
+            "seed",
+        ),
         needs=("02",),
         sources=(
             "steps/__init__.py",

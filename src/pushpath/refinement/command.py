@@ -21,11 +21,12 @@ from dataclasses import asdict, replace
 from pathlib import Path
 
 import pandas as pd
-from joblib import Parallel, delayed
+from joblib import delayed
 
 from ..config import ConfigError, ConfigFamily
 from ..density import load_dataset, save_dataset
 from ..files import write_csv_atomic, write_json_atomic
+from ..jobs import run_jobs
 from ..locks import exclusive
 from ..pathstudy.command import json_safe
 from ..results import Results
@@ -120,8 +121,7 @@ def run_blind(
         for k in range(1, len(counts))
     ]
     blind = [replace(loop[0], design=BLIND, new_rows=loop[0].new_rows.iloc[:0])]
-    parallel = Parallel(n_jobs=settings.n_workers or -1, return_as="generator")
-    for result in parallel(calls):
+    for result in run_jobs(calls, settings.n_workers or -1):
         blind.append(result)
         print(
             f"pushpath refinement: blind round {result.round} done "

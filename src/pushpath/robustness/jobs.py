@@ -1,11 +1,11 @@
 """The worker jobs of notebook 07: each deterministic, each cached on disk when it finishes.
 
-A job runs in a worker process (joblib's loky) on one torch thread, so its numbers do not
-depend on how many workers ran or in which order (tested). A finished job's result is kept
-in the run's cache folder (:func:`run_cache`), keyed by the job's arguments: a step
-interrupted and started again reruns only the jobs that had not finished (the step removes
-the cache when it has written its results); the density grids also resume push by push
-(:func:`pushpath.density.run_grid`).
+A job runs in a worker process (:func:`pushpath.jobs.run_jobs`) on one torch thread, so its
+numbers do not depend on how many workers ran or in which order (tested). A finished job's
+result is kept in the run's cache folder (:func:`run_cache`), keyed by the job's arguments:
+a step interrupted and started again reruns only the jobs that had not finished (the step
+removes the cache when it has written its results); the density grids also resume push by
+push (:func:`pushpath.density.run_grid`).
 """
 
 from __future__ import annotations

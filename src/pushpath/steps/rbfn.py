@@ -209,8 +209,8 @@ def fit_and_compare(
 
     Kept in ``.cache/surrogate`` (:mod:`pushpath.cache`) by the data set's content, the
     ``rbfn`` section, the GP baseline's settings, the package's code and the libraries:
-    the step reruns when the agent or the reward changes (its landscape and the return's
-    terms read them), but the fit, which reads neither, is then loaded, not redone."""
+    the step reruns when the agent's gamma or horizon or the reward changes (its landscape
+    and the return's terms read them), but the fit, which reads neither, is then loaded."""
     cfg = family.cfg
     gp_cfg = family.variant(surrogate="gp").surrogate  # the GP simulator's settings
     pk_ref = np.array(meta["pk_ref"])

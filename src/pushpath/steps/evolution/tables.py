@@ -3,14 +3,14 @@
 from __future__ import annotations
 
 import itertools
-import os
 from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
-from joblib import Parallel, delayed
+from joblib import delayed
 
 from ...config import ConfigFamily
+from ...jobs import run_jobs
 from ...progress import track
 from ...scene import PushScene, check_push_input
 from ...scene import evolution as measure
@@ -94,9 +94,8 @@ def push_sets(
     per core); a scene is deterministic, so the table is the same for any number of them.
     """
     cfgs = [family.variant(**variant) for variant in variants]
-    workers = family.cfg.evolution.n_workers or os.cpu_count() or 1
-    calls = (delayed(measure.run_push_set)(cfg.scene, cfg.sensors, pushes) for cfg in cfgs)
-    tables = Parallel(n_jobs=min(workers, len(cfgs)), return_as="generator")(calls)
+    calls = [delayed(measure.run_push_set)(cfg.scene, cfg.sensors, pushes) for cfg in cfgs]
+    tables = run_jobs(calls, family.cfg.evolution.n_workers)
     return pd.concat(
         list(track(tables, len(cfgs), desc, "push sets", show=False)), ignore_index=True
     )

@@ -10,10 +10,11 @@ from collections.abc import Hashable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from joblib import Parallel, delayed
+from joblib import delayed
 
 from ...config import ConfigFamily
 from ...config.variants import variant_overrides
+from ...jobs import run_jobs
 from ...locks import exclusive
 from ...progress import track
 from ...results import Results
@@ -51,9 +52,9 @@ def n_jobs(setting: int) -> int:
 
 
 def parallel(calls: Mapping[Hashable, object], workers: int, desc: str, progress: bool) -> dict:
-    """Run named ``delayed`` calls in worker processes: job name -> its result."""
-    generator = Parallel(n_jobs=workers, return_as="generator")(calls.values())
-    results = track(generator, len(calls), desc, "jobs", show=progress)
+    """Run named ``delayed`` calls in worker processes (:func:`~pushpath.jobs.run_jobs`):
+    job name -> its result."""
+    results = track(run_jobs(list(calls.values()), workers), len(calls), desc, "jobs", progress)
     return dict(zip(calls, results, strict=True))
 
 
