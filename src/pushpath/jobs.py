@@ -10,7 +10,7 @@ calls pickled. Every pushpath process runs its math libraries on one thread
 
 A worker that dies (out of memory, a crash) stops the jobs with
 :class:`~concurrent.futures.process.BrokenProcessPool`; an error in a job reaches the caller
-as that error; leaving early (an error, Ctrl-C, a closed iterator) ends the workers at once.
+as that error; leaving early (an error, Ctrl-C, a closed iterator) kills the workers at once.
 """
 
 from __future__ import annotations
@@ -73,12 +73,12 @@ def _collect(futures, pool: ProcessPoolExecutor, workers: set, token: int) -> It
             yield future.result()
         finished = True
     finally:
-        pool.shutdown(wait=finished, cancel_futures=True)
         if not finished:  # a job failed or the caller left: stop the running ones too
             for worker in workers:
-                worker.terminate()
-            for worker in workers:
-                worker.join()
+                worker.kill()
+        # the pool's own thread reaps the workers: waiting for it, not joining them here,
+        # leaves no worker whose end another thread has not yet recorded
+        pool.shutdown(wait=True, cancel_futures=True)
         _PENDING.pop(token, None)
 
 
