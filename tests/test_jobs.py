@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import time
 from concurrent.futures.process import BrokenProcessPool
 
 import pytest
 from joblib import delayed
 
+from pushpath import jobs
 from pushpath.jobs import n_workers, run_jobs, start_jobs, start_method
 
 
@@ -95,15 +97,61 @@ def test_an_error_in_a_job_reaches_the_caller_and_a_dead_worker_stops_the_jobs()
         list(run_jobs([delayed(die)(), delayed(sleep_then)(0.0, 1)], 2))
 
 
-def test_leaving_early_ends_the_running_workers():
+def _new_workers(before: set) -> set:
+    return set(multiprocessing.active_children()) - before
+
+
+def test_leaving_early_kills_the_running_workers_at_once():
+    for read_one in (True, False):  # closed after a result, or before any
+        before = set(multiprocessing.active_children())
+        results = run_jobs([delayed(sleep_then)(0.0, 0), delayed(sleep_then)(600.0, 1)], 2)
+        workers = _new_workers(before)
+        assert len(workers) == 2
+        if read_one:
+            assert next(results) == 0
+        started = time.monotonic()
+        results.close()  # as an error or Ctrl-C in the caller would
+        assert time.monotonic() - started < 30  # not a wait for the 600 s job
+        assert not any(worker.is_alive() for worker in workers)
+        assert not jobs._PENDING
+
+
+def test_an_error_in_the_callers_own_work_ends_the_background_jobs():
     before = set(multiprocessing.active_children())
-    results = run_jobs([delayed(sleep_then)(0.0, 0), delayed(sleep_then)(600.0, 1)], 2)
-    workers = set(multiprocessing.active_children()) - before
-    assert len(workers) == 2 and next(results) == 0
-    results.close()  # as an error or Ctrl-C in the caller would
-    assert not any(worker.is_alive() for worker in workers)
+    started = time.monotonic()
+    with pytest.raises(RuntimeError, match="the caller's own work"):
+        with start_jobs({"slow": delayed(sleep_then)(600.0, 1)}, 2):
+            workers = _new_workers(before)
+            raise RuntimeError("the caller's own work failed")
+    assert time.monotonic() - started < 30
+    assert len(workers) == 1 and not any(worker.is_alive() for worker in workers)
+
+
+def test_a_fork_that_fails_leaves_no_worker_and_no_pending_jobs(monkeypatch):
+    real_fork, forks = os.fork, []
+
+    def second_fork_fails():
+        forks.append(1)
+        if len(forks) == 2:
+            raise BlockingIOError("fork: resource temporarily unavailable")
+        return real_fork()
+
+    before = set(multiprocessing.active_children())
+    monkeypatch.setattr(os, "fork", second_fork_fails)
+    with pytest.raises(BlockingIOError):
+        run_jobs([delayed(sleep_then)(600.0, i) for i in range(2)], 2)
+    monkeypatch.undo()
+    assert len(forks) == 2 and not jobs._PENDING
+    assert not any(worker.is_alive() for worker in _new_workers(before))
+
+
+def test_unordered_results_come_as_they_finish():
+    calls = [delayed(sleep_then)(s, i) for i, s in enumerate([1.0, 0.0])]
+    assert list(run_jobs(calls, 2, ordered=False)) == [1, 0]
 
 
 def test_workers_are_one_per_core_at_most_one_per_job():
-    assert n_workers(-1, 100) == n_workers(0, 100) == (os.cpu_count() or 1)
+    cores = os.cpu_count() or 1
+    assert n_workers(-1, 100) == n_workers(0, 100) == cores
+    assert n_workers(-2, 100) == max(1, cores - 1)  # joblib's all but one
     assert n_workers(8, 3) == 3 and n_workers(2, 1) == 1

@@ -36,9 +36,10 @@ def start_method() -> str:
 
 
 def n_workers(n_jobs: int, n_calls: int) -> int:
-    """Worker processes for ``n_calls`` jobs: ``n_jobs`` (-1 or 0: one per core), at most one
-    per job."""
-    wanted = n_jobs if n_jobs > 0 else os.cpu_count() or 1
+    """Worker processes for ``n_calls`` jobs: ``n_jobs``, where 0 and -1 mean one per core
+    and -2 all cores but one (as in joblib), at most one per job."""
+    cores = os.cpu_count() or 1
+    wanted = n_jobs if n_jobs > 0 else cores if n_jobs == 0 else cores + 1 + n_jobs
     return max(1, min(wanted, n_calls))
 
 
@@ -48,38 +49,52 @@ def run_jobs(
     """The results of ``calls`` in their order (``ordered=False``: as they finish), computed
     in ``n_workers(n_jobs, len(calls))`` worker processes, which start now (``method``: the
     start method, default :func:`start_method`); with ``n_jobs`` 1, in this process as the
-    results are asked for."""
+    results are asked for. Closing the iterator (or dropping it) kills the workers."""
     calls = list(calls)
     if n_jobs == 1 or not calls:
         return (function(*args, **kwargs) for function, args, kwargs in calls)
-    workers = n_workers(n_jobs, len(calls))
     method = method or start_method()
     token = next(_tokens)
     _PENDING[token] = calls  # before the fork: the workers see it
     before = set(multiprocessing.active_children())
-    pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context(method))
-    if method == "fork":
-        futures = [pool.submit(_run_pending, token, i) for i in range(len(calls))]
-    else:
-        futures = [pool.submit(_run_call, call) for call in calls]
+    pool = ProcessPoolExecutor(
+        n_workers(n_jobs, len(calls)), mp_context=multiprocessing.get_context(method)
+    )
+    try:
+        if method == "fork":
+            futures = [pool.submit(_run_pending, token, i) for i in range(len(calls))]
+        else:
+            futures = [pool.submit(_run_call, call) for call in calls]
+    except BaseException:  # a fork that failed, Ctrl-C: no worker waits on for work
+        _end(pool, set(multiprocessing.active_children()) - before, token, kill=True)
+        raise
     started = set(multiprocessing.active_children()) - before  # forked at the first submit
-    return _collect(futures if ordered else as_completed(futures), pool, started, token)
+    results = _collect(futures if ordered else as_completed(futures), pool, started, token)
+    next(results)  # into its try: from now on closing it or dropping it ends the workers
+    return results
 
 
 def _collect(futures, pool: ProcessPoolExecutor, workers: set, token: int) -> Iterator[Any]:
     finished = False
     try:
+        yield None  # primed by run_jobs
         for future in futures:
             yield future.result()
         finished = True
-    finally:
-        if not finished:  # a job failed or the caller left: stop the running ones too
-            for worker in workers:
-                worker.kill()
-        # the pool's own thread reaps the workers: waiting for it, not joining them here,
-        # leaves no worker whose end another thread has not yet recorded
-        pool.shutdown(wait=True, cancel_futures=True)
-        _PENDING.pop(token, None)
+    finally:  # a job failed or the caller left before the end: stop the running ones too
+        _end(pool, workers, token, kill=not finished)
+
+
+def _end(pool: ProcessPoolExecutor, workers: set, token: int, kill: bool) -> None:
+    if kill:
+        for worker in workers:
+            worker.kill()
+    # the pool's thread, when it started, reaps the workers: joining them only once it has
+    # ended leaves no worker whose end another thread has not yet recorded
+    pool.shutdown(wait=True, cancel_futures=True)
+    for worker in workers:
+        worker.join()
+    _PENDING.pop(token, None)
 
 
 def _run_pending(token: int, index: int) -> Any:
@@ -92,17 +107,33 @@ def _run_call(call: Call) -> Any:
     return function(*args, **kwargs)
 
 
-def start_jobs(calls: Mapping[str, Call], n_jobs: int) -> Callable[[], dict[str, Any]]:
+class BackgroundJobs:
+    """Jobs started by name in worker processes while the caller computes something else;
+    calling it waits for them. Closing it, or leaving its ``with`` block, kills the workers
+    of the jobs not yet finished (an error in the caller's own work does not wait for them)."""
+
+    def __init__(self, calls: Mapping[str, Call], n_jobs: int):
+        self._names = list(calls)
+        self._results = run_jobs(list(calls.values()), n_jobs)
+        self._done: dict[str, Any] = {}
+
+    def __call__(self) -> dict[str, Any]:
+        """Name -> result, in the calls' order (the same object on every call)."""
+        if not self._done:  # all or nothing: a job that raised leaves no partial answer
+            self._done.update(dict(zip(self._names, self._results, strict=True)))
+        return self._done
+
+    def close(self) -> None:
+        self._results.close()
+
+    def __enter__(self) -> BackgroundJobs:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def start_jobs(calls: Mapping[str, Call], n_jobs: int) -> BackgroundJobs:
     """Start ``calls`` by name in worker processes (:func:`run_jobs`; ``n_jobs`` -1 or 0: one
-    per core, 1: in this process when their results are asked for), in their order; the
-    caller computes something else meanwhile. The returned function waits for them and gives
-    name -> result (the same object on every call)."""
-    results = run_jobs(list(calls.values()), n_jobs)
-    done: dict[str, Any] = {}
-
-    def wait() -> dict[str, Any]:
-        if not done:  # all or nothing: a job that raised leaves no partial answer
-            done.update(dict(zip(calls, results, strict=True)))
-        return done
-
-    return wait
+    per core, 1: in this process when their results are asked for), in their order."""
+    return BackgroundJobs(calls, n_jobs)

@@ -395,5 +395,6 @@ def run_ppo_learners(
     """:func:`ppo_jobs` run in ``n_jobs`` worker processes (joblib's: 1 in this process,
     -1 one per core) and joined: the :class:`PPORun`, condition by condition, seed by seed."""
     jobs = ppo_jobs(task, rewards, gamma, ppo_cfg, metrics_cfg, seeds)
-    done = start_jobs(jobs, n_jobs)()
+    with start_jobs(jobs, n_jobs) as started:
+        done = started()
     return ppo_run(done[name] for name in jobs)

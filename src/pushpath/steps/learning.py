@@ -233,10 +233,11 @@ def _run(family: ConfigFamily, out: Results, agent: str) -> LearningStep:
         for value in dict.fromkeys(sweep.values(cfg.agent, cfg.report))
         if value != getattr(cfg.agent, sweep.field)
     }
-    trained = start_jobs(extra, -1)
-    start = time.perf_counter()
-    result, diverged = train_reporting_divergence(spec.train, task, cfg.agent, learners)
-    seconds = time.perf_counter() - start
+    with start_jobs(extra, -1) as trained:  # an error in the study's run ends them too
+        start = time.perf_counter()
+        result, diverged = train_reporting_divergence(spec.train, task, cfg.agent, learners)
+        seconds = time.perf_counter() - start
+        extra_runs = trained()
     out.table(diverged, f"{agent}_diverged")
     out.data(result.log, f"{agent}_log", compress=True)
     out.data(params_frame(result), f"{agent}_params")
@@ -279,7 +280,7 @@ def _run(family: ConfigFamily, out: Results, agent: str) -> LearningStep:
     metrics["landscape_best_r_stepV"] = float(landscape.r_stepV.max())
     sweeps = {}
     main = (result, diverged)
-    runs = {**trained(), **{(s.field, getattr(cfg.agent, s.field)): main for s in report.sweeps}}
+    runs = {**extra_runs, **{(s.field, getattr(cfg.agent, s.field)): main for s in report.sweeps}}
     for sweep in report.sweeps:
         values = dict.fromkeys(sweep.values(cfg.agent, cfg.report))
         table = sweep_runs(

@@ -73,12 +73,12 @@ def train_all(
     }
     jobs["cmaes"] = delayed(train_cmaes)(task, rewards, gamma, cfg.blackbox, cfg.metrics, seeds)
     # the baselines run in worker processes from here on, while this process trains the rest
-    background = start_jobs(jobs, n_jobs or -1)
-    cells, optima = {}, None
-    for agent, agent_family in families.items():
-        cells[agent] = cell = run_cell(agent_family, surrogate, optima)
-        optima = (cell.visual_optimum, cell.return_optima)
-    done = background()
+    with start_jobs(jobs, n_jobs or -1) as background:  # an error here ends them too
+        cells, optima = {}, None
+        for agent, agent_family in families.items():
+            cells[agent] = cell = run_cell(agent_family, surrogate, optima)
+            optima = (cell.visual_optimum, cell.return_optima)
+        done = background()
     ppo, cmaes = ppo_run(done[f"ppo {c}"] for c in rewards), done["cmaes"]
     visual, return_optima = optima
     r_opt = {name: optimum.nominal_return for name, optimum in return_optima.items()}
