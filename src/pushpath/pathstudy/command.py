@@ -253,7 +253,7 @@ def run_jobs(jobs: dict[str, tuple], n_workers: int, done_so_far: int, total: in
     names = list(jobs)
     calls = [delayed(_timed)(name, function, args) for name, (function, args) in jobs.items()]
     results = {}
-    for name, result, seconds in jobs_in_workers(calls, n_workers or -1, ordered=False):
+    for name, result, seconds in jobs_in_workers(calls, n_workers, ordered=False):
         results[name] = result
         done_so_far += 1
         print(f"pushpath paths: {done_so_far}/{total} jobs done ({name}, {seconds:.0f} s)")

@@ -121,7 +121,7 @@ def run_blind(
         for k in range(1, len(counts))
     ]
     blind = [replace(loop[0], design=BLIND, new_rows=loop[0].new_rows.iloc[:0])]
-    for result in run_jobs(calls, settings.n_workers or -1):
+    for result in run_jobs(calls, settings.n_workers):
         blind.append(result)
         print(
             f"pushpath refinement: blind round {result.round} done "

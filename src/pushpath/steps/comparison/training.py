@@ -73,7 +73,7 @@ def train_all(
     }
     jobs["cmaes"] = delayed(train_cmaes)(task, rewards, gamma, cfg.blackbox, cfg.metrics, seeds)
     # the baselines run in worker processes from here on, while this process trains the rest
-    with start_jobs(jobs, n_jobs or -1) as background:  # an error here ends them too
+    with start_jobs(jobs, n_jobs) as background:  # an error here ends them too
         cells, optima = {}, None
         for agent, agent_family in families.items():
             cells[agent] = cell = run_cell(agent_family, surrogate, optima)

@@ -18,7 +18,7 @@ The step's parts, one module each:
 """
 
 from .plots import figures
-from .step import n_jobs, parallel, run
+from .step import parallel, run
 from .tables import (
     GRID_BEST,
     PHYSICS_BEST,
@@ -39,7 +39,6 @@ __all__ = [
     "Transfer",
     "answers",
     "figures",
-    "n_jobs",
     "parallel",
     "run",
     "transfer_frames",

@@ -3,7 +3,6 @@ and writes every table."""
 
 from __future__ import annotations
 
-import os
 import shutil
 import time
 from collections.abc import Hashable, Mapping
@@ -44,11 +43,6 @@ from .tables import (
     variant_table,
     verdicts_table,
 )
-
-
-def n_jobs(setting: int) -> int:
-    """Worker processes: the setting, or every core when it is 0."""
-    return setting or os.cpu_count() or 1
 
 
 def parallel(calls: Mapping[Hashable, object], workers: int, desc: str, progress: bool) -> dict:
@@ -207,7 +201,7 @@ def _run(family: ConfigFamily, out: Results, progress: bool, cache: Path) -> Rob
     start = time.perf_counter()
     cfg, rb = family.cfg, family.cfg.robustness
     desired = list(cfg.reward.desired_rotation)
-    workers = n_jobs(rb.n_workers)
+    workers = rb.n_workers  # 0: one per core (run_jobs)
     inputs = (out.input("data"), out.input("surrogate"))
     measured = measure_all(family, inputs, cache, workers, progress)
     executed = execute_all(family, measured, cache, workers, progress)
