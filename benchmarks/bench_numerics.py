@@ -8,12 +8,15 @@ each alike:
 - ``native_1_thread``: the same with one thread (separates the threads' share);
 - ``pinned``: the pins (MKL's COMPATIBLE branch, ATen avx2, OpenBLAS Haswell, 1 thread);
 - ``pinned_aten_default``: the pins with ATen's scalar ``default`` kernels (the choice not
-  taken: the pins' value on a CPU without AVX2).
+  taken: the pins' value on a CPU without AVX2);
+- ``pinned_numpy_own_loops``: the pins with numpy's own choice of loops (on an AVX-512 CPU
+  its AVX-512 ``exp`` and ``log``; elsewhere the same as ``pinned``).
 
 Work per process: the RBFN's cross-validated fit on the committed grid (step 03's core),
 the simulator's batched steps (4096 rows x 12 steps, as ``bench_simulator``), and 60
 REINFORCE and 60 eNAC learners batched (30 seeds x 2 rewards) for 200 episodes each on the
-committed simulator. Run from the repo root:
+committed simulator; then the GP simulator (numpy's loops, through scikit-learn): its fit
+from the committed grid and 2 x 4096 of its episodes. Run from the repo root:
 
     .venv/bin/python benchmarks/bench_numerics.py [--rounds 3]
 
@@ -45,23 +48,27 @@ def settings() -> dict[str, dict[str, str]]:
         "native_1_thread": native | dict.fromkeys(THREADS, "1"),
         "pinned": {"PUSHPATH_NUMERICS": "pinned"},
         "pinned_aten_default": native | pins() | {"ATEN_CPU_CAPABILITY": "default"},
+        # the machine's own value is kept, and an empty one disables nothing
+        "pinned_numpy_own_loops": {"PUSHPATH_NUMERICS": "pinned", "NPY_DISABLE_CPU_FEATURES": ""},
     }
 
 
 EPISODES = 200
-PINNED = ("MKL_CBWR", "ATEN_CPU_CAPABILITY", "OPENBLAS_CORETYPE", "OMP_NUM_THREADS")
+PINNED = (
+    *("MKL_CBWR", "ATEN_CPU_CAPABILITY", "OPENBLAS_CORETYPE", "NPY_DISABLE_CPU_FEATURES"),
+    *("OMP_NUM_THREADS", "numpy_dispatch"),
+)
 
 
 def work() -> dict:
     """One process's timings (seconds), under whatever its environment pins."""
     import numpy as np
-    import torch
 
     from pushpath.agents import Learners, train_enac, train_reinforce
     from pushpath.config import load_config
     from pushpath.density import load_dataset
     from pushpath.numerics import in_force
-    from pushpath.surrogate import RBFNPushTask, Surrogate, fit_surrogate
+    from pushpath.surrogate import RBFNPushTask, Surrogate, fit_surrogate, load_simulator
 
     cfg = load_config()
     frame, meta = load_dataset("results/data")
@@ -71,15 +78,13 @@ def work() -> dict:
     timings["rbfn_fit_s"] = time.perf_counter() - start
 
     task = RBFNPushTask.from_config(Surrogate.load("results/surrogate"), cfg)
-    generator = torch.Generator().manual_seed(0)
-    with torch.no_grad():
-        start = time.perf_counter()
-        for _ in range(10):
-            states = task.reset(torch.randn(4096, 3, generator=generator, dtype=torch.float64))
-            for _ in range(task.horizon):
-                actions = 0.5 * torch.randn(4096, 2, generator=generator, dtype=torch.float64)
-                states, _ = task.step(states, actions)
-        timings["simulator_10x4096_episodes_s"] = time.perf_counter() - start
+    timings["simulator_10x4096_episodes_s"] = _episodes(task, 10)
+
+    gp_cfg = load_config(["surrogate=gp"])
+    start = time.perf_counter()
+    gp = load_simulator(gp_cfg, "results/surrogate", "results/data")
+    timings["gp_fit_s"] = time.perf_counter() - start
+    timings["gp_simulator_2x4096_episodes_s"] = _episodes(RBFNPushTask.from_config(gp, gp_cfg), 2)
 
     rewards = [load_config([f"reward={name}"]).reward for name in ("visual", "visual_haptic")]
     learners = Learners.grid(range(30), rewards)
@@ -95,6 +100,21 @@ def work() -> dict:
         "threads": state.get("torch_threads"),
         "env": {name: state.get(name) for name in PINNED},
     }
+
+
+def _episodes(task, batches: int) -> float:
+    """Seconds for ``batches`` x 4096 random episodes of ``task``."""
+    import torch
+
+    generator = torch.Generator().manual_seed(0)
+    with torch.no_grad():
+        start = time.perf_counter()
+        for _ in range(batches):
+            states = task.reset(torch.randn(4096, 3, generator=generator, dtype=torch.float64))
+            for _ in range(task.horizon):
+                actions = 0.5 * torch.randn(4096, 2, generator=generator, dtype=torch.float64)
+                states, _ = task.step(states, actions)
+        return time.perf_counter() - start
 
 
 def run_setting(environment: dict[str, str]) -> dict:

@@ -108,6 +108,9 @@ LAYERS = {
     "pushpath.refinement": ("pushpath.steps", "pushpath.pipeline"),
 }
 """Area -> the areas it must not import (``pushpath.`` alone: anything outside itself)."""
+LEAVES = ("pushpath.vocabulary",)
+"""Modules that import nothing of the package, so that every layer, config included, may
+import them (the study's terms, defined once)."""
 
 
 def layer_breaks(graph: dict[str, set[str]]) -> list[str]:
@@ -115,6 +118,10 @@ def layer_breaks(graph: dict[str, set[str]]) -> list[str]:
     breaks = []
     for source, targets in sorted(graph.items()):
         for target in sorted(targets):
+            if source in LEAVES:
+                breaks.append(f"{source} imports {target} (a leaf imports nothing)")
+            if target in LEAVES:
+                continue
             if within(target, "pushpath.cli"):
                 breaks.append(f"{source} imports {target} (nothing imports the command line)")
             for area, banned in LAYERS.items():
@@ -132,6 +139,17 @@ def test_the_package_has_no_import_circle():
 
 def test_layers_import_one_way():
     assert layer_breaks(import_graph()) == []
+
+
+def test_config_may_import_a_leaf_and_a_leaf_nothing():
+    graph = {
+        "pushpath.config.schema": {"pushpath.vocabulary", "pushpath.scene.push"},
+        "pushpath.vocabulary": {"pushpath.config"},
+    }
+    assert layer_breaks(graph) == [
+        "pushpath.config.schema imports pushpath.scene.push (pushpath.config must not)",
+        "pushpath.vocabulary imports pushpath.config (a leaf imports nothing)",
+    ]
 
 
 def write(root: Path, files: dict[str, str]) -> Path:

@@ -12,9 +12,17 @@ import pytest
 
 from pushpath import numerics
 from pushpath.jobs import run_jobs
-from pushpath.numerics import THREAD_VARIABLES, apply_pins, in_force, pins
+from pushpath.numerics import (
+    MACHINE_OWNED,
+    NUMPY_ABOVE_AVX2,
+    THREAD_VARIABLES,
+    apply_pins,
+    in_force,
+    pins,
+)
 
 AVX2 = frozenset({"sse4_2", "avx", "avx2", "fma"})
+AVX512 = AVX2 | {"avx512f", "avx512dq", "avx512bw", "avx512vl"}
 
 
 def test_the_pins_follow_the_cpu():
@@ -26,6 +34,16 @@ def test_the_pins_follow_the_cpu():
     }
     older = pins(frozenset({"sse4_2", "avx"}))  # no AVX2: no kernel it cannot run
     assert older["ATEN_CPU_CAPABILITY"] == "default" and "OPENBLAS_CORETYPE" not in older
+    assert pins(AVX512) == pins(AVX2) | {"NPY_DISABLE_CPU_FEATURES": NUMPY_ABOVE_AVX2}
+
+
+def test_numpy_is_held_to_its_avx2_loops_by_its_own_names():
+    """The pin names every numpy dispatch target above AVX2 (numpy refuses to import when
+    one is not a target): a numpy with other names fails here, not at a user's import."""
+    from numpy._core._multiarray_umath import __cpu_baseline__, __cpu_dispatch__
+
+    assert set(NUMPY_ABOVE_AVX2.split()) == set(__cpu_dispatch__) - {"X86_V3"}
+    assert "X86_V3" in __cpu_dispatch__ and "X86_V3" not in __cpu_baseline__
 
 
 def test_cpu_flags_are_read_from_cpuinfo(tmp_path):
@@ -55,7 +73,9 @@ def test_native_turns_the_pins_off_and_a_typo_is_an_error():
 def _expected() -> dict[str, str]:
     import torch
 
-    expected = {name: value for name, value in pins().items() if name != "OPENBLAS_CORETYPE"}
+    expected = {name: value for name, value in pins().items() if name not in MACHINE_OWNED}
+    if pins()["ATEN_CPU_CAPABILITY"] == "avx2":  # numpy's AVX2 loops, on AVX-512 CPUs too
+        expected["numpy_dispatch"] = "X86_V3"
     return expected | {
         "torch_cpu_capability": torch.backends.cpu.get_cpu_capability(),
         "torch_threads": "1",

@@ -2,7 +2,7 @@
 loaded, not recomputed, while its inputs are the same (step 03's fit, step 07's jobs).
 
 The inputs name everything the result depends on (data hashes, config hashes, the package's
-code, :func:`library_versions`), so an entry is never stale: another input is another file.
+code, :func:`libraries_and_pins`), so an entry is never stale: another input is another file.
 Entries live under :func:`pushpath.config.paths.cache_dir` (``.cache/``, ignored by git).
 """
 
@@ -20,13 +20,17 @@ PACKAGE = Path(__file__).resolve().parent
 """The pushpath package, whose code (:func:`pushpath.files.tree_sha256`) keys most entries."""
 
 
-def library_versions() -> list[str]:
-    """The versions of the libraries whose numbers a cached result holds."""
+def libraries_and_pins() -> list[str]:
+    """The versions of the libraries whose numbers a cached result holds, and the kernels
+    they run (:func:`pushpath.numerics.in_force`): a result computed under other pins, or
+    none, is another entry, never loaded into a pinned run."""
     import numpy
     import pybullet
     import scipy
     import sklearn
     import torch
+
+    from .numerics import in_force
 
     return [
         str(pybullet.getAPIVersion()),
@@ -34,6 +38,7 @@ def library_versions() -> list[str]:
         scipy.__version__,
         sklearn.__version__,
         torch.__version__,
+        json.dumps(in_force(), sort_keys=True),
     ]
 
 

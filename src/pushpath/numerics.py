@@ -12,10 +12,15 @@ before torch or numpy load their libraries, so the process and every process it 
 | ``MKL_CBWR`` | ``COMPATIBLE`` | MKL's kernel branch (torch's BLAS, LAPACK) |
 | ``ATEN_CPU_CAPABILITY`` | ``avx2`` (1) | ATen's vectorised kernels (``exp``, ``tanh``, sums) |
 | ``OPENBLAS_CORETYPE`` | ``Haswell`` (2) | numpy's and scipy's OpenBLAS kernels |
+| ``NPY_DISABLE_CPU_FEATURES`` | numpy's targets above AVX2 (4) | numpy's loops (``exp``, ``log``) |
 | ``OMP_NUM_THREADS`` and (3) | ``1`` | threads split a sum: another order of additions |
 
 (1) ``default`` on a CPU without AVX2 and FMA. (2) Only on a CPU with AVX2 and FMA, and
 never over a value the machine sets. (3) ``MKL_NUM_THREADS``, ``OPENBLAS_NUM_THREADS``.
+(4) :data:`NUMPY_ABOVE_AVX2`, only on a CPU with AVX-512, never over a value the machine
+sets: numpy picks its ufunc loops at import, and its AVX-512 ``exp`` and ``log`` differ from
+its AVX2 ones in the last bit, which moved scikit-learn's GP, scipy's interpolator and
+CMA-ES (numpy) while torch's learners, under the ATen pin, stayed identical.
 
 ``PUSHPATH_NUMERICS=native`` turns the pins off (the libraries' own choices, for speed
 experiments); results then compare with the record only statistically.
@@ -35,7 +40,11 @@ from pathlib import Path
 SWITCH = "PUSHPATH_NUMERICS"
 """``native`` turns the pins off; unset or ``pinned``: pinned."""
 THREAD_VARIABLES = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
-MACHINE_OWNED = ("OPENBLAS_CORETYPE",)
+NUMPY_ABOVE_AVX2 = "X86_V4 AVX512_ICL AVX512_SPR"
+"""numpy's runtime dispatch targets above AVX2 (``X86_V3``), by numpy 2.4's names: its
+``__cpu_dispatch__`` less ``X86_V3``. numpy refuses to import when a name is not one of its
+targets, so a numpy that renames them fails loudly (and ``tests/test_numerics.py`` says so)."""
+MACHINE_OWNED = ("OPENBLAS_CORETYPE", "NPY_DISABLE_CPU_FEATURES")
 """Variables a machine may set itself: a pin never replaces them."""
 
 
@@ -59,6 +68,8 @@ def pins(flags: frozenset[str] | None = None) -> dict[str, str]:
     pinned = {"MKL_CBWR": "COMPATIBLE", "ATEN_CPU_CAPABILITY": "avx2" if avx2 else "default"}
     if avx2:
         pinned["OPENBLAS_CORETYPE"] = "Haswell"
+    if avx2 and "avx512f" in flags:
+        pinned["NPY_DISABLE_CPU_FEATURES"] = NUMPY_ABOVE_AVX2
     pinned.update(dict.fromkeys(THREAD_VARIABLES, "1"))
     return pinned
 
@@ -90,10 +101,15 @@ def apply_pins(environ: MutableMapping[str, str] = os.environ) -> dict[str, str]
 
 
 def in_force() -> dict[str, str | None]:
-    """What this process runs under: the pinned variables, the switch and (when torch is
-    loaded) ATen's capability and torch's thread count, for manifests and reports."""
-    names = (SWITCH, "MKL_CBWR", "ATEN_CPU_CAPABILITY", "OPENBLAS_CORETYPE", *THREAD_VARIABLES)
+    """What this process runs under: the pinned variables, the switch, (when torch is
+    loaded) ATen's capability and torch's thread count, and (when numpy is) the dispatch
+    targets numpy's loops use, for manifests and reports."""
+    names = (SWITCH, "MKL_CBWR", "ATEN_CPU_CAPABILITY", *MACHINE_OWNED, *THREAD_VARIABLES)
     state: dict[str, str | None] = {name: os.environ.get(name) for name in names}
+    if "numpy" in sys.modules:
+        from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+
+        state["numpy_dispatch"] = " ".join(t for t in __cpu_dispatch__ if __cpu_features__[t])
     torch = sys.modules.get("torch")
     if torch is not None:
         state["torch_cpu_capability"] = torch.backends.cpu.get_cpu_capability()

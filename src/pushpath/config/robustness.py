@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..vocabulary import CONDITIONS, STUDY_AGENTS
 from .fields import ConfigError, param
 from .paths import CONF_DIR
 from .scene import OBJECTS, SUPPORT_MODELS
@@ -37,11 +38,9 @@ class RobustnessConfig:
         "the arms every reading trains (conf/arm names): one NAC and one REINFORCE", min_len=2
     )
     n_seeds: int = param("learners per arm and condition in every robustness reading", ge=1)
-    transfer_agent: str = param(
-        "agent whose learned paths are transferred", choices=("reinforce", "nac")
-    )
+    transfer_agent: str = param("agent whose learned paths are transferred", choices=STUDY_AGENTS)
     transfer_condition: str = param(
-        "reward condition whose learned paths are transferred", choices=("visual", "visual_haptic")
+        "reward condition whose learned paths are transferred", choices=CONDITIONS
     )
     transfer_min_valid_share: float = param(
         "a transfer-matrix cell enters the own/other-object averages only when at least this "

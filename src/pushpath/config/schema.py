@@ -14,6 +14,7 @@ from typing import Any
 
 from omegaconf import MISSING
 
+from ..vocabulary import CONDITIONS
 from .agent import AgentConfig
 from .animation import GROUP_SCHEMAS as ANIMATION_SCHEMAS
 from .animation import AnimationConfig
@@ -120,7 +121,7 @@ class RBFNConfig:
 class RewardConfig:
     """Return r = sum_{k=1}^{H-1} gamma^(H-k) k^T r_step(x_k) + end_factor * r_stepV(x_H)."""
 
-    name: str = param("reward condition", choices=("visual", "visual_haptic"))
+    name: str = param("reward condition", choices=CONDITIONS)
     k: list[float] = param("weights [visual, haptic] of the step rewards", ge=0.0, length=2)
     end_factor: float = param("r_end = end_factor * r_stepV(x_H)", ge=0.0)
     lobe: str = param(

@@ -24,7 +24,7 @@ import numpy as np
 import pandas as pd
 from joblib import delayed
 
-from ..cache import PACKAGE, cached, library_versions
+from ..cache import PACKAGE, cached, libraries_and_pins
 from ..config import ConfigFamily, config_hash
 from ..config.paths import cache_dir
 from ..density import load_dataset
@@ -83,7 +83,7 @@ def _inputs(config_overrides: Sequence[str], **more) -> dict:
     return {
         "config": config_hash(cfg),
         "code": job_code_hash(),
-        "versions": library_versions(),
+        "versions": libraries_and_pins(),
         "data": json.loads(meta.read_text()) if meta.is_file() else None,
         "simulator": json.loads(card.read_text()) if card.is_file() else None,
         **more,

@@ -10,6 +10,7 @@ from hydra.core.config_store import ConfigStore
 from ..app_settings import compose_settings
 from ..config import ConfigError
 from ..config.store import register
+from ..vocabulary import CONDITIONS
 
 APP_CONFIG = "pathstudy"
 """``conf/pathstudy.yaml``."""
@@ -31,7 +32,7 @@ class Settings:
 
     arms: list[str] = field(default_factory=lambda: list(PHYSICS_ARMS))
     """arms learning in physics (conf/arm names, or cmaes)"""
-    conditions: list[str] = field(default_factory=lambda: ["visual", "visual_haptic"])
+    conditions: list[str] = field(default_factory=lambda: list(CONDITIONS))
     """reward conditions every arm learns under"""
     n_seeds: int = 10
     """learners per arm and condition, seeds seed .. seed + n_seeds - 1"""
@@ -65,7 +66,7 @@ class Settings:
         unknown = [a for a in self.arms if a not in PHYSICS_ARMS]
         if unknown or not self.arms:
             raise ConfigError(f"settings.arms={self.arms}: use some of {list(PHYSICS_ARMS)}")
-        bad = [c for c in self.conditions if c not in ("visual", "visual_haptic")]
+        bad = [c for c in self.conditions if c not in CONDITIONS]
         if bad or not self.conditions:
             raise ConfigError(
                 f"settings.conditions={self.conditions}: use visual and/or visual_haptic"

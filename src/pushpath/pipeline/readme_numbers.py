@@ -13,7 +13,7 @@ import pandas as pd
 from ..files import write_text_atomic
 from ..runs import COMMITTED_RESULTS, REPO_ROOT
 from ..sensitivity.report import LEARNER_LABELS
-from ..vocabulary import PRIMARY_CRITERION
+from ..vocabulary import CONDITIONS, PRIMARY_CRITERION, STUDY_AGENTS
 from .markdown import MissingResults, read_record
 
 README = REPO_ROOT / "README.md"
@@ -23,7 +23,6 @@ END = "<!-- numbers: end -->"
 
 MISSING = "–"
 """A cell the record has no row for."""
-CONDITIONS = ("visual", "visual_haptic")
 
 
 def _true(value) -> bool:
@@ -114,9 +113,7 @@ def numbers_block(results: Path = COMMITTED_RESULTS) -> str:
             )
         lines.append(f"| {LEARNER_LABELS[learner]} | {reference} | " + " | ".join(cells) + " |")
     lines.append("")
-    printed = summary[
-        (summary.criterion == PRIMARY_CRITERION) & summary.agent.isin(["reinforce", "nac"])
-    ]
+    printed = summary[(summary.criterion == PRIMARY_CRITERION) & summary.agent.isin(STUDY_AGENTS)]
     lines.append(
         "The tables as printed (the pipeline's run, returns in deg), share learned: "
         + ", ".join(f"{r.label} {r.learned:.0%}" for r in printed.itertuples())

@@ -28,7 +28,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 import pandas as pd
 
-from ..cache import PACKAGE, cached, library_versions
+from ..cache import PACKAGE, cached, libraries_and_pins
 from ..config import ConfigFamily, config_hash
 from ..config.paths import cache_dir
 from ..density import load_dataset
@@ -100,7 +100,7 @@ def round_inputs(config_overrides: Sequence[str], settings: Settings, **more) ->
     return {
         "config": config_hash(cfg),
         "code": tree_sha256(PACKAGE),
-        "versions": library_versions(),
+        "versions": libraries_and_pins(),
         "data": meta["content_sha256"],
         "settings": chosen,
         **more,

@@ -12,6 +12,7 @@ from ..config import ConfigError
 from ..config.store import register
 from ..pathstudy.settings import split_overrides
 from ..readings import ARMS
+from ..vocabulary import CONDITIONS
 
 APP_CONFIG = "refinement"
 """``conf/refinement.yaml``."""
@@ -58,7 +59,7 @@ class Settings:
         unknown = [a for a in self.arms if a not in ARMS]
         if unknown or not self.arms:
             raise ConfigError(f"settings.arms={self.arms}: use some of {list(ARMS)}")
-        if self.condition not in ("visual", "visual_haptic"):
+        if self.condition not in CONDITIONS:
             raise ConfigError(f"settings.condition={self.condition}: visual or visual_haptic")
         for name in ("n_seeds", "max_rounds"):
             if getattr(self, name) < 1:

@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 import torch
 
-from ..cache import PACKAGE, library_versions
+from ..cache import PACKAGE, libraries_and_pins
 from ..cache import cached as kept
 from ..config import ConfigError, ConfigFamily, config_hash, variant_overrides
 from ..config.paths import cache_dir
@@ -83,7 +83,7 @@ def job_inputs(overrides: Sequence[str], **more) -> dict:
     so an edited conf file misses the cache), the libraries that compute it, and ``more``."""
     return {
         "config": config_hash(ConfigFamily(overrides).cfg),
-        "versions": library_versions(),
+        "versions": libraries_and_pins(),
         **more,
     }
 

@@ -17,7 +17,7 @@ import pandas as pd
 import seaborn as sns
 import torch
 
-from ..cache import PACKAGE, cached, library_versions
+from ..cache import PACKAGE, cached, libraries_and_pins
 from ..config import ConfigFamily, config_hash
 from ..config.paths import cache_dir
 from ..density import load_dataset
@@ -224,7 +224,7 @@ def fit_and_compare(
         "rbfn": config_hash(cfg.rbfn),
         "gp": config_hash(gp_cfg),
         "code": tree_sha256(PACKAGE),
-        "versions": library_versions(),
+        "versions": libraries_and_pins(),
     }
     return cached(cache_dir() / "surrogate", "fit", inputs, compute)
 
