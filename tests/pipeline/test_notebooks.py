@@ -114,7 +114,7 @@ def test_no_table_cell_holds_a_newline(smoke_results):
     results, _ = smoke_results
     for path in [*results.glob("tables/*.csv"), *results.glob("data/*.csv")]:
         frame = pd.read_csv(path)
-        text = frame.select_dtypes(include="object")
+        text = frame.select_dtypes(include=["object", "str"])  # text: str, or mixed objects
         assert not text.apply(lambda col: col.astype(str).str.contains("\n")).any().any(), path
 
 
