@@ -48,8 +48,8 @@ def settings() -> dict[str, dict[str, str]]:
         "native_1_thread": native | dict.fromkeys(THREADS, "1"),
         "pinned": {"PUSHPATH_NUMERICS": "pinned"},
         "pinned_aten_default": native | pins() | {"ATEN_CPU_CAPABILITY": "default"},
-        # the machine's own value is kept, and an empty one disables nothing
-        "pinned_numpy_own_loops": {"PUSHPATH_NUMERICS": "pinned", "NPY_DISABLE_CPU_FEATURES": ""},
+        "pinned_numpy_own_loops": native
+        | {k: v for k, v in pins().items() if k != "NPY_DISABLE_CPU_FEATURES"},
     }
 
 

@@ -4,6 +4,7 @@ starts (a worker, a notebook kernel, a subprocess) runs under them."""
 from __future__ import annotations
 
 import json
+import platform
 import subprocess
 import sys
 
@@ -37,9 +38,10 @@ def test_the_pins_follow_the_cpu():
     assert pins(AVX512) == pins(AVX2) | {"NPY_DISABLE_CPU_FEATURES": NUMPY_ABOVE_AVX2}
 
 
+@pytest.mark.skipif(platform.machine() not in ("x86_64", "AMD64"), reason="x86-64 targets")
 def test_numpy_is_held_to_its_avx2_loops_by_its_own_names():
-    """The pin names every numpy dispatch target above AVX2 (numpy refuses to import when
-    one is not a target): a numpy with other names fails here, not at a user's import."""
+    """The pin names every numpy dispatch target above AVX2 (numpy only warns about a name it
+    does not know, and keeps its loops): a numpy with other names fails here."""
     from numpy._core._multiarray_umath import __cpu_baseline__, __cpu_dispatch__
 
     assert set(NUMPY_ABOVE_AVX2.split()) == set(__cpu_dispatch__) - {"X86_V3"}
@@ -61,6 +63,17 @@ def test_pins_replace_other_values_but_not_the_machine_s_core_type(monkeypatch):
     assert environ["OPENBLAS_CORETYPE"] == "Sandybridge"  # the machine's guard stays
     assert "OPENBLAS_CORETYPE" not in applied and applied["OMP_NUM_THREADS"] == "1"
     assert apply_pins(environ) == {}  # already pinned: nothing to do
+
+
+def test_numpy_s_pin_adds_to_the_machine_s_names_and_yields_to_an_enable_list(monkeypatch):
+    monkeypatch.setattr(numerics, "cpu_flags", lambda: AVX512)
+    environ = {"NPY_DISABLE_CPU_FEATURES": "AVX512_SPR X86_V3"}
+    apply_pins(environ)
+    assert environ["NPY_DISABLE_CPU_FEATURES"] == "AVX512_SPR X86_V3 X86_V4 AVX512_ICL"
+    assert apply_pins(environ) == {}  # already pinned: nothing to do
+    environ = {"NPY_ENABLE_CPU_FEATURES": "X86_V3"}  # numpy refuses both at once
+    apply_pins(environ)
+    assert "NPY_DISABLE_CPU_FEATURES" not in environ and environ["MKL_CBWR"] == "COMPATIBLE"
 
 
 def test_native_turns_the_pins_off_and_a_typo_is_an_error():

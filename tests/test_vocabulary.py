@@ -1,6 +1,9 @@
 """The study's vocabulary is defined once (:mod:`pushpath.vocabulary`): no other module of
 the package spells out the reward conditions, the criteria or the study's agents as a
-literal collection, or binds one of the vocabulary's names to a value of its own."""
+literal tuple, list or set, or assigns one of the vocabulary's names.
+
+Mappings keyed by the terms (an agent's parameter table, a condition's reward weights) hold
+facts about each term, not the list of terms, and are not scanned."""
 
 from __future__ import annotations
 

@@ -16,6 +16,8 @@ from pathlib import Path
 
 import joblib
 
+from .numerics import SWITCH, in_force
+
 PACKAGE = Path(__file__).resolve().parent
 """The pushpath package, whose code (:func:`pushpath.files.tree_sha256`) keys most entries."""
 
@@ -23,14 +25,13 @@ PACKAGE = Path(__file__).resolve().parent
 def libraries_and_pins() -> list[str]:
     """The versions of the libraries whose numbers a cached result holds, and the kernels
     they run (:func:`pushpath.numerics.in_force`): a result computed under other pins, or
-    none, is another entry, never loaded into a pinned run."""
+    none, is another entry, never loaded into a pinned run. Torch's thread count is left
+    out: a job sets it to one for its work, after its key is made."""
     import numpy
     import pybullet
     import scipy
     import sklearn
     import torch
-
-    from .numerics import in_force
 
     return [
         str(pybullet.getAPIVersion()),
@@ -38,8 +39,15 @@ def libraries_and_pins() -> list[str]:
         scipy.__version__,
         sklearn.__version__,
         torch.__version__,
-        json.dumps(in_force(), sort_keys=True),
+        json.dumps(_kernels(in_force()), sort_keys=True),
     ]
+
+
+def _kernels(state: dict) -> dict:
+    """``state`` without torch's thread count, the switch's default spelled out."""
+    kept = {key: value for key, value in state.items() if key != "torch_threads"}
+    kept[SWITCH] = kept.get(SWITCH) or "pinned"
+    return kept
 
 
 def cached(folder: Path, name: str, inputs: dict, compute: Callable[[], object]) -> object:

@@ -17,10 +17,13 @@ before torch or numpy load their libraries, so the process and every process it 
 
 (1) ``default`` on a CPU without AVX2 and FMA. (2) Only on a CPU with AVX2 and FMA, and
 never over a value the machine sets. (3) ``MKL_NUM_THREADS``, ``OPENBLAS_NUM_THREADS``.
-(4) :data:`NUMPY_ABOVE_AVX2`, only on a CPU with AVX-512, never over a value the machine
-sets: numpy picks its ufunc loops at import, and its AVX-512 ``exp`` and ``log`` differ from
-its AVX2 ones in the last bit, which moved scikit-learn's GP, scipy's interpolator and
-CMA-ES (numpy) while torch's learners, under the ATen pin, stayed identical.
+(4) :data:`NUMPY_ABOVE_AVX2`, only on a CPU with AVX-512, added to the names a machine
+disables itself, and not where it sets ``NPY_ENABLE_CPU_FEATURES`` (numpy refuses both):
+numpy picks its ufunc loops at import, and its AVX-512 ``exp`` and ``log`` differ from its
+AVX2 ones in the last bit, which moved scikit-learn's GP, scipy's interpolator and CMA-ES
+(numpy) while torch's learners, under the ATen pin, stayed identical. A numpy built with
+AVX-512 as its baseline refuses to import under this pin: run it with
+``PUSHPATH_NUMERICS=native``.
 
 ``PUSHPATH_NUMERICS=native`` turns the pins off (the libraries' own choices, for speed
 experiments); results then compare with the record only statistically.
@@ -40,11 +43,14 @@ from pathlib import Path
 SWITCH = "PUSHPATH_NUMERICS"
 """``native`` turns the pins off; unset or ``pinned``: pinned."""
 THREAD_VARIABLES = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
+NUMPY_DISABLE = "NPY_DISABLE_CPU_FEATURES"
 NUMPY_ABOVE_AVX2 = "X86_V4 AVX512_ICL AVX512_SPR"
 """numpy's runtime dispatch targets above AVX2 (``X86_V3``), by numpy 2.4's names: its
-``__cpu_dispatch__`` less ``X86_V3``. numpy refuses to import when a name is not one of its
-targets, so a numpy that renames them fails loudly (and ``tests/test_numerics.py`` says so)."""
-MACHINE_OWNED = ("OPENBLAS_CORETYPE", "NPY_DISABLE_CPU_FEATURES")
+``__cpu_dispatch__`` less ``X86_V3``. numpy only warns (an ``ImportWarning``, hidden by
+default) about a name it does not know and keeps that target's loops, so
+``tests/test_numerics.py`` checks the names against numpy's own list and that every kind of
+process runs ``X86_V3`` (:func:`in_force`'s ``numpy_dispatch``)."""
+MACHINE_OWNED = ("OPENBLAS_CORETYPE",)
 """Variables a machine may set itself: a pin never replaces them."""
 
 
@@ -69,7 +75,7 @@ def pins(flags: frozenset[str] | None = None) -> dict[str, str]:
     if avx2:
         pinned["OPENBLAS_CORETYPE"] = "Haswell"
     if avx2 and "avx512f" in flags:
-        pinned["NPY_DISABLE_CPU_FEATURES"] = NUMPY_ABOVE_AVX2
+        pinned[NUMPY_DISABLE] = NUMPY_ABOVE_AVX2
     pinned.update(dict.fromkeys(THREAD_VARIABLES, "1"))
     return pinned
 
@@ -85,6 +91,11 @@ def apply_pins(environ: MutableMapping[str, str] = os.environ) -> dict[str, str]
     for name, value in pins().items():
         if name in MACHINE_OWNED and name in environ:
             continue  # the machine's guard stays
+        if name == NUMPY_DISABLE:
+            if "NPY_ENABLE_CPU_FEATURES" in environ:
+                continue  # numpy refuses both: the machine's choice stays
+            names = environ.get(name, "").split()  # disabling more is harmless: add ours
+            value = " ".join([*names, *(n for n in value.split() if n not in names)])
         if environ.get(name) != value:
             environ[name] = applied[name] = value
     if applied and environ is os.environ:
@@ -104,14 +115,23 @@ def in_force() -> dict[str, str | None]:
     """What this process runs under: the pinned variables, the switch, (when torch is
     loaded) ATen's capability and torch's thread count, and (when numpy is) the dispatch
     targets numpy's loops use, for manifests and reports."""
-    names = (SWITCH, "MKL_CBWR", "ATEN_CPU_CAPABILITY", *MACHINE_OWNED, *THREAD_VARIABLES)
+    names = (SWITCH, "MKL_CBWR", "ATEN_CPU_CAPABILITY", *MACHINE_OWNED, NUMPY_DISABLE)
+    names += THREAD_VARIABLES
     state: dict[str, str | None] = {name: os.environ.get(name) for name in names}
     if "numpy" in sys.modules:
-        from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
-
-        state["numpy_dispatch"] = " ".join(t for t in __cpu_dispatch__ if __cpu_features__[t])
+        state["numpy_dispatch"] = _numpy_dispatch()
     torch = sys.modules.get("torch")
     if torch is not None:
         state["torch_cpu_capability"] = torch.backends.cpu.get_cpu_capability()
         state["torch_threads"] = str(torch.get_num_threads())
     return state
+
+
+def _numpy_dispatch() -> str | None:
+    """The dispatch targets numpy's loops use in this process (None for a numpy without
+    runtime dispatch information, such as numpy 1.x)."""
+    try:
+        from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+    except ImportError:
+        return None
+    return " ".join(t for t in __cpu_dispatch__ if __cpu_features__.get(t))

@@ -69,7 +69,7 @@ class Settings:
         bad = [c for c in self.conditions if c not in CONDITIONS]
         if bad or not self.conditions:
             raise ConfigError(
-                f"settings.conditions={self.conditions}: use visual and/or visual_haptic"
+                f"settings.conditions={self.conditions}: use some of {list(CONDITIONS)}"
             )
         for name in ("n_seeds", "search_episodes", "dependence_paths", "timestep_pushes"):
             if getattr(self, name) < 1:

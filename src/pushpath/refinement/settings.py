@@ -60,7 +60,7 @@ class Settings:
         if unknown or not self.arms:
             raise ConfigError(f"settings.arms={self.arms}: use some of {list(ARMS)}")
         if self.condition not in CONDITIONS:
-            raise ConfigError(f"settings.condition={self.condition}: visual or visual_haptic")
+            raise ConfigError(f"settings.condition={self.condition}: one of {list(CONDITIONS)}")
         for name in ("n_seeds", "max_rounds"):
             if getattr(self, name) < 1:
                 raise ConfigError(f"settings.{name}={getattr(self, name)} must be at least 1")
