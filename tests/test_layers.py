@@ -207,3 +207,12 @@ def test_a_lower_layer_importing_a_higher_one_is_a_break(tmp_path):
         "pushpath.config imports pushpath.scene.world (pushpath.config must not)",
         "pushpath.scene.world imports pushpath.agents.app (pushpath.scene must not)",
     ]
+
+
+def test_every_test_folder_mirrors_a_package_of_src():
+    """tests/<a>/<b>/ holds the tests of pushpath.<a>.<b>: a folder of tests named after no
+    package sends a reader looking for code that is not there."""
+    tests = Path(__file__).resolve().parent
+    folders = {p.parent.relative_to(tests) for p in tests.rglob("test_*.py")} - {Path(".")}
+    astray = [str(f) for f in sorted(folders) if not (SRC / PACKAGE / f / "__init__.py").is_file()]
+    assert astray == [], f"test folders with no package of that name under src/pushpath: {astray}"
