@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+import warnings
 
 import pandas as pd
 import pytest
@@ -138,6 +139,22 @@ def test_the_verdict_figure_puts_the_primary_reading_first():
     fig = plot_verdicts(pd.DataFrame(rows))
     labels = [t.get_text() for t in fig.axes[0].get_yticklabels()]
     assert labels[0].startswith("* main lobe") and not labels[1].startswith("*")
+
+
+@pytest.mark.parametrize("lobes", [("main",), ("minor", "main")])
+def test_the_verdict_figure_of_one_or_two_readings_keeps_its_plot(lobes):
+    """Few readings (a narrowed sweep) leave the heatmap room beside its title and key."""
+    rows = [
+        {**PRIMARY, "lobe": lobe, "claim": "NAC faster than REINFORCE", "stratum": "all"}
+        | {"verdict": "supported", "median_a": 200.0, "median_b": 1000.0}
+        | {"learned_a": 0.9, "learned_b": 0.1}
+        for lobe in lobes
+    ]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # matplotlib warns when the layout collapses an axes
+        fig = plot_verdicts(pd.DataFrame(rows))
+        fig.canvas.draw()
+    assert fig.axes[0].get_window_extent().height > 100 * len(lobes)  # pixels
 
 
 @pytest.mark.slow

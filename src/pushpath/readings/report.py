@@ -226,7 +226,7 @@ def plot_verdicts(
     codes = frame.pivot_table(index="reading", columns="column", values="code", aggfunc="first")
     texts = frame.pivot_table(index="reading", columns="column", values="text", aggfunc="first")
     codes, texts = codes.reindex(order), texts.reindex(order)
-    height = 0.5 * len(order) + 2.6
+    height = max(0.5 * len(order) + 2.6, 4.4)  # title, key and labels need 4 in with 1-2 rows
     fig, ax = plt.subplots(figsize=(4.0 + 2.4 * codes.shape[1], height), layout="constrained")
     sns.heatmap(
         codes,
