@@ -21,7 +21,7 @@ from pushpath.metrics.transfer import (
 from pushpath.surrogate.synthetic import synthetic_frame
 from pushpath.transfer import search_straight_push
 
-from ..transfer.test_search import BOX, known_response  # a search whose optimum is known
+from ..transfer.known_search import BOX, known_response
 
 
 def test_best_straight_push_of_the_synthetic_grid():

@@ -26,6 +26,8 @@ from pushpath.transfer import (
     straight_push_outcome,
 )
 
+from .known_search import BOX, known_response
+
 
 @pytest.fixture(scope="module")
 def scene(cfg):
@@ -40,22 +42,6 @@ def test_repeated_pushes_give_identical_r_stepV(scene):
     scene.push_path([(10.0, 0.0), (40.0, -10.0)], 4.0)
     again = straight_push_outcome(scene, 42.577, -5.317, 10.0, desired)
     assert again == first
-
-
-def known_response(theta: float, alpha: float) -> dict:
-    """A concave r_stepV peaked at (12.3, -7.8) deg, 5 deg there; invalid for alpha > 50."""
-    value = 5.0 - 0.01 * ((theta - 12.3) ** 2 + 2.0 * (alpha + 7.8) ** 2)
-    return {
-        "theta_deg": theta,
-        "alpha_deg": alpha,
-        "length_mm": 10.0,
-        **{"roll_deg": 0.0, "pitch_deg": 0.0, "yaw_deg": value},
-        "r_stepV": value,
-        "valid": alpha <= 50.0,
-    }
-
-
-BOX = ((-60.0, 60.0), (-60.0, 60.0))
 
 
 @pytest.mark.parametrize("start", [(15.0, -15.0), (60.0, 60.0)])
