@@ -154,6 +154,14 @@ def _uses_a_module_fixture(item) -> bool:
     return any(defs[-1].scope == "module" for defs in definitions.values() if defs)
 
 
+def with_venv_tools() -> dict[str, str]:
+    """This process's environment with the venv's tools first on PATH, so that a command
+    runs as a user types it (``pushpath ...``)."""
+    import sys
+
+    return dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
+
+
 @pytest.fixture(scope="session")
 def smoke_pipeline() -> tuple[Path, str]:
     """``(run folder, its log)`` of :data:`SMOKE_REPRODUCTION`, run once per session as a
@@ -161,14 +169,15 @@ def smoke_pipeline() -> tuple[Path, str]:
     and the README examples read it."""
     import re
     import shlex
-    import sys
 
     stale = subprocess.run(["make", "-q", "setup"], cwd=REPO, capture_output=True)
     assert stale.returncode == 0, "make would rebuild .venv under the tests: run `make setup`"
-    bin_dir = Path(sys.executable).parent
-    env = dict(os.environ, PATH=f"{bin_dir}{os.pathsep}{os.environ['PATH']}")
     done = subprocess.run(
-        shlex.split(SMOKE_REPRODUCTION), cwd=REPO, env=env, capture_output=True, text=True
+        shlex.split(SMOKE_REPRODUCTION),
+        cwd=REPO,
+        env=with_venv_tools(),
+        capture_output=True,
+        text=True,
     )
     assert done.returncode == 0, f"{SMOKE_REPRODUCTION}: exit {done.returncode}\n{done.stderr}"
     folders = re.findall(r"writing to (\S+) \(the committed results/", done.stdout)

@@ -9,11 +9,9 @@ pipeline (``--reference``), so each recomputes only what its own overrides chang
 
 from __future__ import annotations
 
-import os
 import re
 import shlex
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -21,9 +19,9 @@ import pytest
 from pushpath.pipeline import STEPS
 
 from .conftest import SMOKE_REPRODUCTION as BASE  # the run every pipeline example copies from
+from .conftest import with_venv_tools
 
 REPO = Path(__file__).resolve().parents[1]
-BIN = Path(sys.executable).parent
 SMOKE = "profile=smoke"
 
 SMOKE_FORM = {
@@ -74,8 +72,9 @@ def readme_commands(readme: Path = REPO / "README.md") -> list[str]:
 def run(command: str, **format_args) -> subprocess.CompletedProcess:
     """``command`` from the repo root, the venv's tools first on PATH; fails on non-zero."""
     argv = shlex.split(command.format(**format_args))
-    env = dict(os.environ, PATH=f"{BIN}{os.pathsep}{os.environ['PATH']}")
-    done = subprocess.run(argv, cwd=REPO, env=env, capture_output=True, text=True, timeout=1800)
+    done = subprocess.run(
+        argv, cwd=REPO, env=with_venv_tools(), capture_output=True, text=True, timeout=1800
+    )
     assert done.returncode == 0, f"{command}: exit {done.returncode}\n{done.stderr[-3000:]}"
     return done
 

@@ -4,16 +4,15 @@ from __future__ import annotations
 
 import ast
 import json
-import os
 import subprocess
-import sys
-from pathlib import Path
 
 import pandas as pd
 import pytest
 
 from pushpath.pipeline import STEPS
 from pushpath.pipeline.runner import NOTEBOOKS_DIR
+
+from ..conftest import with_venv_tools
 
 NOTEBOOKS = sorted(NOTEBOOKS_DIR.glob("*.ipynb"))
 
@@ -95,10 +94,10 @@ def test_the_figures_command_redraws_what_the_kernels_drew_byte_for_byte(smoke_r
     """The README's ``pushpath figures``, as a user types it, on the smoke run: the figures
     are a reproducible function of the data files (seeded jitter, no timestamps)."""
     results, _ = smoke_results
-    bin_dir = Path(sys.executable).parent
     command = ["pushpath", "figures", "--results", str(results), "--out", str(tmp_path)]
-    env = dict(os.environ, PATH=f"{bin_dir}{os.pathsep}{os.environ['PATH']}")
-    done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=900)
+    done = subprocess.run(
+        command, env=with_venv_tools(), capture_output=True, text=True, timeout=900
+    )
     assert done.returncode == 0, done.stderr[-3000:]
     drawn = {p.name for p in (results / "figures").glob("*.png")}
     written = {p.name for p in (tmp_path / "figures").glob("*.png")}
