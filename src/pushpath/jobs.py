@@ -52,7 +52,7 @@ def run_jobs(
     results are asked for. Closing the iterator (or dropping it) kills the workers."""
     calls = list(calls)
     if n_jobs == 1 or not calls:
-        return (function(*args, **kwargs) for function, args, kwargs in calls)
+        return map(_run_call, calls)
     method = method or start_method()
     token = next(_tokens)
     _PENDING[token] = calls  # before the fork: the workers see it
@@ -98,8 +98,7 @@ def _end(pool: ProcessPoolExecutor, workers: set, token: int, kill: bool) -> Non
 
 
 def _run_pending(token: int, index: int) -> Any:
-    function, args, kwargs = _PENDING[token][index]
-    return function(*args, **kwargs)
+    return _run_call(_PENDING[token][index])
 
 
 def _run_call(call: Call) -> Any:
