@@ -51,6 +51,13 @@ def test_named_results_are_the_same_in_this_process_or_workers():
     assert there() is waited  # waiting again gives the same results
 
 
+@pytest.mark.parametrize("n_jobs", [1, 2])
+def test_the_jobs_close_with_their_block_in_this_process_or_workers(n_jobs):
+    calls = {"a": delayed(square_and_pid)(2)}
+    with start_jobs(calls, n_jobs) as started:
+        assert started()["a"][0] == 4
+
+
 def apply(function, value):
     return function(value), os.getpid()
 

@@ -52,7 +52,7 @@ def run_jobs(
     results are asked for. Closing the iterator (or dropping it) kills the workers."""
     calls = list(calls)
     if n_jobs == 1 or not calls:
-        return map(_run_call, calls)
+        return (_run_call(call) for call in calls)  # a generator: BackgroundJobs closes it
     method = method or start_method()
     token = next(_tokens)
     _PENDING[token] = calls  # before the fork: the workers see it
