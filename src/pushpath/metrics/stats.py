@@ -319,7 +319,12 @@ def comparison_table(
 ) -> pd.DataFrame:
     """:func:`claim_family`'s table with the verdict rendered with its numbers
     (:meth:`Verdict.text`), as the notebook shows it."""
-    return _table(claim_rows(results, claims, **options), Verdict.text)
+    return text_table(claim_rows(results, claims, **options))
+
+
+def text_table(rows: list[dict]) -> pd.DataFrame:
+    """Comparison rows as :func:`comparison_table`'s table: the verdict with its numbers."""
+    return _table(rows, Verdict.text)
 
 
 COLUMNS = [

@@ -1,4 +1,5 @@
-"""Notebook 06 in the physics scene: the learned paths executed there, and the animation."""
+"""Notebook 06 in the physics scene: the best continuous straight push, the learned paths
+executed there, and the animation."""
 
 from __future__ import annotations
 
@@ -11,22 +12,32 @@ from ...metrics.transfer import best_straight_push
 from ...results import Results
 from ...scene import PushScene
 from ...scene.animation import record_path, side_by_side, write_gif
-from ...transfer import learned_directions, search_for_task, transfer_table
+from ...surrogate import RBFNPushTask, Simulator
+from ...transfer import StraightPushSearch, learned_directions, search_for_task, transfer_table
 from .labels import labelled
 from .training import Trained
 
 
+def straight_search(
+    cfg: PushPathConfig, surrogate: Simulator, frame: pd.DataFrame
+) -> StraightPushSearch:
+    """The best continuous straight push at ``P_max`` in the pybullet scene
+    (:func:`~pushpath.transfer.search_for_task`) for the task of ``cfg``: it needs no
+    learner, so it runs beside the training."""
+    task = RBFNPushTask.from_config(surrogate, cfg)
+    with PushScene(cfg.scene, cfg.sensors) as scene:
+        return search_for_task(scene, task, frame, cfg.metrics)
+
+
 def transfer(
-    cfg: PushPathConfig, trained: Trained, frame: pd.DataFrame
-) -> tuple[pd.DataFrame, pd.DataFrame]:
+    cfg: PushPathConfig, trained: Trained, frame: pd.DataFrame, search: StraightPushSearch
+) -> pd.DataFrame:
     """The learned paths of each agent's first ``metrics.n_transfer`` seeds (per condition)
-    in the pybullet scene, against the best continuous straight push found there
-    (:func:`~pushpath.transfer.search_for_task`): the table and the search's pushes."""
+    in the pybullet scene, against the best continuous straight push ``search`` found
+    there (:func:`straight_search`): the table."""
     last_seed = cfg.seed + min(cfg.n_seeds, cfg.metrics.n_transfer)
     tables = []
     with PushScene(cfg.scene, cfg.sensors) as scene:
-        task = next(iter(trained.cells.values())).task
-        search = search_for_task(scene, task, frame, cfg.metrics)
         for cell in trained.cells.values():
             if cell.result is None:
                 continue
@@ -34,7 +45,20 @@ def transfer(
             tables.append(
                 transfer_table(scene, cell.task, cell.result, frame, picks, continuous=search.best)
             )
-    return labelled(pd.concat(tables, ignore_index=True)), search.evaluations
+    return labelled(pd.concat(tables, ignore_index=True))
+
+
+def in_physics(
+    cfg: PushPathConfig,
+    trained: Trained,
+    frame: pd.DataFrame,
+    search: StraightPushSearch,
+    out: Results,
+) -> pd.DataFrame:
+    """:func:`transfer`, then :func:`animate` from its table: the table (the GIF written)."""
+    transferred = transfer(cfg, trained, frame, search)
+    animate(cfg, trained, transferred, frame, out)
+    return transferred
 
 
 ANIMATION = "push_animation"

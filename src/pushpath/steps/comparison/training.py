@@ -3,8 +3,9 @@ measured on the simulator."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
 
 import pandas as pd
 from joblib import delayed
@@ -13,7 +14,7 @@ from ...agents.registry import agent_spec
 from ...baselines.blackbox import train_cmaes
 from ...baselines.ppo_batched import ppo_jobs, ppo_run
 from ...config import ConfigError, ConfigFamily
-from ...jobs import start_jobs
+from ...jobs import Call, start_jobs
 from ...metrics.optimum import Optimum
 from ...readings import sweep_axes
 from ...readings.cell import Cell, measure, run_cell
@@ -52,6 +53,8 @@ class Trained:
     evaluations: pd.DataFrame
     visual_optimum: Optimum
     return_optima: dict[str, Optimum]
+    alongside: dict[str, Any] = field(default_factory=dict)
+    """The results of :func:`train_all`'s ``alongside`` jobs, by name."""
 
 
 def train_all(
@@ -59,8 +62,14 @@ def train_all(
     surrogate: Simulator,
     agents: Sequence[str] = STUDY_AGENTS,
     n_jobs: int = 0,
+    alongside: Mapping[str, Call] | None = None,
 ) -> Trained:
-    """Train the agents (one cell each, sharing the optima) and the two baselines."""
+    """Train the agents (one cell each, sharing the optima) and the two baselines.
+
+    The baselines run in ``n_jobs`` worker processes (:func:`~pushpath.jobs.start_jobs`)
+    while this process trains the agents; ``alongside``: more jobs by name for those
+    workers, after the baselines (their results: :attr:`Trained.alongside`).
+    """
     families = agent_families(family, agents)
     cfg = next(iter(families.values())).cfg
     task = RBFNPushTask.from_config(surrogate, cfg)
@@ -72,6 +81,10 @@ def train_all(
         for c, job in ppo_jobs(task, rewards, gamma, cfg.ppo, cfg.metrics, ppo_seeds).items()
     }
     jobs["cmaes"] = delayed(train_cmaes)(task, rewards, gamma, cfg.blackbox, cfg.metrics, seeds)
+    extra = dict(alongside or {})
+    if clash := set(extra) & set(jobs):
+        raise ValueError(f"alongside jobs named as the baselines' jobs: {sorted(clash)}")
+    jobs.update(extra)
     # the baselines run in worker processes from here on, while this process trains the rest
     with start_jobs(jobs, n_jobs) as background:  # an error here ends them too
         cells, optima = {}, None
@@ -103,4 +116,5 @@ def train_all(
         ),
         visual_optimum=visual,
         return_optima=return_optima,
+        alongside={name: done[name] for name in extra},
     )
