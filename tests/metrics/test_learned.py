@@ -16,6 +16,7 @@ from pushpath.metrics import (
     episodes_before_learned,
     first_kept,
     first_learned,
+    learned_by_setting,
     normalised_curves,
     normalised_outcomes,
     outcome_curves,
@@ -83,6 +84,23 @@ def test_episodes_before_learned_with_a_censored_run():
     assert by.loc[("nac", 1), "final_normalised"] == pytest.approx(0.55)
     assert by.loc[("nac", 0), "final_visual_outcome"] == pytest.approx(0.5)
     assert by.loc[("nac", 0), "initial_visual_outcome"] == pytest.approx(0.125)
+
+
+def test_every_setting_gets_its_own_answer_from_one_pass():
+    runs = {
+        ("nac", "visual", 0): [0, 5, 9, 10, 10, 10],  # normalised R / 10
+        ("nac", "visual", 1): [0, 8, 8, 9, 0, 0],
+    }
+    settings = [(0.9, 1), (0.9, 2), (0.8, 1), (0.75, 3)]
+    tables = learned_by_setting(make_log(runs), references(runs), settings)
+    assert list(tables) == settings
+    episodes = {s: t.set_index("seed").episodes_before_learned.tolist() for s, t in tables.items()}
+    # by hand: seed 0 reaches .9 at 3 (w=1), its 2-mean at 4, .8 at 3, its 3-mean (.8) at 4;
+    # seed 1: .9 at 4 (w=1), 2-means .4 .8 .85 .45 0 never reach .9 (censored at 6),
+    # .8 at 2, 3-means .53 .83 .57 .3 first reach .75 at 4
+    assert episodes == {(0.9, 1): [3, 4], (0.9, 2): [4, 6], (0.8, 1): [3, 2], (0.75, 3): [4, 4]}
+    final = {s: t.final_normalised.round(4).tolist() for s, t in tables.items()}
+    assert final[(0.9, 2)] == [1.0, 0.0] and final[(0.75, 3)] == [1.0, 0.3]
 
 
 def test_normalisation_uses_each_learners_references():

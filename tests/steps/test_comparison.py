@@ -9,6 +9,7 @@ import io
 import matplotlib.pyplot as plt
 import pandas as pd
 import pytest
+from joblib import delayed
 
 from pushpath.config import ConfigError, ConfigFamily
 from pushpath.plotting import plot_episodes_before_learned
@@ -38,7 +39,7 @@ def family():
 
 @pytest.fixture(scope="module")
 def trained(surrogate, family):
-    return train_all(family, surrogate, n_jobs=1)
+    return train_all(family, surrogate, n_jobs=1, alongside={"beside": delayed(divmod)(7, 2)})
 
 
 @pytest.mark.slow
@@ -59,6 +60,12 @@ def test_every_agent_and_baseline_is_trained_and_measured(trained, family):
         assert sorted(set(part.episode)) == list(range(0, part.episode.max() + 1, every)), agent
     censored = trained.learned[~trained.learned.learned]
     assert (censored.episodes_before_learned == censored.budget).all()
+    assert trained.alongside == {"beside": (3, 1)}  # a job run beside the learners
+
+
+def test_a_job_beside_the_learners_named_as_a_baseline_is_refused(surrogate, family):
+    with pytest.raises(ValueError, match=r"named as the baselines' jobs: \['cmaes'\]"):
+        train_all(family, surrogate, n_jobs=1, alongside={"cmaes": delayed(divmod)(7, 2)})
 
 
 @pytest.mark.slow

@@ -40,7 +40,7 @@ when ``attainable < threshold`` the criterion cannot be met by that agent.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -186,27 +186,38 @@ def episodes_before_learned(
     1..budget per learner); ``references``: R_init and R_opt per learner
     (:func:`reference_returns` or your own, columns KEYS, r_init, r_opt).
     """
+    return learned_by_setting(log, references, [(threshold, window)])[(threshold, window)]
+
+
+def learned_by_setting(
+    log: pd.DataFrame, references: pd.DataFrame, settings: Sequence[tuple[float, int]]
+) -> dict[tuple[float, int], pd.DataFrame]:
+    """:func:`episodes_before_learned` for every ``(threshold, window)`` of ``settings``,
+    the log normalised and split by learner once: setting -> its table."""
     frame = normalised_returns(log, references).sort_values([*KEYS, "episode"])
-    rows = []
+    rows: dict[tuple[float, int], list[dict]] = {setting: [] for setting in settings}
     for key, runs in frame.groupby(KEYS, sort=True):
         normalised = runs["normalised"].to_numpy()
         visual = runs["visual_outcome"].to_numpy()
         budget = len(runs)
-        episode = first_learned(normalised, threshold, window)
-        rows.append(
-            {
-                **dict(zip(KEYS, key, strict=True)),
-                "episodes_before_learned": budget if episode is None else episode,
-                "learned": episode is not None,
-                "budget": budget,
-                "final_normalised": float(normalised[-window:].mean()),
-                "initial_visual_outcome": float(visual[:window].mean()),
-                "final_visual_outcome": float(visual[-window:].mean()),
-                "r_init": float(runs["r_init"].iloc[0]),
-                "r_opt": float(runs["r_opt"].iloc[0]),
-            }
-        )
-    return pd.DataFrame(rows, columns=list(RESULT_COLUMNS))
+        ids = dict(zip(KEYS, key, strict=True))
+        ceilings = {name: float(runs[name].iloc[0]) for name in ("r_init", "r_opt")}
+        for threshold, window in rows:
+            episode = first_learned(normalised, threshold, window)
+            rows[(threshold, window)].append(
+                {
+                    **ids,
+                    "episodes_before_learned": budget if episode is None else episode,
+                    "learned": episode is not None,
+                    "budget": budget,
+                    "final_normalised": float(normalised[-window:].mean()),
+                    "initial_visual_outcome": float(visual[:window].mean()),
+                    "final_visual_outcome": float(visual[-window:].mean()),
+                    **ceilings,
+                }
+            )
+    columns = list(RESULT_COLUMNS)
+    return {setting: pd.DataFrame(table, columns=columns) for setting, table in rows.items()}
 
 
 def normalised_curves(log: pd.DataFrame, references: pd.DataFrame, window: int) -> pd.DataFrame:

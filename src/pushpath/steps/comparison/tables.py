@@ -9,7 +9,7 @@ import pandas as pd
 
 from ...config import PushPathConfig
 from ...metrics.learned import (
-    episodes_before_learned,
+    learned_by_setting,
     task_outcome_learned,
 )
 from ...metrics.stats import ALL_CLAIMS, claim_rows
@@ -74,6 +74,9 @@ def sensitivity_table(
     for every moving-average window. Columns: criterion, threshold, window, claim, stratum,
     verdict, median_a, median_b."""
     metrics, visual = cfg.metrics, trained.visual_optimum.visual_outcome
+    by_return = learned_by_setting(
+        trained.log, trained.references, [(t, w) for t in thresholds for w in windows]
+    )
     rows = []
     for threshold in thresholds:
         points = [(PRIMARY_CRITERION, None)] + [(RETURN_CRITERION, window) for window in windows]
@@ -83,9 +86,7 @@ def sensitivity_table(
                     trained.evaluations, visual, threshold, metrics.eval_keep
                 )
             else:
-                learned = episodes_before_learned(
-                    trained.log, trained.references, threshold, window
-                )
+                learned = by_return[(threshold, window)]
             for row in claim_rows(learned, ALL_CLAIMS, seed=cfg.seed, n_resamples=999):
                 rows.append(
                     {
