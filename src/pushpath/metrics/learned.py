@@ -201,7 +201,7 @@ def learned_by_setting(
         visual = runs["visual_outcome"].to_numpy()
         budget = len(runs)
         ids = dict(zip(KEYS, key, strict=True))
-        ceilings = {name: float(runs[name].iloc[0]) for name in ("r_init", "r_opt")}
+        reference = {name: float(runs[name].iloc[0]) for name in ("r_init", "r_opt")}
         for threshold, window in rows:
             episode = first_learned(normalised, threshold, window)
             rows[(threshold, window)].append(
@@ -213,7 +213,7 @@ def learned_by_setting(
                     "final_normalised": float(normalised[-window:].mean()),
                     "initial_visual_outcome": float(visual[:window].mean()),
                     "final_visual_outcome": float(visual[-window:].mean()),
-                    **ceilings,
+                    **reference,
                 }
             )
     columns = list(RESULT_COLUMNS)

@@ -20,6 +20,10 @@ scene's main lobe, the agents' tables), and:
 5. executes the first ``metrics.n_transfer`` learned paths per condition in the physics
    scene against the best *continuous* straight push found there.
 
+Where it runs: the baselines and the straight-push search (which needs no learner) in
+worker processes while this process trains the agents; then the learned paths in physics
+and the animation in a worker while this process tests the claims.
+
 The other readings of the open choices are the sweep (:mod:`pushpath.readings`,
 ``pushpath sweep``). :func:`figures` redraws every figure from the files :func:`run` wrote.
 
@@ -33,7 +37,7 @@ verdicts in words), :mod:`.step` (:func:`run`, the compute-and-write the pipelin
 
 from ...vocabulary import PRIMARY_CRITERION as PRIMARY
 from .labels import BASELINES, in_label_order, label, label_order, labelled
-from .physics import ANIMATION, animate, transfer
+from .physics import ANIMATION, animate, in_physics, straight_search, transfer
 from .plots import figures, plot_transfer
 from .step import ComparisonStep, run
 from .tables import (
@@ -60,12 +64,14 @@ __all__ = [
     "comparison_metrics",
     "figures",
     "in_label_order",
+    "in_physics",
     "label",
     "label_order",
     "labelled",
     "plot_transfer",
     "run",
     "sensitivity_table",
+    "straight_search",
     "summary_table",
     "with_ceilings",
     "train_all",
