@@ -23,7 +23,9 @@ def straight_search(
 ) -> StraightPushSearch:
     """The best continuous straight push at ``P_max`` in the pybullet scene
     (:func:`~pushpath.transfer.search_for_task`) for the task of ``cfg``: it needs no
-    learner, so it runs beside the training."""
+    learner, so it runs beside the training. It reads the task's ``V_r'``
+    (``reward.desired_rotation``), ``P_max`` and bounds (the simulator's), none of which
+    an agent override changes, so ``cfg`` may be any agent's of the comparison."""
     task = RBFNPushTask.from_config(surrogate, cfg)
     with PushScene(cfg.scene, cfg.sensors) as scene:
         return search_for_task(scene, task, frame, cfg.metrics)

@@ -78,7 +78,8 @@ def run(
     trained = train_all(family, surrogate, agents, n_jobs, alongside={"straight search": search})
     search = trained.alongside["straight search"]
     physics = delayed(in_physics)(cfg, trained, frame, search, out)
-    with start_jobs({"physics": physics}, n_jobs) as executed:  # an error ends both
+    # an error in either fails the step; one here kills the physics worker at once
+    with start_jobs({"physics": physics}, n_jobs) as executed:
         tables = _statistics(cfg, trained, out)
         transferred = executed()["physics"]
     out.table(transferred, "comparison_transfer")

@@ -67,8 +67,9 @@ def train_all(
     """Train the agents (one cell each, sharing the optima) and the two baselines.
 
     The baselines run in ``n_jobs`` worker processes (:func:`~pushpath.jobs.start_jobs`)
-    while this process trains the agents; ``alongside``: more jobs by name for those
-    workers, after the baselines (their results: :attr:`Trained.alongside`).
+    while this process trains the agents (``n_jobs`` 1: in this process, after them);
+    ``alongside``: more jobs by name, after the baselines (their results:
+    :attr:`Trained.alongside`).
     """
     families = agent_families(family, agents)
     cfg = next(iter(families.values())).cfg
