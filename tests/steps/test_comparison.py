@@ -5,10 +5,12 @@ sensitivity grid, verdict lines)."""
 from __future__ import annotations
 
 import io
+import pickle
 
 import matplotlib.pyplot as plt
 import pandas as pd
 import pytest
+import torch
 from joblib import delayed
 
 from pushpath.config import ConfigError, ConfigFamily
@@ -61,6 +63,15 @@ def test_every_agent_and_baseline_is_trained_and_measured(trained, family):
     censored = trained.learned[~trained.learned.learned]
     assert (censored.episodes_before_learned == censored.budget).all()
     assert trained.alongside == {"beside": (3, 1)}  # a job run beside the learners
+
+
+@pytest.mark.slow
+def test_the_trained_learners_pickle_for_a_spawned_physics_worker(trained):
+    # where workers are spawned (no fork), step 06 sends them Trained pickled
+    again = pickle.loads(pickle.dumps(trained))
+    pd.testing.assert_frame_equal(again.learned, trained.learned)
+    for agent, cell in trained.cells.items():
+        assert torch.equal(again.cells[agent].result.params, cell.result.params)
 
 
 def test_a_job_beside_the_learners_named_as_a_baseline_is_refused(surrogate, family):
