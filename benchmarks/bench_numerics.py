@@ -40,7 +40,7 @@ CALLER_ENV = dict(os.environ)
 
 def settings() -> dict[str, dict[str, str]]:
     """Each setting's environment (its variables replace the caller's)."""
-    from pushpath.numerics import pins
+    from pushpath.numerics import NUMPY_DISABLE, pins
 
     native = {"PUSHPATH_NUMERICS": "native"}
     return {
@@ -48,8 +48,7 @@ def settings() -> dict[str, dict[str, str]]:
         "native_1_thread": native | dict.fromkeys(THREADS, "1"),
         "pinned": {"PUSHPATH_NUMERICS": "pinned"},
         "pinned_aten_default": native | pins() | {"ATEN_CPU_CAPABILITY": "default"},
-        "pinned_numpy_own_loops": native
-        | {k: v for k, v in pins().items() if k != "NPY_DISABLE_CPU_FEATURES"},
+        "pinned_numpy_own_loops": native | {k: v for k, v in pins().items() if k != NUMPY_DISABLE},
     }
 
 
