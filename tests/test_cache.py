@@ -51,3 +51,19 @@ def test_a_fresh_process_makes_the_same_key():
     code = "import json, pushpath.cache as c; print(json.dumps(c.libraries_and_pins()))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert json.loads(out.stdout) == libraries_and_pins()
+
+
+def test_an_unreadable_entry_is_computed_again_and_replaced(tmp_path):
+    calls = []
+
+    def compute() -> list[int]:
+        calls.append(1)
+        return [len(calls)]
+
+    assert cached(tmp_path, "fit", {"x": 1}, compute) == [1]
+    (entry,) = tmp_path.glob("fit-*.joblib")
+    entry.write_bytes(entry.read_bytes()[:10])  # truncated, as by a full disk
+    with pytest.warns(UserWarning, match="unreadable.*computing it again"):
+        assert cached(tmp_path, "fit", {"x": 1}, compute) == [2]
+    assert cached(tmp_path, "fit", {"x": 1}, compute) == [2]  # the replacement: loaded
+    assert list(tmp_path.glob("fit-*")) == [entry]

@@ -11,6 +11,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 
@@ -53,11 +54,18 @@ def _kernels(state: dict) -> dict:
 def cached(folder: Path, name: str, inputs: dict, compute: Callable[[], object]) -> object:
     """``compute()``, or its result kept in ``folder`` by an earlier call with the same
     ``inputs`` (JSON-serialisable). Written to a temporary file and renamed: a process killed
-    mid-write leaves no entry."""
+    mid-write leaves no entry; an entry that cannot be read is computed again (a warning)."""
     text = json.dumps(inputs, sort_keys=True, default=str)
     path = Path(folder) / f"{name}-{hashlib.sha256(text.encode()).hexdigest()[:16]}.joblib"
     if path.is_file():
-        return joblib.load(path)
+        try:
+            return joblib.load(path)
+        except Exception as error:  # truncated or foreign: no result of these inputs
+            warnings.warn(
+                f"cache entry {path} is unreadable ({type(error).__name__}: {error}); "
+                f"computing it again and replacing it",
+                stacklevel=2,
+            )
     result = compute()
     path.parent.mkdir(parents=True, exist_ok=True)
     partial = path.with_suffix(f".{os.getpid()}.partial")
