@@ -68,6 +68,22 @@ def test_of_the_steps_ready_at_once_the_longest_expected_starts_first():
     assert sorted(record.spans, key=lambda n: record.spans[n][0]) == ["01", "02", "00"]
 
 
+def test_a_step_runs_after_the_steps_whose_kept_work_it_loads_when_they_are_in_the_plan():
+    """Step 06 reads none of 04's and 05's outputs but loads their kept learners: it starts
+    after them, though it is the longest of the ready steps; without them it runs alone."""
+    plan = [
+        *steps(("03", ())),
+        *(Step(n, f"{n}.ipynb", (), needs=("03",)) for n in ("04", "05")),
+        Step("06", "06.ipynb", (), needs=("03",), after=("04", "05")),
+    ]
+    expected = {"03": 1.0, "04": 2.0, "05": 2.0, "06": 50.0}
+    for slots in (1, 2):
+        record = Recorder({})
+        run_by_needs(plan, record, slots, lambda s: expected[s.number])
+        assert record.spans["06"][0] >= max(record.spans["04"][1], record.spans["05"][1])
+    assert run_by_needs([plan[0], plan[3]], Recorder({}), 2) == ["outcome 03", "outcome 06"]
+
+
 def test_after_a_failure_no_step_starts_the_running_one_finishes_and_the_error_is_raised():
     record, lines = Recorder({"00": 0.4, "02": 0.05}, fail="02"), []
     with pytest.raises(RuntimeError, match="step 02 failed"):

@@ -32,9 +32,10 @@ def run_by_needs(
     log: Callable[[str], None] = print,
     interrupt: Callable[[], object] = lambda: None,
 ) -> list[Outcome]:
-    """``run_one(step)`` for every step of ``plan``, each once its needs in ``plan`` have
-    finished, at most ``slots`` at a time; of the steps ready at once, the longest
-    ``expected_s`` first (then plan order), so that a long step does not start last.
+    """``run_one(step)`` for every step of ``plan``, each once its needs and the steps it
+    runs after (``Step.after``) in ``plan`` have finished, at most ``slots`` at a time; of
+    the steps ready at once, the longest ``expected_s`` first (then plan order), so that a
+    long step does not start last.
     Returns the outcomes in plan order.
 
     When a step raises, no further step starts; the steps already running finish (their
@@ -67,7 +68,7 @@ def _run(pool, plan, run_one, slots, rank, log) -> dict[str, object]:
         ready = [
             step
             for step in pending
-            if all(need in finished or need not in in_plan for need in step.needs)
+            if all(n in finished or n not in in_plan for n in (*step.needs, *step.after))
         ]
         ready.sort(key=lambda step: rank[step.number])
         while error is None and ready and len(running) < slots:

@@ -18,6 +18,10 @@ class Step:
     (``agent``), scalars (``n_seeds``) or single fields of a section (``agent.gamma``)."""
     needs: tuple[str, ...] = ()
     """Numbers of the steps whose outputs this one reads."""
+    after: tuple[str, ...] = ()
+    """Numbers of steps this one starts after when they are in the plan, though it reads
+    none of their outputs: it loads the work they keep (:mod:`pushpath.agents.kept`).
+    ``--only`` does not add them, and their outputs are not its inputs."""
     agent: str | None = None
     """The agent the notebook trains (``reinforce``/``nac``): it composes
     ``variant_overrides(overrides, {"agent": agent})`` and so does the fingerprint."""
@@ -72,6 +76,7 @@ def _learning_step(number: str, agent: str) -> Step:
             "steps/__init__.py",
             "steps/learning.py",
             "jobs.py",
+            "cache.py",
             "agents",
             "surrogate",
             "density",
@@ -153,10 +158,12 @@ STEPS: tuple[Step, ...] = (
             "n_seeds",
         ),
         needs=("02", "03"),
+        after=("04", "05"),  # their learners are its REINFORCE and eNAC cells: loaded
         sources=(
             "steps/__init__.py",
             "steps/comparison",
             "jobs.py",
+            "cache.py",
             "agents",
             "metrics",
             "transfer",

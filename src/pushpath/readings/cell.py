@@ -24,9 +24,8 @@ from dataclasses import dataclass
 import pandas as pd
 
 from ..agents import TrainingResult, evaluation_frame
-from ..agents.curves import train_reporting_divergence
+from ..agents.kept import train_kept
 from ..agents.learners import Learners
-from ..agents.registry import agent_spec
 from ..config import ConfigError, ConfigFamily
 from ..metrics.learned import (
     KEYS,
@@ -111,25 +110,27 @@ def run_cell(
     surrogate: Simulator,
     optima: tuple[Optimum, dict[str, Optimum]] | None = None,
     conditions: Sequence[str] = CONDITIONS,
+    keep: bool = False,
 ) -> Cell:
     """Train the family's agent under both conditions (or only ``conditions``) and measure
     both criteria.
 
-    ``optima``: :func:`task_optima` of the same task, rewards and gamma, if already found.
+    ``optima``: :func:`task_optima` of the same task, rewards and gamma, if already found;
+    ``keep``: the training kept on disk for (or loaded from) another step that trains the
+    same learners (:mod:`pushpath.agents.kept`).
     """
     with single_thread():  # small batched tensors: one thread is faster and bit-reproducible
-        return _run_cell(family, surrogate, optima, conditions)
+        return _run_cell(family, surrogate, optima, conditions, keep)
 
 
-def _run_cell(family: ConfigFamily, surrogate: Simulator, optima, conditions) -> Cell:
+def _run_cell(family: ConfigFamily, surrogate: Simulator, optima, conditions, keep) -> Cell:
     cfg, metrics = family.cfg, family.cfg.metrics
     arm = arm_name(cfg)
     rewards = [family.variant(reward=name).reward for name in conditions]
     task = RBFNPushTask.from_config(surrogate, cfg)
     learners = Learners.grid([cfg.seed + i for i in range(cfg.n_seeds)], rewards)
-    result, diverged = train_reporting_divergence(
-        agent_spec(cfg.agent.name).train, task, cfg.agent, learners, eval_every=metrics.eval_every
-    )
+    trained = train_kept(task, cfg.agent, learners, keep, eval_every=metrics.eval_every)
+    result, diverged = trained.result, trained.diverged
     visual, optima = optima or task_optima(task, rewards, cfg.agent.gamma, metrics)
     frames, evaluations, references = [], pd.DataFrame(), pd.DataFrame()
     if result is not None:

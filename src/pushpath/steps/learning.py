@@ -15,7 +15,6 @@ The curves' window is ``report.curve_window`` capped at a tenth of the budget
 from __future__ import annotations
 
 import dataclasses
-import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -34,6 +33,7 @@ from ..agents.curves import (
     summarise,
     train_reporting_divergence,
 )
+from ..agents.kept import train_kept
 from ..agents.plots import plot_curves, plot_paths
 from ..agents.registry import agent_spec
 from ..config import AgentConfig, ConfigError, ConfigFamily, ReportConfig
@@ -234,10 +234,10 @@ def _run(family: ConfigFamily, out: Results, agent: str) -> LearningStep:
         if value != getattr(cfg.agent, sweep.field)
     }
     with start_jobs(extra, -1) as trained:  # an error in the study's run ends them too
-        start = time.perf_counter()
-        result, diverged = train_reporting_divergence(spec.train, task, cfg.agent, learners)
-        seconds = time.perf_counter() - start
+        # step 06 compares these very learners: kept with its evaluations, for it or from it
+        study = train_kept(task, cfg.agent, learners, eval_every=cfg.metrics.eval_every)
         extra_runs = trained()
+    result, diverged, seconds = study.result, study.diverged, study.seconds
     out.table(diverged, f"{agent}_diverged")
     out.data(result.log, f"{agent}_log", compress=True)
     out.data(params_frame(result), f"{agent}_params")
@@ -298,8 +298,8 @@ def _run(family: ConfigFamily, out: Results, agent: str) -> LearningStep:
         f"{len(learners)} learners ({cfg.n_seeds} seeds x {len(rewards)} conditions), "
         f"{cfg.agent.max_episodes} episodes; {agent}: learning_rate={cfg.agent.learning_rate}, "
         f"sigma={cfg.agent.sigma}; profile {cfg.profile.name}; curves smoothed over {window}; "
-        f"trained in {seconds:.1f} s, {len(diverged)} of {len(learners)} learners diverged\n"
-        + task_sentence(cfg)
+        f"trained in {seconds:.1f} s{' (kept from an earlier run)' if study.loaded else ''}, "
+        f"{len(diverged)} of {len(learners)} learners diverged\n" + task_sentence(cfg)
     )
     return LearningStep(
         header=header,

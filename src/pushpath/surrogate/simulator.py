@@ -38,6 +38,7 @@ Step rewards of the new state ``x'`` (columns of the ``(B, 2)`` output):
 
 from __future__ import annotations
 
+import hashlib
 import threading
 
 import torch
@@ -205,6 +206,29 @@ class RBFNPushTask:
             cfg.rbfn.initial_noise_deg,
             cfg.rbfn.initial_noise_mm,
         )
+
+    def fingerprint(self) -> str | None:
+        """A SHA-256 of everything the task's numbers depend on: every tensor of the four
+        RBFNs, the measured range, pK', V_r', H and the initial noise. Two tasks with one
+        fingerprint step alike (a computation on one may be kept for the other,
+        :mod:`pushpath.agents.kept`); None for a simulator other than the RBFN
+        (:class:`Surrogate`), whose contents this cannot name."""
+        if not isinstance(self.surrogate, Surrogate):
+            return None
+        digest = hashlib.sha256()
+        named = [
+            (f"{model}.{key}", tensor)
+            for model in sorted(self.surrogate.models)
+            for key, tensor in self.surrogate.models[model].state_dict().items()
+        ]
+        named += [(name, getattr(self.surrogate, name)) for name in ("low", "high", "pk_ref")]
+        named += [("desired", self.desired), ("initial_noise", self.initial_noise)]
+        named += [("horizon", self.horizon)]
+        for name, value in named:
+            array = torch.as_tensor(value).detach().contiguous().numpy()
+            digest.update(f"{name} {array.dtype} {array.shape};".encode())
+            digest.update(array.tobytes())
+        return digest.hexdigest()
 
     def clip_state(self, states: torch.Tensor) -> torch.Tensor:
         """States ``(B, 3)`` clipped to the measured range."""

@@ -90,7 +90,7 @@ def train_all(
     with start_jobs(jobs, n_jobs) as background:  # an error here ends them too
         cells, optima = {}, None
         for agent, agent_family in families.items():
-            cells[agent] = cell = run_cell(agent_family, surrogate, optima)
+            cells[agent] = cell = run_cell(agent_family, surrogate, optima, keep=True)
             optima = (cell.visual_optimum, cell.return_optima)
         done = background()
     ppo, cmaes = ppo_run(done[f"ppo {c}"] for c in rewards), done["cmaes"]

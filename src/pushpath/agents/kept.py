@@ -1,0 +1,93 @@
+"""Training kept on disk: the same learners on the same simulator are trained once, whichever
+step asks first (steps 04 and 05 train the very learners step 06 compares).
+
+:func:`train_kept` is :func:`~pushpath.agents.curves.train_reporting_divergence` under
+:func:`pushpath.cache.cached`, keyed by everything its result depends on: the agent and its
+settings, the learners (seeds, conditions, reward weights), the task's content
+(:meth:`~pushpath.surrogate.RBFNPushTask.fingerprint`), the keyword arguments, the package's
+code and the libraries and pins. The entries live under ``$PUSHPATH_CACHE/training``
+(default ``.cache/training``); deleting them costs only the time to train again. A task
+with no fingerprint (the GP and thin-plate simulators), or a keyword argument that is not
+a plain number or string, is trained afresh every time.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+from dataclasses import dataclass
+
+import pandas as pd
+
+from ..cache import PACKAGE, cached, libraries_and_pins
+from ..config import AgentConfig
+from ..config.paths import cache_dir
+from ..files import tree_sha256
+from ..tasks import BatchedTask
+from .curves import train_reporting_divergence
+from .learners import Learners, TrainingResult
+from .registry import agent_spec
+
+
+@dataclass
+class Trained:
+    """:func:`~pushpath.agents.curves.train_reporting_divergence`'s answer and its cost."""
+
+    result: TrainingResult | None
+    """The learners that did not diverge (None if all did)."""
+    diverged: pd.DataFrame
+    seconds: float
+    """Wall time of the training, when it ran (not of loading it)."""
+    loaded: bool = False
+    """Kept by an earlier call with the same inputs (this or another step's)."""
+
+
+def train_kept(
+    task: BatchedTask,
+    cfg: AgentConfig,
+    learners: Learners,
+    keep: bool = True,
+    **options: int | float | str,
+) -> Trained:
+    """Train ``cfg.name``'s learners on ``task`` (``options``: the trainer's keywords, e.g.
+    ``eval_every``), or load them where an earlier call had the same inputs (module doc);
+    ``keep=False``: train afresh, keep nothing."""
+    spec, ran = agent_spec(cfg.name), []
+
+    def train_now() -> Trained:
+        ran.append(True)
+        start = time.perf_counter()
+        result, diverged = train_reporting_divergence(spec.train, task, cfg, learners, **options)
+        return Trained(result, diverged, time.perf_counter() - start)
+
+    inputs = training_inputs(task, cfg, learners, options) if keep else None
+    if inputs is None:
+        return train_now()
+    kept = cached(cache_dir() / "training", cfg.name, inputs, train_now)
+    return kept if ran else dataclasses.replace(kept, loaded=True)
+
+
+def training_inputs(
+    task: BatchedTask, cfg: AgentConfig, learners: Learners, options: dict
+) -> dict | None:
+    """What :func:`train_kept`'s result depends on, by value (the cache key); None where
+    the task has no fingerprint or an option is not a plain number or string."""
+    fingerprint = getattr(task, "fingerprint", lambda: None)()
+    if fingerprint is None or not all(isinstance(v, int | float | str) for v in options.values()):
+        return None
+    inputs = {
+        "settings": dataclasses.asdict(cfg),
+        "learners": {
+            "seeds": list(learners.seeds),
+            "conditions": list(learners.conditions),
+            "reward_weights": learners.reward_weights.tolist(),
+            "end_factor": learners.end_factor,
+        },
+        "task": fingerprint,
+        "options": options,
+        "code": tree_sha256(PACKAGE),
+        "versions": libraries_and_pins(),
+    }
+    json.dumps(inputs)  # every input by value: a TypeError here, never a key made of a repr
+    return inputs
