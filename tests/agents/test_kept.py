@@ -4,6 +4,7 @@ numbers, and the same learners on the same task are trained once and loaded afte
 from __future__ import annotations
 
 import copy
+import dataclasses
 import types
 
 import pandas as pd
@@ -34,16 +35,18 @@ def test_a_task_fingerprint_changes_with_every_number_the_task_steps_by(surrogat
     nudged = copy.deepcopy(surrogate)
     with torch.no_grad():  # one weight, one unit in the last place
         weights = nudged.models["pk2"].weights
-        weights[0, 0] = torch.nextafter(
-            weights[0, 0], torch.tensor(float("inf"), dtype=weights.dtype)
+        weights[0, 0] = torch.nextafter(weights[0, 0], weights[0, 0] + 1.0)
+    moved_grasp = copy.deepcopy(surrogate)
+    moved_grasp.pk_ref = moved_grasp.pk_ref + 1.0
+    others = [RBFNPushTask.from_config(nudged, cfg), RBFNPushTask.from_config(moved_grasp, cfg)]
+    others += [
+        RBFNPushTask.from_config(surrogate, load_config(overrides))
+        for overrides in (
+            ["profile=smoke"],  # V_r' of the main lobe
+            [*SMOKE_MINOR, "agent.horizon=6"],
+            [*SMOKE_MINOR, "rbfn.initial_noise_mm=0.5"],
+            [*SMOKE_MINOR, "rbfn.initial_noise_deg=0.5"],
         )
-    others = [
-        RBFNPushTask.from_config(nudged, cfg),
-        RBFNPushTask.from_config(surrogate, load_config(["profile=smoke"])),  # V_r'
-        RBFNPushTask.from_config(surrogate, load_config([*SMOKE_MINOR, "agent.horizon=6"])),
-        RBFNPushTask.from_config(
-            surrogate, load_config([*SMOKE_MINOR, "rbfn.initial_noise_mm=0.5"])
-        ),
     ]
     assert len({fingerprint, *(task.fingerprint() for task in others)}) == 1 + len(others)
 
@@ -80,6 +83,8 @@ def test_other_inputs_are_another_entry(rbfn_task, surrogate, rewards, kept_here
     cfg = load_config(SMOKE_MINOR).agent
     main_lobe = RBFNPushTask.from_config(surrogate, load_config(["profile=smoke"]))
     other_sigma = load_config([*SMOKE_MINOR, "agent.sigma=0.3"]).agent
+    learners = _learners(rewards)
+    k = learners.reward_weights  # changed alone below, as is the end factor
     runs = [
         train_kept(rbfn_task, cfg, _learners(rewards), eval_every=5),
         train_kept(rbfn_task, cfg, _learners(rewards), eval_every=10),
@@ -87,6 +92,10 @@ def test_other_inputs_are_another_entry(rbfn_task, surrogate, rewards, kept_here
         train_kept(rbfn_task, cfg, _learners(rewards[:1]), eval_every=5),
         train_kept(rbfn_task, other_sigma, _learners(rewards), eval_every=5),
         train_kept(main_lobe, cfg, _learners(rewards), eval_every=5),
+        train_kept(
+            rbfn_task, cfg, dataclasses.replace(learners, reward_weights=2 * k), eval_every=5
+        ),
+        train_kept(rbfn_task, cfg, dataclasses.replace(learners, end_factor=0.5), eval_every=5),
     ]
     assert not any(run.loaded for run in runs)
     assert len(list(kept_here.glob("reinforce-*.joblib"))) == len(runs)
@@ -107,3 +116,25 @@ def test_keep_false_trains_afresh_and_keeps_nothing(rbfn_task, rewards, kept_her
     runs = [train_kept(rbfn_task, cfg, _learners(rewards), False, eval_every=5) for _ in "ab"]
     assert not any(run.loaded for run in runs) and not kept_here.exists()
     pd.testing.assert_frame_equal(runs[0].result.log, runs[1].result.log)
+
+
+def test_an_agent_registered_from_outside_the_package_is_trained_afresh(rbfn_task, rewards):
+    """The key's code hash reads only the package: a trainer elsewhere could change unseen."""
+    from pushpath.agents.registry import AgentSpec, register, unregister
+    from pushpath.config import ReinforceConfig
+
+    spec = agent_spec("reinforce")
+
+    def outside_trainer(*args, **kwargs):  # this test module is outside the package
+        return spec.trainer(*args, **kwargs)
+
+    register(AgentSpec("outside", ReinforceConfig, spec.policy, outside_trainer))
+    try:
+        cfg = dataclasses.replace(load_config(SMOKE_MINOR).agent, name="outside")
+        assert training_inputs(rbfn_task, cfg, _learners(rewards), {"eval_every": 5}) is None
+        assert (
+            training_inputs(rbfn_task, load_config(SMOKE_MINOR).agent, _learners(rewards), {})
+            is not None
+        )
+    finally:
+        unregister("outside")

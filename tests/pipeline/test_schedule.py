@@ -138,3 +138,21 @@ def test_a_kernel_started_off_the_critical_path_runs_niced():
     )
     assert int(done.stdout) == min(19, os.nice(0) + 7)  # 19: the lowest priority
     assert with_environment({})().format_kernel_cmd()[0] != shutil.which("nice")
+
+
+def test_every_step_runs_after_pipeline_steps_that_do_not_wait_for_it():
+    """``Step.after`` names steps of the pipeline (a typo would be ignored silently), and no
+    chain of needs and afters leads back to the step (it would never start)."""
+    from pushpath.pipeline.steps import STEPS
+
+    by_number = {step.number: step for step in STEPS}
+
+    def waited_for(number: str) -> set[str]:
+        step, found = by_number[number], set()
+        for earlier in (*step.needs, *step.after):
+            found |= {earlier, *waited_for(earlier)}
+        return found
+
+    for step in STEPS:
+        assert set(step.after) <= set(by_number), step.number
+        assert step.number not in waited_for(step.number), step.number

@@ -246,11 +246,12 @@ def test_the_episodes_figure_is_byte_reproducible_from_its_file(tmp_path):
 @pytest.mark.slow
 @pytest.mark.parametrize("agent", ["reinforce", "nac"])
 def test_step_06_loads_the_learners_steps_04_and_05_trained(agent, results, monkeypatch, tmp_path):
-    """Notebook 06's cell of an agent is the learners its own notebook trained, loaded from
-    the training cache (no new entry), with the log that notebook wrote."""
-    from pushpath.readings.cell import run_cell
+    """Notebook 06's cell of an agent (``train_all``, as the step trains) is the learners its
+    own notebook trained, loaded from the training cache (no new entry), with the log that
+    notebook wrote; and the pipeline runs step 06 after 04 and 05."""
+    from pushpath.agents import kept as kept_module
+    from pushpath.pipeline.steps import STEPS
     from pushpath.steps import learning
-    from pushpath.steps.comparison import agent_families
     from pushpath.surrogate import load_simulator
 
     kept = tmp_path / "cache" / "training"
@@ -260,10 +261,16 @@ def test_step_06_loads_the_learners_steps_04_and_05_trained(agent, results, monk
     entries = sorted(kept.iterdir())
     assert [entry.name.split("-")[0] for entry in entries] == [agent]
     simulator = load_simulator(family.cfg, results.input("surrogate"), results.input("data"))
-    cell = run_cell(agent_families(family, [agent])[agent], simulator, keep=True)
+
+    def trained_again(*args, **kwargs):
+        raise AssertionError("step 06 trained the learners again")
+
+    monkeypatch.setattr(kept_module, "train_reporting_divergence", trained_again)
+    cell = train_all(family, simulator, agents=[agent], n_jobs=1).cells[agent]
     assert sorted(kept.iterdir()) == entries
     written = pd.read_csv(results.root / "data" / f"{agent}_log.csv.gz")
     assert len(written) == len(cell.result.log) > 0
     for column in ("return", "visual_outcome", "param_norm"):
         assert (written[column].to_numpy() == cell.result.log[column].to_numpy()).all(), column
     assert not cell.evaluations.empty  # kept with step 06's evaluation snapshots
+    assert {s.number: s.after for s in STEPS}["06"] == ("04", "05")

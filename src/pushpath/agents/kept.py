@@ -3,20 +3,23 @@ step asks first (steps 04 and 05 train the very learners step 06 compares).
 
 :func:`train_kept` is :func:`~pushpath.agents.curves.train_reporting_divergence` under
 :func:`pushpath.cache.cached`, keyed by everything its result depends on: the agent and its
-settings, the learners (seeds, conditions, reward weights), the task's content
-(:meth:`~pushpath.surrogate.RBFNPushTask.fingerprint`), the keyword arguments, the package's
-code and the libraries and pins. The entries live under ``$PUSHPATH_CACHE/training``
-(default ``.cache/training``); deleting them costs only the time to train again. A task
-with no fingerprint (the GP and thin-plate simulators), or a keyword argument that is not
-a plain number or string, is trained afresh every time.
+settings, policy and trainer, the learners (seeds, conditions, reward weights), the task's
+type and content (:meth:`~pushpath.surrogate.RBFNPushTask.fingerprint`), the keyword
+arguments, the package's code and the libraries and pins. The entries live under
+``$PUSHPATH_CACHE/training`` (default ``.cache/training``); deleting them costs only the
+time to train again. A task with no fingerprint (the GP and thin-plate simulators), a
+keyword argument that is not a plain number or string, or an agent registered from outside
+the package, is trained afresh every time.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import sys
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import pandas as pd
 
@@ -72,11 +75,17 @@ def training_inputs(
     task: BatchedTask, cfg: AgentConfig, learners: Learners, options: dict
 ) -> dict | None:
     """What :func:`train_kept`'s result depends on, by value (the cache key); None where
-    the task has no fingerprint or an option is not a plain number or string."""
+    the task has no fingerprint, an option is not a plain number or string, or the agent's
+    policy or trainer is code outside the package (which the key's code hash does not read)."""
     fingerprint = getattr(task, "fingerprint", lambda: None)()
-    if fingerprint is None or not all(isinstance(v, int | float | str) for v in options.values()):
+    spec = agent_spec(cfg.name)
+    code = [_packaged(spec.policy), _packaged(spec.trainer)]
+    plain = all(isinstance(v, int | float | str) for v in options.values())
+    if fingerprint is None or None in code or not plain:
         return None
     inputs = {
+        "agent": code,
+        "task_type": f"{type(task).__module__}.{type(task).__qualname__}",
         "settings": dataclasses.asdict(cfg),
         "learners": {
             "seeds": list(learners.seeds),
@@ -91,3 +100,12 @@ def training_inputs(
     }
     json.dumps(inputs)  # every input by value: a TypeError here, never a key made of a repr
     return inputs
+
+
+def _packaged(function) -> str | None:
+    """``module.qualname`` of a function of the pushpath package; None for one elsewhere."""
+    module = sys.modules.get(getattr(function, "__module__", None) or "")
+    path = getattr(module, "__file__", None)
+    if path is None or PACKAGE not in Path(path).resolve().parents:
+        return None
+    return f"{function.__module__}.{function.__qualname__}"
