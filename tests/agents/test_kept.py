@@ -118,23 +118,20 @@ def test_keep_false_trains_afresh_and_keeps_nothing(rbfn_task, rewards, kept_her
     pd.testing.assert_frame_equal(runs[0].result.log, runs[1].result.log)
 
 
-def test_an_agent_registered_from_outside_the_package_is_trained_afresh(rbfn_task, rewards):
+def test_an_agent_registered_from_outside_the_package_is_trained_afresh(
+    rbfn_task, rewards, monkeypatch
+):
     """The key's code hash reads only the package: a trainer elsewhere could change unseen."""
-    from pushpath.agents.registry import AgentSpec, register, unregister
-    from pushpath.config import ReinforceConfig
+    from pushpath.agents import kept
+    from pushpath.agents.registry import AgentSpec
 
     spec = agent_spec("reinforce")
 
     def outside_trainer(*args, **kwargs):  # this test module is outside the package
         return spec.trainer(*args, **kwargs)
 
-    register(AgentSpec("outside", ReinforceConfig, spec.policy, outside_trainer))
-    try:
-        cfg = dataclasses.replace(load_config(SMOKE_MINOR).agent, name="outside")
-        assert training_inputs(rbfn_task, cfg, _learners(rewards), {"eval_every": 5}) is None
-        assert (
-            training_inputs(rbfn_task, load_config(SMOKE_MINOR).agent, _learners(rewards), {})
-            is not None
-        )
-    finally:
-        unregister("outside")
+    cfg, learners = load_config(SMOKE_MINOR).agent, _learners(rewards)
+    assert training_inputs(rbfn_task, cfg, learners, {"eval_every": 5}) is not None
+    outside = AgentSpec("reinforce", type(cfg), spec.policy, outside_trainer)
+    monkeypatch.setattr(kept, "agent_spec", lambda name: outside)  # not in the config store
+    assert training_inputs(rbfn_task, cfg, learners, {"eval_every": 5}) is None
