@@ -86,12 +86,12 @@ def test_other_inputs_are_another_entry(rbfn_task, surrogate, rewards, kept_here
     learners = _learners(rewards)
     k = learners.reward_weights  # changed alone below, as is the end factor
     runs = [
-        train_kept(rbfn_task, cfg, _learners(rewards), eval_every=5),
-        train_kept(rbfn_task, cfg, _learners(rewards), eval_every=10),
+        train_kept(rbfn_task, cfg, learners, eval_every=5),
+        train_kept(rbfn_task, cfg, learners, eval_every=10),
         train_kept(rbfn_task, cfg, _learners(rewards, seeds=(0, 2)), eval_every=5),
         train_kept(rbfn_task, cfg, _learners(rewards[:1]), eval_every=5),
-        train_kept(rbfn_task, other_sigma, _learners(rewards), eval_every=5),
-        train_kept(main_lobe, cfg, _learners(rewards), eval_every=5),
+        train_kept(rbfn_task, other_sigma, learners, eval_every=5),
+        train_kept(main_lobe, cfg, learners, eval_every=5),
         train_kept(
             rbfn_task, cfg, dataclasses.replace(learners, reward_weights=2 * k), eval_every=5
         ),

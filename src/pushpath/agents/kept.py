@@ -34,7 +34,7 @@ from .registry import agent_spec
 
 
 @dataclass
-class Trained:
+class KeptTraining:
     """:func:`~pushpath.agents.curves.train_reporting_divergence`'s answer and its cost."""
 
     result: TrainingResult | None
@@ -52,17 +52,17 @@ def train_kept(
     learners: Learners,
     keep: bool = True,
     **options: int | float | str,
-) -> Trained:
+) -> KeptTraining:
     """Train ``cfg.name``'s learners on ``task`` (``options``: the trainer's keywords, e.g.
     ``eval_every``), or load them where an earlier call had the same inputs (module doc);
     ``keep=False``: train afresh, keep nothing."""
     spec, ran = agent_spec(cfg.name), []
 
-    def train_now() -> Trained:
+    def train_now() -> KeptTraining:
         ran.append(True)
         start = time.perf_counter()
         result, diverged = train_reporting_divergence(spec.train, task, cfg, learners, **options)
-        return Trained(result, diverged, time.perf_counter() - start)
+        return KeptTraining(result, diverged, time.perf_counter() - start)
 
     inputs = training_inputs(task, cfg, learners, options) if keep else None
     if inputs is None:
